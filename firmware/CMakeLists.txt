@@ -1,0 +1,8 @@
+add_subdirectory(core)
+if(SG_MCU)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/board/stm32f4/CMakeLists.txt)
+    add_subdirectory(board/stm32f4)
+  endif()
+else()
+  add_subdirectory(emu)
+endif()

@@ -1,0 +1,35 @@
+# Test suite. Labels: unit, integration, fuzz, qemu, aarch64.
+# Real data: tests read $SG_DATA_DIR (default ../shared/data beside the checkout) and skip with a
+# visible message when it is absent.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_library(sg_test_common INTERFACE)
+target_include_directories(sg_test_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/common)
+target_compile_definitions(sg_test_common INTERFACE
+  SG_DEFAULT_DATA_DIR="${SG_DEFAULT_DATA_DIR}"
+  SG_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+  SG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(sg_test_common INTERFACE GTest::gtest GTest::gtest_main GTest::gmock)
+
+# sg_add_gtest(name SOURCES a.cpp ... LIBS lib ... LABELS unit ...)
+function(sg_add_gtest name)
+  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE sg_test_common ${T_LIBS})
+  sg_warnings(${name})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 300)
+  endif()
+  gtest_discover_tests(${name}
+    DISCOVERY_TIMEOUT 240
+    PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT})
+endfunction()
+
+file(GLOB _dirs LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
+list(SORT _dirs)
+foreach(d IN LISTS _dirs)
+  if(NOT d STREQUAL "common" AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${d}/CMakeLists.txt)
+    add_subdirectory(${d})
+  endif()
+endforeach()
