@@ -19,7 +19,12 @@ endfunction()
 # Modules (each folder has its own CMakeLists.txt); the CLI comes last and links them all.
 file(GLOB _mods LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
 list(SORT _mods)
+# SG_HOST_MODULES restricts the build to some modules (e.g. "link;arm") while others are in flux.
+set(SG_HOST_MODULES "all" CACHE STRING "Host modules to build (all, or a ;-list)")
 foreach(m IN LISTS _mods)
+  if(NOT SG_HOST_MODULES STREQUAL "all" AND NOT m IN_LIST SG_HOST_MODULES)
+    continue()
+  endif()
   if(NOT m STREQUAL "cli" AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${m}/CMakeLists.txt)
     add_subdirectory(${m})
   endif()
