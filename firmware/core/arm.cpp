@@ -1,0 +1,280 @@
+#include "core/arm.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "core/config_wire.hpp"
+
+namespace armfw {
+namespace {
+
+bool finite_all(const float* v, int n) {
+  for (int i = 0; i < n; ++i)
+    if (!std::isfinite(v[i])) return false;
+  return true;
+}
+
+float clampf(float v, float lo, float hi) { return v < lo ? lo : (v > hi ? hi : v); }
+
+}  // namespace
+
+Arm::Arm() { configure(default_arm_config()); }
+
+void Arm::configure(const ArmConfig& cfg) {
+  cfg_ = cfg;
+  for (int i = 0; i < cfg_.joint_count; ++i) {
+    if (state_ == armlink_ArmState_STATE_DISCONNECTED && phase_ == armlink_MotionPhase_PHASE_NONE)
+      q_[i] = cfg_.joints[i].home;  // at power-up the servos are driven to home
+    q_[i] = clampf(q_[i], cfg_.joints[i].q_min, cfg_.joints[i].q_max);
+    v_[i] = a_[i] = 0;
+  }
+}
+
+void Arm::on_connect() {
+  if (state_ == armlink_ArmState_STATE_DISCONNECTED ||
+      (state_ == armlink_ArmState_STATE_STOPPED && fault_ == armlink_FaultCode_FAULT_HOST_TIMEOUT)) {
+    state_ = armlink_ArmState_STATE_IDLE;
+  }
+  if (fault_ == armlink_FaultCode_FAULT_HOST_TIMEOUT) fault_ = armlink_FaultCode_FAULT_NONE;
+}
+
+void Arm::nack(armlink_Reply* r, uint32_t seq, armlink_NackReason why, const char* detail) const {
+  r->which_body = armlink_Reply_nack_tag;
+  r->body.nack.seq = seq;
+  r->body.nack.reason = why;
+  std::snprintf(r->body.nack.detail, sizeof r->body.nack.detail, "%s", detail);
+}
+
+static void ack(armlink_Reply* r, uint32_t seq) {
+  r->which_body = armlink_Reply_ack_tag;
+  r->body.ack.seq = seq;
+}
+
+bool Arm::start_joint_move(const float* target, float speed_scale, armlink_MotionPhase phase,
+                           uint32_t seq, armlink_Reply* reply) {
+  const int n = cfg_.joint_count;
+  char detail[48];
+  if (!finite_all(target, n)) {
+    nack(reply, seq, armlink_NackReason_NACK_MALFORMED, "joint target not finite");
+    return false;
+  }
+  for (int i = 0; i < n; ++i) {
+    const JointConfig& j = cfg_.joints[i];
+    if (target[i] < j.q_min || target[i] > j.q_max) {
+      std::snprintf(detail, sizeof detail, "q%d=%.3f outside [%.3f, %.3f] rad", i + 1,
+                    double(target[i]), double(j.q_min), double(j.q_max));
+      nack(reply, seq, armlink_NackReason_NACK_OUT_OF_LIMITS, detail);
+      return false;
+    }
+  }
+  if (!(speed_scale > 0.0f) || speed_scale > 1.0f) speed_scale = 1.0f;
+  JointLimits<float> lim[kMaxJoints];
+  for (int i = 0; i < n; ++i) lim[i] = {cfg_.joints[i].v_max, cfg_.joints[i].a_max, cfg_.joints[i].j_max};
+  if (!traj_.plan(n, q_, v_, a_, target, lim, speed_scale)) {
+    nack(reply, seq, armlink_NackReason_NACK_MALFORMED, "trajectory could not be planned");
+    return false;
+  }
+  traj_t_ = 0;
+  state_ = armlink_ArmState_STATE_MOVING;
+  phase_ = phase;
+  if (fault_ == armlink_FaultCode_FAULT_HOST_TIMEOUT) fault_ = armlink_FaultCode_FAULT_NONE;
+  ack(reply, seq);
+  return true;
+}
+
+void Arm::begin_stop() {
+  if (state_ == armlink_ArmState_STATE_MOVING || state_ == armlink_ArmState_STATE_STOPPING) {
+    state_ = armlink_ArmState_STATE_STOPPING;
+  } else if (state_ == armlink_ArmState_STATE_IDLE) {
+    state_ = armlink_ArmState_STATE_STOPPED;
+  }
+}
+
+void Arm::execute(uint32_t seq, const armlink_Command& cmd, uint32_t now_ms, armlink_Reply* reply) {
+  (void)now_ms;
+  *reply = armlink_Reply_init_zero;
+  last_seq_ = seq;
+  const bool blocked = state_ == armlink_ArmState_STATE_ESTOP || state_ == armlink_ArmState_STATE_FAULT;
+  const bool motion = cmd.which_body == armlink_Command_move_joints_tag ||
+                      cmd.which_body == armlink_Command_move_to_pose_tag ||
+                      cmd.which_body == armlink_Command_home_tag ||
+                      cmd.which_body == armlink_Command_grip_tag;
+  if (motion && state_ == armlink_ArmState_STATE_DISCONNECTED) {
+    nack(reply, seq, armlink_NackReason_NACK_NOT_CONNECTED, "send Hello first");
+    return;
+  }
+  if (motion && blocked) {
+    nack(reply, seq, armlink_NackReason_NACK_BAD_STATE,
+         state_ == armlink_ArmState_STATE_ESTOP ? "in ESTOP: send Reset" : "in FAULT: send Reset");
+    return;
+  }
+  switch (cmd.which_body) {
+    case armlink_Command_move_joints_tag: {
+      const armlink_MoveJoints& m = cmd.body.move_joints;
+      if (m.q_count != cfg_.joint_count) {
+        char d[48];
+        std::snprintf(d, sizeof d, "need %d joint values, got %d", cfg_.joint_count, int(m.q_count));
+        nack(reply, seq, armlink_NackReason_NACK_MALFORMED, d);
+        return;
+      }
+      start_joint_move(m.q, m.speed_scale, armlink_MotionPhase_PHASE_JOINT_MOVE, seq, reply);
+      return;
+    }
+    case armlink_Command_home_tag: {
+      float home[kMaxJoints];
+      for (int i = 0; i < cfg_.joint_count; ++i) home[i] = cfg_.joints[i].home;
+      start_joint_move(home, 1.0f, armlink_MotionPhase_PHASE_HOMING, seq, reply);
+      return;
+    }
+    case armlink_Command_grip_tag:
+      gripper_closed_ = cmd.body.grip.close;
+      gripper_timer_ = cfg_.gripper_time_s;
+      ack(reply, seq);
+      return;
+    case armlink_Command_move_to_pose_tag:
+      nack(reply, seq, armlink_NackReason_NACK_UNSUPPORTED_ARM, "Cartesian moves need kinematics");
+      return;
+    case armlink_Command_stop_tag:
+      begin_stop();
+      ack(reply, seq);
+      return;
+    case armlink_Command_estop_tag:
+      // Immediate hold: the command freezes where it is, no deceleration.
+      for (int i = 0; i < kMaxJoints; ++i) v_[i] = a_[i] = 0;
+      state_ = armlink_ArmState_STATE_ESTOP;
+      phase_ = armlink_MotionPhase_PHASE_NONE;
+      ack(reply, seq);
+      return;
+    case armlink_Command_reset_tag:
+      if (state_ == armlink_ArmState_STATE_ESTOP || state_ == armlink_ArmState_STATE_FAULT ||
+          state_ == armlink_ArmState_STATE_STOPPED) {
+        state_ = armlink_ArmState_STATE_IDLE;
+        fault_ = armlink_FaultCode_FAULT_NONE;
+      }
+      ack(reply, seq);
+      return;
+    case armlink_Command_set_config_tag: {
+      if (state_ == armlink_ArmState_STATE_MOVING || state_ == armlink_ArmState_STATE_STOPPING) {
+        nack(reply, seq, armlink_NackReason_NACK_BUSY, "stop the arm before reconfiguring");
+        return;
+      }
+      ArmConfig c;
+      const ConfigError e = config_from_wire(cmd.body.set_config.config, &c);
+      if (!e.ok) {
+        char d[48];
+        std::snprintf(d, sizeof d, "%s: %s", e.field, e.reason);
+        nack(reply, seq, armlink_NackReason_NACK_BAD_CONFIG, d);
+        return;
+      }
+      configure(c);
+      ack(reply, seq);
+      return;
+    }
+    case armlink_Command_get_config_tag:
+      reply->which_body = armlink_Reply_config_tag;
+      config_to_wire(cfg_, &reply->body.config);
+      return;
+    case armlink_Command_get_status_tag:
+      reply->which_body = armlink_Reply_telemetry_tag;
+      telemetry(now_ms, &reply->body.telemetry);
+      return;
+    default:
+      nack(reply, seq, armlink_NackReason_NACK_MALFORMED, "empty command");
+      return;
+  }
+}
+
+bool Arm::tick(float dt, uint32_t now_ms) {
+  const armlink_ArmState before = state_;
+  const int n = cfg_.joint_count;
+
+  // Supervisor: the host watchdog. A silent host means nobody watches the arm: stop it.
+  if (state_ != armlink_ArmState_STATE_DISCONNECTED && state_ != armlink_ArmState_STATE_ESTOP &&
+      cfg_.heartbeat_timeout_ms > 0 && uint32_t(now_ms - last_host_ms_) > cfg_.heartbeat_timeout_ms &&
+      fault_ != armlink_FaultCode_FAULT_HOST_TIMEOUT) {
+    fault_ = armlink_FaultCode_FAULT_HOST_TIMEOUT;
+    begin_stop();
+  }
+
+  if (gripper_timer_ > 0) gripper_timer_ -= dt;
+
+  switch (state_) {
+    case armlink_ArmState_STATE_MOVING: {
+      traj_t_ += dt;
+      traj_.sample(traj_t_, q_, v_, a_);
+      if (traj_t_ >= traj_.duration()) {
+        for (int i = 0; i < n; ++i) v_[i] = a_[i] = 0;
+        state_ = armlink_ArmState_STATE_IDLE;
+        phase_ = armlink_MotionPhase_PHASE_DONE;
+      }
+      break;
+    }
+    case armlink_ArmState_STATE_STOPPING: {
+      // Controlled stop: each joint decelerates at its acceleration limit.
+      bool rest = true;
+      for (int i = 0; i < n; ++i) {
+        const float dv = cfg_.joints[i].a_max * dt;
+        const float v0 = v_[i];
+        float v1 = std::fabs(v0) <= dv ? 0.0f : v0 - std::copysign(dv, v0);
+        q_[i] += 0.5f * (v0 + v1) * dt;
+        a_[i] = (v1 - v0) / dt;
+        v_[i] = v1;
+        if (v1 != 0.0f) rest = false;
+      }
+      if (rest) {
+        for (int i = 0; i < n; ++i) a_[i] = 0;
+        state_ = armlink_ArmState_STATE_STOPPED;
+        phase_ = armlink_MotionPhase_PHASE_NONE;
+      }
+      break;
+    }
+    default:
+      break;
+  }
+
+  // Never command outside the limits: a violation is a fault, the output holds at the limit.
+  for (int i = 0; i < n; ++i) {
+    const JointConfig& j = cfg_.joints[i];
+    if (q_[i] < j.q_min - 1e-4f || q_[i] > j.q_max + 1e-4f) {
+      q_[i] = clampf(q_[i], j.q_min, j.q_max);
+      v_[i] = a_[i] = 0;
+      state_ = armlink_ArmState_STATE_FAULT;
+      fault_ = armlink_FaultCode_FAULT_LIMIT;
+    }
+  }
+  return state_ != before;
+}
+
+void Arm::servo_pulses(float out[kServoChannels]) const {
+  for (int i = 0; i < cfg_.joint_count; ++i) {
+    const JointConfig& j = cfg_.joints[i];
+    const float us = j.servo_center_us + j.direction * j.servo_us_per_rad * (q_[i] - j.servo_zero);
+    out[i] = clampf(us, j.servo_min_us, j.servo_max_us);
+  }
+  out[kMaxJoints] = gripper_closed_ ? cfg_.gripper_closed_us : cfg_.gripper_open_us;
+}
+
+void Arm::set_measured(const float q[kMaxJoints]) {
+  for (int i = 0; i < kMaxJoints; ++i) q_meas_[i] = q[i];
+  have_measured_ = true;
+}
+
+void Arm::telemetry(uint32_t now_ms, armlink_Telemetry* t) const {
+  *t = armlink_Telemetry_init_zero;
+  const int n = cfg_.joint_count;
+  t->uptime_ms = now_ms;
+  t->state = state_;
+  t->phase = phase_;
+  t->q_count = t->qd_count = t->q_cmd_count = pb_size_t(n);
+  for (int i = 0; i < n; ++i) {
+    t->q[i] = have_measured_ ? q_meas_[i] : q_[i];
+    t->qd[i] = v_[i];
+    t->q_cmd[i] = q_[i];
+  }
+  t->gripper_closed = gripper_closed_;
+  t->fault = fault_;
+  t->last_seq = last_seq_;
+  t->motion_remaining_s = state_ == armlink_ArmState_STATE_MOVING ? traj_.duration() - traj_t_ : 0.0f;
+}
+
+}  // namespace armfw

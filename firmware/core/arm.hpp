@@ -1,0 +1,84 @@
+// The arm: state machine, command execution, supervisor and motion, one 1 ms tick at a time.
+//
+// States (armlink.ArmState):
+//   DISCONNECTED --Hello--> IDLE --move--> MOVING --done--> IDLE
+//   MOVING --Stop--> STOPPING --at rest--> STOPPED --move--> MOVING
+//   any --host silent > heartbeat_timeout--> STOPPING (fault HOST_TIMEOUT) --> STOPPED
+//   any --EStop--> ESTOP (outputs held where they are)  --Reset--> IDLE
+//   FAULT (limit violation) --Reset--> IDLE
+// Motion commands are refused (Nack with a reason) in DISCONNECTED, FAULT and ESTOP. A new
+// move while MOVING retargets from the current state.
+#pragma once
+
+#include <cstdint>
+
+#include "armlink.pb.h"
+#include "core/arm_config.hpp"
+#include "core/hal.hpp"
+#include "core/motion/joint_trajectory.hpp"
+
+namespace armfw {
+
+class Arm {
+ public:
+  Arm();
+
+  void configure(const ArmConfig& cfg);
+  const ArmConfig& config() const { return cfg_; }
+
+  // A new session started (Hello): leaves DISCONNECTED, clears a host-timeout stop.
+  void on_connect();
+  // Any valid frame from the host keeps the watchdog fed.
+  void feed_watchdog(uint32_t now_ms) { last_host_ms_ = now_ms; }
+
+  // Executes a verified command; fills `reply` (Ack/Nack, or data for Get*). `seq` is echoed.
+  void execute(uint32_t seq, const armlink_Command& cmd, uint32_t now_ms, armlink_Reply* reply);
+
+  // One control period of dt seconds at time now_ms. Returns true when something happened
+  // that the host should hear of at once (a state change: telemetry is sent immediately).
+  bool tick(float dt, uint32_t now_ms);
+
+  // Servo pulses for the current command (6 joints + gripper).
+  void servo_pulses(float out[kServoChannels]) const;
+  // Measured positions from the board's feedback, if it has any.
+  void set_measured(const float q[kMaxJoints]);
+
+  void telemetry(uint32_t now_ms, armlink_Telemetry* t) const;
+
+  armlink_ArmState state() const { return state_; }
+  armlink_MotionPhase phase() const { return phase_; }
+  armlink_FaultCode fault() const { return fault_; }
+  const float* q_cmd() const { return q_; }
+  const float* qd_cmd() const { return v_; }
+  bool gripper_closed() const { return gripper_closed_; }
+  uint32_t last_seq() const { return last_seq_; }
+  void set_fault_from_boot(uint32_t code) { boot_fault_ = code; }
+  uint32_t boot_fault() const { return boot_fault_; }
+
+ private:
+  void nack(armlink_Reply* r, uint32_t seq, armlink_NackReason why, const char* detail) const;
+  bool start_joint_move(const float* target, float speed_scale, armlink_MotionPhase phase,
+                        uint32_t seq, armlink_Reply* reply);
+  void begin_stop();
+
+  ArmConfig cfg_;
+  armlink_ArmState state_ = armlink_ArmState_STATE_DISCONNECTED;
+  armlink_MotionPhase phase_ = armlink_MotionPhase_PHASE_NONE;
+  armlink_FaultCode fault_ = armlink_FaultCode_FAULT_NONE;
+  uint32_t boot_fault_ = 0;
+  uint32_t last_host_ms_ = 0;
+  uint32_t last_seq_ = 0;
+
+  float q_[kMaxJoints] = {};    // commanded position
+  float v_[kMaxJoints] = {};    // commanded velocity
+  float a_[kMaxJoints] = {};    // commanded acceleration
+  float q_meas_[kMaxJoints] = {};
+  bool have_measured_ = false;
+
+  JointTrajectory<float> traj_;
+  float traj_t_ = 0;
+  bool gripper_closed_ = false;
+  float gripper_timer_ = 0;
+};
+
+}  // namespace armfw

@@ -1,0 +1,15 @@
+// armfw::ArmConfig <-> armlink_ArmConfig (the wire form). Used by the MCU and by the host,
+// so both sides agree on every field.
+#pragma once
+
+#include "armlink.pb.h"
+#include "core/arm_config.hpp"
+
+namespace armfw {
+
+void config_to_wire(const ArmConfig& in, armlink_ArmConfig* out);
+
+// Copies the wire form into *out and validates it; *out is untouched when the result is not ok.
+ConfigError config_from_wire(const armlink_ArmConfig& in, ArmConfig* out);
+
+}  // namespace armfw

@@ -1,0 +1,48 @@
+#include "core/firmware.hpp"
+
+namespace armfw {
+
+namespace {
+constexpr uint32_t kHeartbeatMs = 200;  // MCU -> host liveness when telemetry is off or slow
+}
+
+Firmware::Firmware(Hal& hal) : hal_(hal), protocol_(hal) {}
+
+void Firmware::boot(const ArmConfig* stored, uint32_t last_fault) {
+  if (stored && validate(*stored).ok) arm_.configure(*stored);
+  arm_.set_fault_from_boot(last_fault);
+  float pulses[kServoChannels];
+  arm_.servo_pulses(pulses);
+  hal_.set_servo_pulses(pulses);
+  protocol_.send_ready(arm_, last_fault);
+}
+
+void Firmware::on_rx(const uint8_t* data, size_t n) { protocol_.on_rx(data, n, arm_, uptime_ms_); }
+
+void Firmware::tick() {
+  ++uptime_ms_;
+  float q[kMaxJoints];
+  if (hal_.read_joint_positions(q)) arm_.set_measured(q);
+  const bool changed = arm_.tick(0.001f, uptime_ms_);
+
+  const ArmConfig& cfg = arm_.config();
+  // Servo outputs at the servo frame rate, sampled from the 1 kHz interpolation.
+  const uint32_t servo_period = cfg.servo_rate_hz ? 1000u / cfg.servo_rate_hz : 20u;
+  if (uptime_ms_ % (servo_period ? servo_period : 1) == 0) {
+    float pulses[kServoChannels];
+    arm_.servo_pulses(pulses);
+    hal_.set_servo_pulses(pulses);
+  }
+  if (arm_.state() == armlink_ArmState_STATE_DISCONNECTED) {
+    if (uptime_ms_ - protocol_.last_tx_ms() >= 1000) protocol_.send_ready(arm_, arm_.boot_fault());
+    return;
+  }
+  const uint32_t tp = cfg.telemetry_period_ms;
+  if (changed || (tp > 0 && uptime_ms_ % tp == 0)) {
+    protocol_.send_telemetry(arm_, uptime_ms_);
+  } else if (uptime_ms_ - protocol_.last_tx_ms() >= kHeartbeatMs) {
+    protocol_.send_heartbeat(uptime_ms_);
+  }
+}
+
+}  // namespace armfw

@@ -1,0 +1,126 @@
+#include "core/protocol.hpp"
+
+#include <cstdio>
+
+#include "codec/packet.hpp"
+#include "core/arm.hpp"
+
+namespace armfw {
+
+void Protocol::send(armlink_Packet& p, uint32_t now_ms) {
+  p.seq = ++tx_seq_;
+  const size_t n = armlink::packet_to_frame(p, tx_frame_, sizeof tx_frame_);
+  if (n > 0) hal_.serial_write(tx_frame_, n);
+  last_tx_ms_ = now_ms;
+}
+
+void Protocol::send_reply(uint32_t ack, const armlink_Reply& r, uint32_t now_ms) {
+  tx_packet_ = armlink_Packet_init_zero;
+  tx_packet_.ack = ack;
+  tx_packet_.which_body = armlink_Packet_reply_tag;
+  tx_packet_.body.reply = r;
+  send(tx_packet_, now_ms);
+}
+
+void Protocol::send_ready(const Arm& arm, uint32_t last_fault) {
+  boot_fault_ = last_fault;
+  tx_packet_ = armlink_Packet_init_zero;
+  tx_packet_.which_body = armlink_Packet_hello_reply_tag;
+  armlink_HelloReply& h = tx_packet_.body.hello_reply;
+  h.protocol_version = armlink_ProtocolVersion_PROTOCOL_VERSION_CURRENT;
+  h.session_id = 0;
+  std::snprintf(h.firmware_build, sizeof h.firmware_build, "armfw %s", ARMFW_BUILD_ID);
+  std::snprintf(h.arm_model, sizeof h.arm_model, "%s", arm.config().arm_model);
+  h.joint_count = arm.config().joint_count;
+  h.last_fault = last_fault;
+  h.max_payload = armlink::kMaxPayload;
+  send(tx_packet_, 0);
+}
+
+void Protocol::on_rx(const uint8_t* data, size_t n, Arm& arm, uint32_t now_ms) {
+  for (size_t i = 0; i < n; ++i) {
+    if (!deframer_.push(data[i])) continue;
+    if (!armlink::packet_from_payload(deframer_.payload(), deframer_.size(), &rx_packet_)) {
+      ++decode_errors_;
+      continue;
+    }
+    handle(rx_packet_, arm, now_ms);
+  }
+}
+
+void Protocol::handle(const armlink_Packet& p, Arm& arm, uint32_t now_ms) {
+  switch (p.which_body) {
+    case armlink_Packet_hello_tag: {
+      const armlink_Hello& hello = p.body.hello;
+      if (hello.protocol_version != armlink_ProtocolVersion_PROTOCOL_VERSION_CURRENT) {
+        // Answer with our version so the host can report the mismatch; open no session.
+        send_ready(arm, boot_fault_);
+        return;
+      }
+      session_.on_hello(hello.session_id);
+      arm.feed_watchdog(now_ms);
+      arm.on_connect();
+      tx_packet_ = armlink_Packet_init_zero;
+      tx_packet_.which_body = armlink_Packet_hello_reply_tag;
+      armlink_HelloReply& h = tx_packet_.body.hello_reply;
+      h.protocol_version = armlink_ProtocolVersion_PROTOCOL_VERSION_CURRENT;
+      h.session_id = hello.session_id;
+      std::snprintf(h.firmware_build, sizeof h.firmware_build, "armfw %s", ARMFW_BUILD_ID);
+      std::snprintf(h.arm_model, sizeof h.arm_model, "%s", arm.config().arm_model);
+      h.joint_count = arm.config().joint_count;
+      h.last_fault = boot_fault_;
+      h.max_payload = armlink::kMaxPayload;
+      send(tx_packet_, now_ms);
+      return;
+    }
+    case armlink_Packet_heartbeat_tag:
+      if (session_.connected()) arm.feed_watchdog(now_ms);
+      return;
+    case armlink_Packet_command_tag: {
+      if (!session_.connected()) {
+        // No session: say so (unsequenced), never execute.
+        reply_ = armlink_Reply_init_zero;
+        reply_.which_body = armlink_Reply_nack_tag;
+        reply_.body.nack.seq = p.seq;
+        reply_.body.nack.reason = armlink_NackReason_NACK_NOT_CONNECTED;
+        std::snprintf(reply_.body.nack.detail, sizeof reply_.body.nack.detail, "send Hello first");
+        send_reply(p.seq, reply_, now_ms);
+        return;
+      }
+      arm.feed_watchdog(now_ms);
+      switch (session_.classify(p.seq)) {
+        case armlink::McuSession::Verdict::kExecute:
+          arm.execute(p.seq, p.body.command, now_ms, &reply_);
+          session_.record(p.seq, reply_);
+          send_reply(p.seq, reply_, now_ms);
+          return;
+        case armlink::McuSession::Verdict::kDuplicate:
+          send_reply(p.seq, *session_.cached(p.seq), now_ms);
+          return;
+        case armlink::McuSession::Verdict::kIgnore:
+          return;
+      }
+      return;
+    }
+    default:
+      ++decode_errors_;  // a packet type the MCU never receives
+      return;
+  }
+}
+
+void Protocol::send_telemetry(const Arm& arm, uint32_t now_ms) {
+  reply_ = armlink_Reply_init_zero;
+  reply_.which_body = armlink_Reply_telemetry_tag;
+  arm.telemetry(now_ms, &reply_.body.telemetry);
+  reply_.body.telemetry.rx_errors = rx_errors();
+  send_reply(0, reply_, now_ms);
+}
+
+void Protocol::send_heartbeat(uint32_t now_ms) {
+  tx_packet_ = armlink_Packet_init_zero;
+  tx_packet_.which_body = armlink_Packet_heartbeat_tag;
+  tx_packet_.body.heartbeat.uptime_ms = now_ms;
+  send(tx_packet_, now_ms);
+}
+
+}  // namespace armfw

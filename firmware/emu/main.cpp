@@ -1,0 +1,107 @@
+// armfw-emu — the firmware core on the host. The very code that ships on the MCU runs here at
+// 1 kHz against simulated servos, talking the real protocol on a pseudo-terminal.
+//
+//   armfw-emu                 creates a pty, prints its path as the first line of stdout
+//   armfw-emu --port /dev/X   uses an existing serial device instead
+//   armfw-emu --speed 5       runs emulated time 5x faster than real time (tests)
+#include <CLI/CLI.hpp>
+
+#include <csignal>
+#include <cstdio>
+#include <ctime>
+
+#include "core/firmware.hpp"
+#include "serial_port.hpp"
+#include "sim_servo.hpp"
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+class EmuHal final : public armfw::Hal {
+ public:
+  EmuHal(armfw::emu::SerialEnd& port, armfw::emu::SimServos& servos) : port_(port), servos_(servos) {}
+  size_t serial_write(const uint8_t* data, size_t n) override { return port_.write_all(data, n); }
+  void set_servo_pulses(const float us[armfw::kServoChannels]) override { servos_.command(us); }
+  bool read_joint_positions(float q[armfw::kMaxJoints]) override {
+    if (!servos_.started()) return false;
+    for (int i = 0; i < armfw::kMaxJoints; ++i) q[i] = servos_.positions()[i];
+    return true;
+  }
+  bool persist_config(const uint8_t*, size_t) override { return true; }
+
+ private:
+  armfw::emu::SerialEnd& port_;
+  armfw::emu::SimServos& servos_;
+};
+
+int64_t now_ns() {
+  timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return int64_t(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
+}
+
+const char* state_name(armlink_ArmState s) {
+  static const char* names[] = {"DISCONNECTED", "IDLE", "MOVING", "STOPPING", "STOPPED", "FAULT", "ESTOP"};
+  return (s >= 0 && s <= 6) ? names[s] : "?";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"armfw-emu — the arm firmware core on a pseudo-terminal with simulated servos"};
+  std::string port;
+  double speed = 1.0;
+  bool log = false;
+  double run_for = 0;
+  app.add_option("--port", port, "serial device to use instead of a new pseudo-terminal");
+  app.add_option("--speed", speed, "emulated time per real time (1 = real time)")->check(CLI::Range(0.1, 100.0));
+  app.add_flag("--log", log, "log state changes to stderr");
+  app.add_option("--run-for", run_for, "exit after this many emulated seconds (0 = run until signalled)");
+  CLI11_PARSE(app, argc, argv);
+
+  auto serial = port.empty() ? armfw::emu::SerialEnd::open_pty() : armfw::emu::SerialEnd::open_device(port);
+  if (!serial.ok()) {
+    std::fprintf(stderr, "armfw-emu: %s\n", serial.error().c_str());
+    return 1;
+  }
+  std::printf("%s\n", serial.path().c_str());
+  std::fflush(stdout);
+
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+
+  static armfw::emu::SimServos servos;
+  static EmuHal hal(serial, servos);
+  static armfw::Firmware fw(hal);
+  servos.configure(fw.arm().config());
+  fw.boot(nullptr, 0);
+
+  const int64_t period_ns = int64_t(1e6 / speed);
+  int64_t next = now_ns();
+  uint8_t buf[512];
+  armlink_ArmState last_state = fw.arm().state();
+  const uint64_t max_ticks = run_for > 0 ? uint64_t(run_for * 1000.0) : 0;
+  for (uint64_t ticks = 0; !g_stop && (max_ticks == 0 || ticks < max_ticks); ++ticks) {
+    // Drain the line, then one control period: what the MCU's main loop and SysTick do.
+    for (size_t n; (n = serial.read_some(buf, sizeof buf)) > 0;) fw.on_rx(buf, n);
+    fw.tick();
+    servos.configure(fw.arm().config());
+    servos.step(0.001f);
+    if (log && fw.arm().state() != last_state) {
+      std::fprintf(stderr, "armfw-emu: t=%.3f s state %s -> %s\n", fw.uptime_ms() / 1000.0,
+                   state_name(last_state), state_name(fw.arm().state()));
+      last_state = fw.arm().state();
+    }
+    next += period_ns;
+    int64_t wait = next - now_ns();
+    while (wait > 0 && !g_stop) {
+      serial.wait_readable(int(wait / 1000));
+      for (size_t n; (n = serial.read_some(buf, sizeof buf)) > 0;) fw.on_rx(buf, n);
+      wait = next - now_ns();
+    }
+    if (wait < -50 * period_ns) next = now_ns();  // fell far behind (debugger, load): resync
+  }
+  return 0;
+}
