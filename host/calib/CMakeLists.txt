@@ -1,0 +1,3 @@
+sg_host_library(sg_calib
+  stereo_calibration.cpp)
+target_link_libraries(sg_calib PUBLIC ${OpenCV_LIBS} Eigen3::Eigen)

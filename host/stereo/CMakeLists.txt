@@ -1,0 +1,7 @@
+sg_host_library(sg_stereo
+  rectifier.cpp
+  epipolar_filter.cpp
+  region_match.cpp
+  stereo_matcher.cpp
+  triangulate.cpp)
+target_link_libraries(sg_stereo PUBLIC sg_calib ${OpenCV_LIBS} Eigen3::Eigen)
