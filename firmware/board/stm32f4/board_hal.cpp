@@ -1,0 +1,40 @@
+#include "board/stm32f4/board_hal.hpp"
+
+#include <pb_decode.h>
+
+#include "armlink.pb.h"
+#include "board/stm32f4/config_store.hpp"
+#include "board/stm32f4/pwm.hpp"
+#include "board/stm32f4/usart.hpp"
+#include "core/config_wire.hpp"
+
+namespace armfw_board {
+
+size_t BoardHal::serial_write(const uint8_t* data, size_t n) { return usart1_write(data, n); }
+
+void BoardHal::set_servo_pulses(const float pulse_us[armfw::kServoChannels]) {
+  static_assert(armfw::kServoChannels == kPwmChannels);
+  if (rate_hz_ != applied_rate_hz_) {
+    pwm_set_rate(rate_hz_);
+    applied_rate_hz_ = rate_hz_;
+  }
+  pwm_set_us(pulse_us);
+}
+
+bool BoardHal::persist_config(const uint8_t* blob, size_t n) { return config_store_save(blob, n); }
+
+void BoardHal::set_servo_rate(uint32_t rate_hz) { rate_hz_ = rate_hz; }
+
+// The stored blob is the configuration in its wire form (a nanopb-encoded armlink.ArmConfig),
+// so the board decodes it with the very code that accepts SetConfig.
+bool load_stored_config(armfw::ArmConfig* out) {
+  const ConfigBlob blob = config_store_load();
+  if (blob.data == nullptr) return false;
+  static armlink_ArmConfig wire;  // too large for the stack
+  wire = armlink_ArmConfig_init_zero;
+  pb_istream_t in = pb_istream_from_buffer(blob.data, blob.size);
+  if (!pb_decode(&in, armlink_ArmConfig_fields, &wire)) return false;
+  return armfw::config_from_wire(wire, out).ok;
+}
+
+}  // namespace armfw_board
