@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "codec/crc32c.hpp"
 #include "codec/packet.hpp"
 #include "core/arm.hpp"
 
@@ -57,7 +58,7 @@ void Protocol::handle(const armlink_Packet& p, Arm& arm, uint32_t now_ms) {
         send_ready(arm, boot_fault_);
         return;
       }
-      session_.on_hello(hello.session_id);
+      if (session_.on_hello(hello.session_id)) executed_ = digest_ = 0;
       arm.feed_watchdog(now_ms);
       arm.on_connect();
       tx_packet_ = armlink_Packet_init_zero;
@@ -90,7 +91,14 @@ void Protocol::handle(const armlink_Packet& p, Arm& arm, uint32_t now_ms) {
       arm.feed_watchdog(now_ms);
       switch (session_.classify(p.seq)) {
         case armlink::McuSession::Verdict::kExecute:
+          ++executed_;
+          digest_ = armlink::crc32c(deframer_.payload(), deframer_.size(), digest_);
           arm.execute(p.seq, p.body.command, now_ms, &reply_);
+          if (reply_.which_body == armlink_Reply_telemetry_tag) {
+            reply_.body.telemetry.rx_errors = rx_errors();
+            reply_.body.telemetry.executed = executed_;
+            reply_.body.telemetry.command_digest = digest_;
+          }
           session_.record(p.seq, reply_);
           send_reply(p.seq, reply_, now_ms);
           return;
@@ -113,6 +121,8 @@ void Protocol::send_telemetry(const Arm& arm, uint32_t now_ms) {
   reply_.which_body = armlink_Reply_telemetry_tag;
   arm.telemetry(now_ms, &reply_.body.telemetry);
   reply_.body.telemetry.rx_errors = rx_errors();
+  reply_.body.telemetry.executed = executed_;
+  reply_.body.telemetry.command_digest = digest_;
   send_reply(0, reply_, now_ms);
 }
 

@@ -44,6 +44,8 @@ class Protocol {
   uint32_t decode_errors_ = 0;
   uint32_t last_tx_ms_ = 0;
   uint32_t boot_fault_ = 0;
+  uint32_t executed_ = 0;  // commands executed this session, and a digest of their bytes,
+  uint32_t digest_ = 0;    // so the host can prove exactly-once delivery (telemetry)
   // Scratch kept out of the stack: the MCU's stack is small.
   armlink_Packet rx_packet_ = armlink_Packet_init_zero;
   armlink_Packet tx_packet_ = armlink_Packet_init_zero;

@@ -76,8 +76,10 @@ size_t SerialEnd::read_some(uint8_t* buf, size_t cap) {
 }
 
 size_t SerialEnd::write_all(const uint8_t* data, size_t n) {
+  // Like a UART: bytes leave whether or not anyone listens. If the pty buffer is full (no
+  // host reading), wait at most ~1 ms and drop the rest rather than slow the control loop.
   size_t done = 0;
-  for (int spins = 0; done < n && spins < 10; ++spins) {
+  for (int spins = 0; done < n && spins < 2; ++spins) {
     const ssize_t w = ::write(fd_, data + done, n - done);
     if (w > 0) {
       done += size_t(w);
@@ -85,7 +87,7 @@ size_t SerialEnd::write_all(const uint8_t* data, size_t n) {
     }
     if (w < 0 && errno != EAGAIN && errno != EINTR) break;
     pollfd p{fd_, POLLOUT, 0};
-    poll(&p, 1, 1);
+    if (spins == 0) poll(&p, 1, 1);
   }
   return done;
 }

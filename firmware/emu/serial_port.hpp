@@ -25,7 +25,7 @@ class SerialEnd {
 
   // Reads what is available now (never blocks). Returns bytes read (0 = none).
   size_t read_some(uint8_t* buf, size_t cap);
-  // Writes all bytes, waiting at most a few ms for room; returns bytes written.
+  // Writes the bytes, waiting at most ~1 ms for room; returns bytes written (rest dropped).
   size_t write_all(const uint8_t* data, size_t n);
   // Waits up to timeout_us for input.
   void wait_readable(int timeout_us);

@@ -7,11 +7,16 @@ namespace armlink {
 
 static_assert(armlink_Packet_size <= kMaxPayload, "kMaxPayload must hold the largest Packet");
 
+size_t packet_encode(const armlink_Packet& p, uint8_t* out, size_t cap) {
+  pb_ostream_t os = pb_ostream_from_buffer(out, cap);
+  if (!pb_encode(&os, armlink_Packet_fields, &p)) return 0;
+  return os.bytes_written;
+}
+
 size_t packet_to_frame(const armlink_Packet& p, uint8_t* out, size_t cap) {
   uint8_t buf[kMaxPayload];
-  pb_ostream_t os = pb_ostream_from_buffer(buf, sizeof buf);
-  if (!pb_encode(&os, armlink_Packet_fields, &p)) return 0;
-  return frame_encode(buf, os.bytes_written, out, cap);
+  const size_t n = packet_encode(p, buf, sizeof buf);
+  return n ? frame_encode(buf, n, out, cap) : 0;
 }
 
 bool packet_from_payload(const uint8_t* payload, size_t len, armlink_Packet* p) {

@@ -11,6 +11,9 @@ namespace armlink {
 // Encodes `p` and frames it. Returns the frame length, 0 if it does not fit.
 size_t packet_to_frame(const armlink_Packet& p, uint8_t* out, size_t cap);
 
+// Encodes `p` (no framing). Returns the payload length, 0 if it does not fit.
+size_t packet_encode(const armlink_Packet& p, uint8_t* out, size_t cap);
+
 // Decodes a verified payload (from Deframer). False if nanopb rejects it or no body is set.
 bool packet_from_payload(const uint8_t* payload, size_t len, armlink_Packet* p);
 
