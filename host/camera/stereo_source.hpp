@@ -12,11 +12,11 @@
 namespace sg::camera {
 
 struct StereoFrame {
-  cv::Mat left;           // 8-bit, grey or BGR
+  cv::Mat left;  // 8-bit, grey or BGR
   cv::Mat right;
   int64_t t_left_ns = 0;  // sensor (or render) timestamps
   int64_t t_right_ns = 0;
-  uint64_t index = 0;     // running frame number from the source
+  uint64_t index = 0;  // running frame number from the source
 };
 
 class StereoSource {
