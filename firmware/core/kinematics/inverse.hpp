@@ -1,0 +1,291 @@
+// Closed-form inverse kinematics for 6R ortho-parallel arms with a spherical wrist (the class
+// accepted by classify(), core/kinematics/classify.hpp). Every branch, no iteration, no heap.
+//
+//   armfw::IkSolution<double> sol[armfw::kMaxIkSolutions];
+//   armfw::IkStatus st;
+//   int n = armfw::solve_ik(model, T_base_tcp, q_now, sol, &st);   // 0..8 solutions
+//   int k = armfw::best_solution(model, sol, n, q_now);              // -1: none within limits
+//
+// Branches: bit 0 = shoulder (wrist centre in front of / behind joint 1), bit 1 = elbow
+// (up/down), bit 2 = wrist flip (q5 sign). Degenerate cases collapse branches instead of
+// producing NaN:
+//   - wrist singularity (q5 ~ 0 or pi): q4 keeps the seed value, q6 takes the rest; one wrist
+//     branch is returned;
+//   - wrist centre on the joint-1 axis (only if d2 + d3 = 0): q1 keeps the seed value;
+//   - arm fully stretched or folded (elbow singularity): the two elbow branches coincide and one
+//     is returned.
+// Angles are shifted by multiples of 2*pi into [q_min, q_max] where that is possible (nearest
+// the seed among the admissible shifts); each solution is flagged in or out of the limits.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+#include "core/kinematics/arm_model.hpp"
+
+namespace armfw {
+
+constexpr int kMaxIkSolutions = 8;
+
+template <class T>
+using Pose = Transform<T>;  // T_base_tcp
+
+// Why no usable solution exists. Mirrors NackReason in proto/armlink.proto where one exists.
+enum class IkStatus : uint8_t {
+  kOk = 0,
+  kOutOfReach = 4,              // NACK_UNREACHABLE: the wrist centre is outside the workspace
+  kOrientationUnreachable = 5,  // NACK_ORIENTATION: arm joints fit, the wrist cannot within limits
+  kAllBranchesLimited = 6,      // NACK_ALL_BRANCHES_LIMITED: solutions exist, none within limits
+  kBadInput = 1,                // NACK_MALFORMED: non-finite pose or seed
+};
+
+template <class T>
+struct IkSolution {
+  T q[kMaxJoints] = {};
+  bool in_limits = false;      // all six joints within [q_min, q_max]
+  bool arm_in_limits = false;  // joints 1..3 within their limits
+  uint8_t branch = 0;          // bit 0 shoulder, bit 1 elbow, bit 2 wrist
+  bool wrist_singular = false;
+};
+
+template <class T>
+struct IkTolerance {
+  static constexpr bool kFloat = sizeof(T) <= 4;
+  static constexpr T kLength = kFloat ? T(1e-5) : T(1e-10);  // m, reach clamping
+  static constexpr T kWrist = kFloat ? T(1e-5) : T(1e-10);   // |sin q5| below: singular
+  static constexpr T kAxis = kFloat ? T(1e-6) : T(1e-12);    // m, point on an axis
+  static constexpr T kElbow = kFloat ? T(1e-4) : T(1e-7);    // |sin gamma| below: stretched
+  static constexpr T kLimit = kFloat ? T(1e-4) : T(1e-7);    // rad, limit flag slack
+};
+
+namespace detail {
+
+template <class T>
+constexpr T kTwoPi = T(6.283185307179586476925);
+
+// Shift q by 2*pi*k into the limits, nearest the seed; flags whether that succeeded.
+template <class T>
+bool wrap_into_limits(T& q, T seed, T lo, T hi) {
+  const T tol = IkTolerance<T>::kLimit;
+  const T base = q - kTwoPi<T> * std::round((q - seed) / kTwoPi<T>);
+  bool found = false;
+  T best = base, best_d = 0;
+  for (int k = -2; k <= 2; ++k) {
+    const T c = base + T(k) * kTwoPi<T>;
+    if (c < lo - tol || c > hi + tol) continue;
+    const T d = std::fabs(c - seed);
+    if (!found || d < best_d) {
+      found = true;
+      best = c;
+      best_d = d;
+    }
+  }
+  q = best;
+  return found;
+}
+
+template <class T>
+Mat3<T> link_rotation(const LinkParams<T>& l, T theta) {
+  const T c = std::cos(theta), s = std::sin(theta);
+  Mat3<T> r;
+  r.m[0][0] = c;
+  r.m[0][1] = -s * l.ca;
+  r.m[0][2] = s * l.sa;
+  r.m[1][0] = s;
+  r.m[1][1] = c * l.ca;
+  r.m[1][2] = -c * l.sa;
+  r.m[2][0] = 0;
+  r.m[2][1] = l.sa;
+  r.m[2][2] = l.ca;
+  return r;
+}
+
+template <class T>
+bool finite_pose(const Pose<T>& p) {
+  for (int i = 0; i < 3; ++i) {
+    if (!std::isfinite(p.p[i])) return false;
+    for (int j = 0; j < 3; ++j)
+      if (!std::isfinite(p.R.m[i][j])) return false;
+  }
+  return true;
+}
+
+}  // namespace detail
+
+// All solutions for T_base_tcp. seed (may be null = zeros) resolves the degenerate cases and
+// the 2*pi shifts. Returns the number written to out (0..8); status (may be null) is kOk if at
+// least one solution lies within the limits, otherwise the reason.
+template <class T>
+int solve_ik(const ArmModel<T>& m, const Pose<T>& T_base_tcp, const T* seed_in,
+             IkSolution<T> out[kMaxIkSolutions], IkStatus* status = nullptr);
+
+// Index of the in-limit solution nearest the seed: minimises sum w_i (q_i - seed_i)^2, with
+// w_i = weights[i] or, if weights is null, 1 / v_max_i^2 (nearest in travel time). -1 if none.
+template <class T>
+int best_solution(const ArmModel<T>& m, const IkSolution<T>* sol, int n, const T* seed,
+                  const T* weights = nullptr) {
+  int best = -1;
+  T best_cost = 0;
+  for (int k = 0; k < n; ++k) {
+    if (!sol[k].in_limits) continue;
+    T cost = 0;
+    for (int i = 0; i < kMaxJoints; ++i) {
+      const T w = weights ? weights[i] : T(1) / (m.v_max[i] * m.v_max[i]);
+      const T d = sol[k].q[i] - (seed ? seed[i] : T(0));
+      cost += w * d * d;
+    }
+    if (best < 0 || cost < best_cost) {
+      best = k;
+      best_cost = cost;
+    }
+  }
+  return best;
+}
+
+// The reason for a solution set: kOk if one is within limits.
+template <class T>
+IkStatus ik_status(const IkSolution<T>* sol, int n) {
+  if (n == 0) return IkStatus::kOutOfReach;
+  bool arm_ok = false;
+  for (int k = 0; k < n; ++k) {
+    if (sol[k].in_limits) return IkStatus::kOk;
+    arm_ok = arm_ok || sol[k].arm_in_limits;
+  }
+  return arm_ok ? IkStatus::kOrientationUnreachable : IkStatus::kAllBranchesLimited;
+}
+
+// One-call form: the best solution into q_out. Returns the status (kOk = q_out written).
+template <class T>
+IkStatus ik_nearest(const ArmModel<T>& m, const Pose<T>& T_base_tcp, const T* seed,
+                    T q_out[kMaxJoints]) {
+  IkSolution<T> sol[kMaxIkSolutions];
+  IkStatus st;
+  const int n = solve_ik(m, T_base_tcp, seed, sol, &st);
+  if (st != IkStatus::kOk) return st;
+  const int k = best_solution(m, sol, n, seed);
+  for (int i = 0; i < kMaxJoints; ++i) q_out[i] = sol[k].q[i];
+  return IkStatus::kOk;
+}
+
+template <class T>
+int solve_ik(const ArmModel<T>& m, const Pose<T>& T_base_tcp, const T* seed_in,
+             IkSolution<T> out[kMaxIkSolutions], IkStatus* status) {
+  using Tol = IkTolerance<T>;
+  T seed[kMaxJoints] = {};
+  bool ok = detail::finite_pose(T_base_tcp);
+  if (seed_in)
+    for (int i = 0; i < kMaxJoints; ++i) {
+      seed[i] = seed_in[i];
+      ok = ok && std::isfinite(seed[i]);
+    }
+  if (!ok) {
+    if (status) *status = IkStatus::kBadInput;
+    return 0;
+  }
+  const LinkParams<T>* L = m.link;
+  // Flange pose in link-0 coordinates, then the wrist centre (origin of frames 4 and 5).
+  const Transform<T> T06 = inverse(m.base) * T_base_tcp * inverse(m.tool);
+  const Vec3<T> c6{-L[5].a, -L[5].sa * L[5].d, -L[5].ca * L[5].d};
+  const Vec3<T> pw = T06 * c6;
+
+  const T s1 = L[0].sa, s3 = L[2].sa, s4 = L[3].sa, s5 = L[4].sa;
+  const T a1 = L[0].a, a2 = L[1].a, a3 = L[2].a, d1 = L[0].d, d4 = L[3].d;
+  const T h = L[1].d + L[2].d;
+  const T A = std::fabs(a2), Lf = std::sqrt(a3 * a3 + d4 * d4);
+  const T phi = std::atan2(s3 * d4, a3);
+  const T th_seed[3] = {seed[0] + L[0].theta_offset, seed[1] + L[1].theta_offset,
+                        seed[3] + L[3].theta_offset};
+
+  // Joint 1: (px, py) = Rz(th1) (r, -s1 h) with r = +-sqrt(rho^2 - h^2).
+  const T rho = std::sqrt(pw.x * pw.x + pw.y * pw.y);
+  const T ah = std::fabs(h);
+  if (rho - ah < -Tol::kLength) {
+    if (status) *status = IkStatus::kOutOfReach;
+    return 0;
+  }
+  const T r0 = rho - ah <= 0 ? T(0) : std::sqrt((rho - ah) * (rho + ah));
+  const bool on_axis = rho < Tol::kAxis;
+  const T az = std::atan2(pw.y, pw.x);
+
+  int n = 0;
+  for (int sh = 0; sh < 2; ++sh) {
+    const T r = sh == 0 ? r0 : -r0;
+    T th1;
+    if (on_axis)
+      th1 = th_seed[0] + (sh == 0 ? T(0) : detail::kTwoPi<T> / 2);
+    else
+      th1 = az - std::atan2(-s1 * h, r);
+    if (sh == 1 && r0 == T(0) && !on_axis) continue;  // shoulder branches coincide
+    // Planar 2-link in the joint-2 plane: (x1, y1) = e^{i th2} (a2 + Lf e^{i gamma}).
+    const T x1 = r - a1, y1 = s1 * (pw.z - d1);
+    const T D = std::sqrt(x1 * x1 + y1 * y1);
+    const T outer = A + Lf - D, inner = D - std::fabs(A - Lf);
+    if (outer < -Tol::kLength || inner < -Tol::kLength) continue;
+    const T sg2 = (outer > 0 ? outer : T(0)) * (A + Lf + D) * (inner > 0 ? inner : T(0)) *
+                  (D + std::fabs(A - Lf));
+    T sgam = std::sqrt(sg2) / (2 * A * Lf);
+    // Within kElbow of stretched/folded the reach error of merging the branches is
+    // second order (~Lf kElbow^2): return one.
+    if (sgam < Tol::kElbow) sgam = 0;
+    T cgam = (D * D - A * A - Lf * Lf) / (2 * a2 * Lf);
+    if (cgam > 1) cgam = 1;
+    if (cgam < -1) cgam = -1;
+    for (int el = 0; el < 2; ++el) {
+      if (el == 1 && sgam == T(0)) continue;  // elbow branches coincide
+      const T gam = std::atan2(el == 0 ? sgam : -sgam, cgam);
+      T th2;
+      if (D < Tol::kAxis)
+        th2 = th_seed[1];
+      else
+        th2 = std::atan2(y1, x1) - std::atan2(Lf * std::sin(gam), a2 + Lf * std::cos(gam));
+      const T th3 = gam + phi;
+      // Wrist: M = R03^T R06 Rx(alpha6)^T = Rz(th4) Rx(alpha4) Rz(th5) Rx(alpha5) Rz(th6).
+      const Mat3<T> R03 = detail::link_rotation(L[0], th1) * detail::link_rotation(L[1], th2) *
+                          detail::link_rotation(L[2], th3);
+      Mat3<T> Rx6;
+      Rx6.m[1][1] = L[5].ca;
+      Rx6.m[1][2] = L[5].sa;
+      Rx6.m[2][1] = -L[5].sa;
+      Rx6.m[2][2] = L[5].ca;
+      const Mat3<T> M = transpose(R03) * T06.R * Rx6;
+      const T c5 = -s4 * s5 * M.m[2][2];
+      const T s5abs = std::sqrt(M.m[0][2] * M.m[0][2] + M.m[1][2] * M.m[1][2]);
+      const bool singular = s5abs < Tol::kWrist;
+      for (int wr = 0; wr < 2; ++wr) {
+        if (singular && wr == 1) continue;
+        T th4, th5;
+        if (singular) {
+          th4 = th_seed[2];
+          th5 = std::atan2(T(0), c5);
+        } else {
+          const T sn = wr == 0 ? s5abs : -s5abs;
+          th5 = std::atan2(sn, c5);
+          const T k = sn > 0 ? s5 : -s5;
+          th4 = std::atan2(k * M.m[1][2], k * M.m[0][2]);
+        }
+        // th6 from N = (Rz4 Rx4 Rz5 Rx5)^T M = Rz(th6): only its first column is needed.
+        const Mat3<T> Aw = detail::link_rotation(L[3], th4) * detail::link_rotation(L[4], th5);
+        const T n00 = Aw.m[0][0] * M.m[0][0] + Aw.m[1][0] * M.m[1][0] + Aw.m[2][0] * M.m[2][0];
+        const T n10 = Aw.m[0][1] * M.m[0][0] + Aw.m[1][1] * M.m[1][0] + Aw.m[2][1] * M.m[2][0];
+        const T th6 = std::atan2(n10, n00);
+        const T th[kMaxJoints] = {th1, th2, th3, th4, th5, th6};
+        IkSolution<T>& s = out[n++];
+        bool arm_ok = true, all_ok = true;
+        for (int i = 0; i < kMaxJoints; ++i) {
+          s.q[i] = th[i] - L[i].theta_offset;
+          const bool in = detail::wrap_into_limits(s.q[i], seed[i], m.q_min[i], m.q_max[i]);
+          all_ok = all_ok && in;
+          if (i < 3) arm_ok = arm_ok && in;
+        }
+        s.in_limits = all_ok;
+        s.arm_in_limits = arm_ok;
+        s.branch = static_cast<uint8_t>(sh | (el << 1) | (wr << 2));
+        s.wrist_singular = singular;
+      }
+    }
+  }
+  if (status) *status = ik_status(out, n);
+  return n;
+}
+
+}  // namespace armfw
