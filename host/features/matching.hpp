@@ -1,0 +1,50 @@
+// Descriptor matching: nearest neighbours, Lowe's ratio test, cross-check.
+//
+//   binary (CV_8U) : brute-force Hamming with SIMD popcount (hamming_knn2), or LSH (OpenCV FLANN)
+//   float  (CV_32F): brute-force L2 (OpenCV BFMatcher), or a FLANN randomised kd-tree forest
+//                    searched best-bin-first (seed 001 sec. 2.3)
+// A DMatch has queryIdx into the first set, trainIdx into the second, distance in the set's norm.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace sg::features {
+
+enum class MatchMethod {
+  automatic,    // brute force; LSH / kd-tree when the train set has > large_set_rows rows
+  brute_force,  // exact: Hamming (binary) or L2 (float)
+  flann,        // approximate: LSH (binary) or kd-tree (float)
+};
+
+struct MatchOptions {
+  MatchMethod method = MatchMethod::automatic;
+  float ratio = 0.8f;       // keep a match when d1 < ratio * d2 (1: no ratio test)
+  bool cross_check = true;  // and when it is also the nearest neighbour the other way round
+  int large_set_rows = 20000;
+  int flann_checks = 64;  // leaves visited by the kd-tree / LSH search
+};
+
+// The two nearest train rows of one query (trainIdx -1 where there are fewer).
+using Knn2 = std::array<cv::DMatch, 2>;
+
+// Hamming distance of two byte strings (SIMD popcount).
+int hamming_distance(const std::uint8_t* a, const std::uint8_t* b, int bytes);
+
+// Exact two nearest neighbours under Hamming distance for every query row (CV_8U, same width).
+// For rows of >= 32 bytes the first 16 bytes (FREAK's coarse 128 bits) are compared first and a
+// candidate is dropped as soon as that partial distance cannot beat the current second best.
+void hamming_knn2(const cv::Mat& query, const cv::Mat& train, std::vector<Knn2>& out);
+
+// Nearest neighbours with the chosen method and norm (cv::NORM_HAMMING or cv::NORM_L2).
+void knn2(const cv::Mat& query, const cv::Mat& train, int norm, const MatchOptions& options,
+          std::vector<Knn2>& out);
+
+// Ratio test and (optionally) cross-check of two descriptor sets. Matches sorted by queryIdx.
+std::vector<cv::DMatch> match_descriptors(const cv::Mat& d1, const cv::Mat& d2, int norm,
+                                          const MatchOptions& options = {});
+
+}  // namespace sg::features
