@@ -46,6 +46,10 @@ struct IkSolution {
   bool arm_in_limits = false;  // joints 1..3 within their limits
   uint8_t branch = 0;          // bit 0 shoulder, bit 1 elbow, bit 2 wrist
   bool wrist_singular = false;
+  // Distances from the three singularities, for path checks: |sin q5|, |sin| of the elbow
+  // angle (0 = stretched or folded), and the wrist centre's radius r (m) about the
+  // joint-1 offset cylinder (0 = on the shoulder singularity).
+  T wrist_sin = 0, elbow_sin = 0, shoulder_r = 0;
 };
 
 template <class T>
@@ -281,6 +285,9 @@ int solve_ik(const ArmModel<T>& m, const Pose<T>& T_base_tcp, const T* seed_in,
         s.arm_in_limits = arm_ok;
         s.branch = static_cast<uint8_t>(sh | (el << 1) | (wr << 2));
         s.wrist_singular = singular;
+        s.wrist_sin = singular ? T(0) : s5abs;
+        s.elbow_sin = sgam;
+        s.shoulder_r = r0;
       }
     }
   }

@@ -1,0 +1,235 @@
+// The grasp sequence behind a move-to-pose command with approach and retreat:
+//
+//   TO_PREGRASP  joint move (S-curve) to the pre-grasp pose: target shifted by `approach`
+//                along the tool's -z
+//   APPROACH     straight line to the target
+//   GRIP         gripper closes; wait gripper_time_s
+//   RETREAT      straight line to the target shifted by `retreat` along the tool's -z
+//   TO_PLACE     (optional) joint move to the place pose
+//   RELEASE      (optional) gripper opens; wait gripper_time_s
+//   DONE
+//
+//   armfw::GraspSequence<float> g;
+//   GraspRefusal r = g.start(model, cfg, q_now, request);   // everything checked up front
+//   each 1 ms: GraspPhase ph = g.tick(0.001f, q_cmd, qd, &gripper_closed);
+//
+// start() solves every IK and walks both lines before the arm moves; a refusal carries the
+// reason (values mirror NackReason in proto/armlink.proto), and the sequence stays idle.
+// Phases mirror MotionPhase. The model must outlive the sequence.
+#pragma once
+
+#include <cstdint>
+
+#include "core/arm_config.hpp"
+#include "core/motion/cartesian_line.hpp"
+#include "core/motion/joint_trajectory.hpp"
+
+namespace armfw {
+
+// Values of MotionPhase.
+enum class GraspPhase : uint8_t {
+  kNone = 0,
+  kToPregrasp = 2,
+  kApproach = 3,
+  kGrip = 4,
+  kRetreat = 5,
+  kToPlace = 6,
+  kRelease = 7,
+  kDone = 9,
+};
+
+// Values of NackReason.
+enum class GraspRefusal : uint8_t {
+  kNone = 0,
+  kMalformed = 1,
+  kOutOfLimits = 3,
+  kUnreachable = 4,
+  kOrientation = 5,
+  kAllBranchesLimited = 6,
+  kSingularPath = 10,
+};
+
+template <class T>
+struct GraspRequest {
+  Pose<T> target;        // T_base_tcp at the grasp
+  T approach = T(0.05);  // m, pre-grasp distance along the tool's -z (>= 0)
+  T retreat = T(0.05);   // m, retreat distance along the tool's -z (>= 0)
+  bool has_place = false;
+  Pose<T> place;       // T_base_tcp where the part is released
+  T speed_scale = 1;   // joint moves and lines, (0, 1]
+  LineLimits<T> line;  // straight-line limits
+};
+
+template <class T>
+class GraspSequence {
+ public:
+  GraspRefusal start(const ArmModel<T>& m, const ArmConfig& cfg, const T q_now[kMaxJoints],
+                     const GraspRequest<T>& req) {
+    phase_ = GraspPhase::kNone;
+    model_ = &m;
+    gripper_time_ = cfg.gripper_time_s;
+    has_place_ = req.has_place;
+    speed_ = (req.speed_scale > 0 && req.speed_scale <= 1) ? req.speed_scale : T(1);
+    if (!(req.approach >= 0) || !(req.retreat >= 0) || !detail::finite_pose(req.target) ||
+        (req.has_place && !detail::finite_pose(req.place)))
+      return GraspRefusal::kMalformed;
+    for (int i = 0; i < kMaxJoints; ++i) {
+      if (!std::isfinite(q_now[i])) return GraspRefusal::kMalformed;
+      q_[i] = q_now[i];
+      qd_[i] = 0;
+      lim_[i] = {m.v_max[i], m.a_max[i], m.j_max[i]};
+    }
+    // Pre-grasp joints.
+    T q_pre[kMaxJoints];
+    GraspRefusal r = from_ik(ik_nearest(m, offset(req.target, req.approach), q_now, q_pre));
+    if (r != GraspRefusal::kNone) return r;
+    // Approach and retreat lines, walked now.
+    LineLimits<T> ll = req.line;
+    ll.speed_scale = speed_;
+    r = from_line(approach_.plan(m, q_pre, req.target, ll));
+    if (r != GraspRefusal::kNone) return r;
+    r = from_line(retreat_.plan(m, approach_.goal_joints(), offset(req.target, req.retreat), ll));
+    if (r != GraspRefusal::kNone) return r;
+    if (has_place_) {
+      r = from_ik(ik_nearest(m, req.place, retreat_.goal_joints(), q_place_));
+      if (r != GraspRefusal::kNone) return r;
+    }
+    if (!move_.plan(kMaxJoints, q_now, nullptr, nullptr, q_pre, lim_, speed_))
+      return GraspRefusal::kMalformed;
+    t_ = 0;
+    gripper_closed_ = false;
+    phase_ = GraspPhase::kToPregrasp;
+    return GraspRefusal::kNone;
+  }
+
+  // One control step. Returns the phase after the step (kDone at the end; kNone if idle or
+  // after a fault, see fault()).
+  GraspPhase tick(T dt, T q_cmd[kMaxJoints], T qd[kMaxJoints], bool* gripper_closed) {
+    t_ += dt;
+    switch (phase_) {
+      case GraspPhase::kToPregrasp:
+      case GraspPhase::kToPlace: {
+        T a[kMaxJoints];
+        move_.sample(t_, q_, qd_, a);
+        if (!(t_ < move_.duration())) next();
+        break;
+      }
+      case GraspPhase::kApproach:
+      case GraspPhase::kRetreat: {
+        CartesianLine<T>& line = phase_ == GraspPhase::kApproach ? approach_ : retreat_;
+        if (!line.tick(dt, q_, qd_)) {
+          if (line.status() != LineStatus::kOk) {
+            fault_ = true;
+            phase_ = GraspPhase::kNone;
+          } else {
+            next();
+          }
+        }
+        break;
+      }
+      case GraspPhase::kGrip:
+      case GraspPhase::kRelease:
+        for (int i = 0; i < kMaxJoints; ++i) qd_[i] = 0;
+        if (!(t_ < gripper_time_)) next();
+        break;
+      case GraspPhase::kNone:
+      case GraspPhase::kDone:
+        for (int i = 0; i < kMaxJoints; ++i) qd_[i] = 0;
+        break;
+    }
+    for (int i = 0; i < kMaxJoints; ++i) {
+      q_cmd[i] = q_[i];
+      qd[i] = qd_[i];
+    }
+    if (gripper_closed) *gripper_closed = gripper_closed_;
+    return phase_;
+  }
+
+  GraspPhase phase() const { return phase_; }
+  bool fault() const { return fault_; }
+  bool active() const { return phase_ != GraspPhase::kNone && phase_ != GraspPhase::kDone; }
+
+  // The target shifted by d along its own -z (T * Tz(-d)).
+  static Pose<T> offset(const Pose<T>& target, T d) {
+    Pose<T> p = target;
+    p.p = target.p + (-d) * Vec3<T>{target.R.m[0][2], target.R.m[1][2], target.R.m[2][2]};
+    return p;
+  }
+
+ private:
+  static GraspRefusal from_ik(IkStatus s) {
+    switch (s) {
+      case IkStatus::kOk:
+        return GraspRefusal::kNone;
+      case IkStatus::kOutOfReach:
+        return GraspRefusal::kUnreachable;
+      case IkStatus::kOrientationUnreachable:
+        return GraspRefusal::kOrientation;
+      case IkStatus::kAllBranchesLimited:
+        return GraspRefusal::kAllBranchesLimited;
+      case IkStatus::kBadInput:
+        return GraspRefusal::kMalformed;
+    }
+    return GraspRefusal::kMalformed;
+  }
+  static GraspRefusal from_line(LineStatus s) {
+    switch (s) {
+      case LineStatus::kOk:
+        return GraspRefusal::kNone;
+      case LineStatus::kUnreachable:
+        return GraspRefusal::kUnreachable;
+      case LineStatus::kOutOfLimits:
+        return GraspRefusal::kOutOfLimits;
+      case LineStatus::kSingular:
+      case LineStatus::kIkLost:
+        return GraspRefusal::kSingularPath;
+      case LineStatus::kBadInput:
+        return GraspRefusal::kMalformed;
+    }
+    return GraspRefusal::kMalformed;
+  }
+
+  void next() {
+    t_ = 0;
+    for (int i = 0; i < kMaxJoints; ++i) qd_[i] = 0;
+    switch (phase_) {
+      case GraspPhase::kToPregrasp:
+        phase_ = GraspPhase::kApproach;
+        break;
+      case GraspPhase::kApproach:
+        phase_ = GraspPhase::kGrip;
+        gripper_closed_ = true;
+        break;
+      case GraspPhase::kGrip:
+        phase_ = GraspPhase::kRetreat;
+        break;
+      case GraspPhase::kRetreat:
+        if (has_place_ && move_.plan(kMaxJoints, q_, nullptr, nullptr, q_place_, lim_, speed_)) {
+          phase_ = GraspPhase::kToPlace;
+        } else {
+          phase_ = GraspPhase::kDone;
+        }
+        break;
+      case GraspPhase::kToPlace:
+        phase_ = GraspPhase::kRelease;
+        gripper_closed_ = false;
+        break;
+      case GraspPhase::kRelease:
+        phase_ = GraspPhase::kDone;
+        break;
+      default:
+        break;
+    }
+  }
+
+  const ArmModel<T>* model_ = nullptr;
+  GraspPhase phase_ = GraspPhase::kNone;
+  bool fault_ = false, has_place_ = false, gripper_closed_ = false;
+  T t_ = 0, gripper_time_ = 0, speed_ = 1;
+  T q_[kMaxJoints] = {}, qd_[kMaxJoints] = {}, q_place_[kMaxJoints] = {};
+  JointLimits<T> lim_[kMaxJoints];
+  JointTrajectory<T> move_;
+  CartesianLine<T> approach_, retreat_;
+};
+
+}  // namespace armfw
