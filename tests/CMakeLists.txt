@@ -21,7 +21,11 @@ function(sg_add_gtest name)
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)
   endif()
-  gtest_discover_tests(${name}
+  # Cross builds list the tests under the emulator when ctest runs, not at build time.
+  if(CMAKE_CROSSCOMPILING)
+    set(_mode DISCOVERY_MODE PRE_TEST)
+  endif()
+  gtest_discover_tests(${name} ${_mode}
     DISCOVERY_TIMEOUT 240
     PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT})
 endfunction()

@@ -1,0 +1,21 @@
+# Writes the native build's features of one image (the NEON test's reference).
+#   cmake -DDUMP=<native sg-features-dump> -DOUT=<yml> -DIMAGE=<path under SG_DATA_DIR> -P native_reference.cmake
+if(NOT EXISTS "${DUMP}")
+  message(FATAL_ERROR "no native ${DUMP}: build the host preset first (cmake --build --preset host), "
+                      "or set SG_NATIVE_BUILD_DIR")
+endif()
+if(DEFINED ENV{SG_DATA_DIR} AND NOT "$ENV{SG_DATA_DIR}" STREQUAL "")
+  set(_data "$ENV{SG_DATA_DIR}")
+else()
+  get_filename_component(_data "${CMAKE_CURRENT_LIST_DIR}/../../../shared/data" ABSOLUTE)
+endif()
+if(NOT EXISTS "${_data}/${IMAGE}")
+  message(STATUS "SKIPPED: real data not found at ${_data}/${IMAGE} (set SG_DATA_DIR)")
+  return()
+endif()
+get_filename_component(_dir "${OUT}" DIRECTORY)
+file(MAKE_DIRECTORY "${_dir}")
+execute_process(COMMAND "${DUMP}" "${_data}/${IMAGE}" "${OUT}" RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "${DUMP} failed (${rc})")
+endif()
