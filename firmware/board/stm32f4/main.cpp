@@ -21,7 +21,7 @@ namespace {
 // Static storage without static constructors or destructors: built in main, never destroyed.
 alignas(armfw_board::BoardHal) unsigned char g_hal_storage[sizeof(armfw_board::BoardHal)];
 alignas(armfw::Firmware) unsigned char g_fw_storage[sizeof(armfw::Firmware)];
-armfw::ArmConfig g_stored_config;
+alignas(armfw::ArmConfig) unsigned char g_config_storage[sizeof(armfw::ArmConfig)];
 
 }  // namespace
 
@@ -36,9 +36,10 @@ int main() {
 
   auto* hal = new (g_hal_storage) BoardHal();
   auto* fw = new (g_fw_storage) armfw::Firmware(*hal);
-  const bool stored = load_stored_config(&g_stored_config);
-  hal->set_servo_rate(stored ? g_stored_config.servo_rate_hz : 50u);
-  fw->boot(stored ? &g_stored_config : nullptr, last.fault_code);
+  auto* stored_config = new (g_config_storage) armfw::ArmConfig();
+  const bool stored = load_stored_config(stored_config);
+  hal->set_servo_rate(stored ? stored_config->servo_rate_hz : 50u);
+  fw->boot(stored ? stored_config : nullptr, last.fault_code);
 
   uint32_t ticked_ms = systick_ms();
   uint8_t rx[128];
