@@ -1,0 +1,36 @@
+// Random but reproducible scenes: the same seed and options always give the same scene.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "calib/stereo_calibration.hpp"
+#include "sim/scene.hpp"
+#include "sim/textures.hpp"
+
+namespace sg::sim {
+
+struct WorkpieceSpec {
+  Shape shape = Shape::box;
+  cv::Vec3d size{0.09, 0.06, 0.035};  // see SimObject::size
+  std::string texture = "baboon";
+};
+
+struct SceneOptions {
+  std::vector<WorkpieceSpec> workpieces{WorkpieceSpec{}};  // placed first, fully visible
+  int random_workpieces = 0;  // extra workpieces of random shape, size and texture
+  int min_clutter = 2, max_clutter = 5;
+  double min_size = 0.03, max_size = 0.12;        // object sizes (m), issue range 30-120 mm
+  double min_distance = 0.4, max_distance = 0.9;  // camera to object centre (m)
+  bool occlude_workpieces = false;  // allow clutter in front of a workpiece in the left image
+  bool vary_lighting = true;        // random light direction, ambient and per-camera gain
+  double noise_sigma = 1.5;         // grey levels
+  double blur_sigma = 0.5;          // px
+};
+
+// Places the table and the objects for the rig `calib` (visibility is checked in both cameras).
+// Throws std::runtime_error when the workpieces cannot be placed (e.g. far too large).
+SimScene generate_scene(const calib::StereoCalibration& calib, const TextureSet& textures,
+                        const SceneOptions& options, uint64_t seed);
+
+}  // namespace sg::sim

@@ -1,0 +1,83 @@
+#include "sim/textures.hpp"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <stdexcept>
+
+namespace sg::sim {
+
+TextureSet::TextureSet(const std::string& folder) {
+  std::string dir = folder;
+  if (dir.empty()) {
+    const char* e = std::getenv("SG_TEXTURE_DIR");
+    dir = (e && *e) ? e : SG_SIM_TEXTURE_DIR;
+  }
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    const auto ext = entry.path().extension().string();
+    if (ext != ".jpg" && ext != ".png") continue;
+    cv::Mat img = cv::imread(entry.path().string(), cv::IMREAD_COLOR);
+    if (img.empty()) continue;
+    Mip m;
+    cv::Mat f;
+    img.convertTo(f, CV_32FC3, 1.0 / 255.0);
+    m.levels.push_back(f);
+    while (m.levels.back().cols > 8 && m.levels.back().rows > 8) {
+      cv::Mat d;
+      cv::pyrDown(m.levels.back(), d);
+      m.levels.push_back(d);
+    }
+    tex_[entry.path().stem().string()] = std::move(m);
+  }
+  if (tex_.empty()) throw std::runtime_error("textures: no readable image in " + dir);
+}
+
+std::vector<std::string> TextureSet::names() const {
+  std::vector<std::string> n;
+  for (const auto& [k, v] : tex_) n.push_back(k);
+  return n;
+}
+
+const TextureSet::Mip& TextureSet::get(const std::string& name) const {
+  auto it = tex_.find(name);
+  if (it == tex_.end()) it = tex_.begin();
+  return it->second;
+}
+
+namespace {
+cv::Vec3f bilinear(const cv::Mat& img, double u, double v) {
+  const int w = img.cols, h = img.rows;
+  u -= 0.5;
+  v -= 0.5;
+  const double fu = std::floor(u), fv = std::floor(v);
+  const float a = static_cast<float>(u - fu), b = static_cast<float>(v - fv);
+  auto wrap = [](long i, int n) { return static_cast<int>(((i % n) + n) % n); };
+  const int x0 = wrap(static_cast<long>(fu), w), x1 = wrap(static_cast<long>(fu) + 1, w);
+  const int y0 = wrap(static_cast<long>(fv), h), y1 = wrap(static_cast<long>(fv) + 1, h);
+  const auto* r0 = img.ptr<cv::Vec3f>(y0);
+  const auto* r1 = img.ptr<cv::Vec3f>(y1);
+  return (r0[x0] * (1 - a) + r0[x1] * a) * (1 - b) + (r1[x0] * (1 - a) + r1[x1] * a) * b;
+}
+}  // namespace
+
+cv::Vec3f TextureSet::sample(const std::string& name, double u, double v,
+                             double texels_per_px) const {
+  const Mip& m = get(name);
+  const double lod = std::clamp(std::log2(std::max(1.0, texels_per_px)), 0.0,
+                                static_cast<double>(m.levels.size() - 1));
+  const int l0 = static_cast<int>(std::floor(lod));
+  const int l1 = std::min(l0 + 1, static_cast<int>(m.levels.size()) - 1);
+  const float t = static_cast<float>(lod - l0);
+  const double s0 = std::ldexp(1.0, -l0), s1 = std::ldexp(1.0, -l1);
+  cv::Vec3f c = bilinear(m.levels[static_cast<size_t>(l0)], u * s0, v * s0);
+  if (t > 0 && l1 != l0)
+    c = c * (1 - t) + bilinear(m.levels[static_cast<size_t>(l1)], u * s1, v * s1) * t;
+  return c;
+}
+
+}  // namespace sg::sim
