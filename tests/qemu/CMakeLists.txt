@@ -16,3 +16,5 @@ sg_add_gtest(qemu_selftest_test SOURCES selftest_qemu_test.cpp LIBS sg_qemu_harn
 sg_add_gtest(qemu_firmware_test SOURCES firmware_qemu_test.cpp
   LIBS sg_qemu_harness sg_link nlohmann_json::nlohmann_json LABELS qemu TIMEOUT 120)
 add_dependencies(qemu_firmware_test stereograsp)
+sg_add_gtest(qemu_stored_config_test SOURCES stored_config_qemu_test.cpp
+  LIBS sg_qemu_harness armfw_core LABELS qemu)
