@@ -10,9 +10,11 @@ set(CMAKE_OBJCOPY arm-none-eabi-objcopy CACHE FILEPATH "")
 set(CMAKE_SIZE arm-none-eabi-size CACHE FILEPATH "")
 
 set(SG_MCU_FLAGS "-mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard")
-set(CMAKE_C_FLAGS_INIT "${SG_MCU_FLAGS} -ffunction-sections -fdata-sections")
+# No errno from libm: sqrtf becomes one VSQRT.F32 instead of a library call (nothing reads errno).
+set(SG_MCU_CODEGEN "-ffunction-sections -fdata-sections -fno-math-errno")
+set(CMAKE_C_FLAGS_INIT "${SG_MCU_FLAGS} ${SG_MCU_CODEGEN}")
 set(CMAKE_CXX_FLAGS_INIT
-    "${SG_MCU_FLAGS} -ffunction-sections -fdata-sections -fno-exceptions -fno-rtti -fno-threadsafe-statics -fno-use-cxa-atexit")
+    "${SG_MCU_FLAGS} ${SG_MCU_CODEGEN} -fno-exceptions -fno-rtti -fno-threadsafe-statics -fno-use-cxa-atexit")
 set(CMAKE_ASM_FLAGS_INIT "${SG_MCU_FLAGS}")
 set(CMAKE_EXE_LINKER_FLAGS_INIT "${SG_MCU_FLAGS} -Wl,--gc-sections -nostartfiles --specs=nano.specs")
 

@@ -37,3 +37,4 @@ endfunction()
 
 armfw_image(armfw main.cpp)
 armfw_image(armfw-selftest selftest.cpp)
+armfw_image(armfw-bench bench_main.cpp)  # tools/mcu-cost runs it under QEMU

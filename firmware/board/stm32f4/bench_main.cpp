@@ -1,0 +1,280 @@
+// armfw-bench: what the core costs on the Cortex-M4, measured by running it (tools/mcu-cost).
+//
+// SysTick free-runs on the processor clock and times each operation. On a real board a tick is
+// a CPU cycle. Under QEMU with -icount shift=0 guest time advances 1 ns per instruction; a
+// calibration loop of known length turns ticks into instructions. Output (semihosting), one
+// line per operation:
+//   cost <name> reps=<n> mean=<instructions> max=<instructions>
+//   check <name> <value>            accuracy measured on the MCU (float): FK(IK) position error
+// then the exit status 0.
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <new>
+
+#include "armlink.pb.h"
+#include "board/stm32f4/clock.hpp"
+#include "board/stm32f4/registers.hpp"
+#include "codec/frame.hpp"
+#include "codec/packet.hpp"
+#include "core/arm_config.hpp"
+#include "core/firmware.hpp"
+#include "core/kinematics/arm_model.hpp"
+#include "core/kinematics/inverse.hpp"
+#include "core/motion/joint_trajectory.hpp"
+
+namespace {
+
+int semihost(int op, const void* arg) {
+  register int r0 asm("r0") = op;
+  register const void* r1 asm("r1") = arg;
+  asm volatile("bkpt 0xAB" : "+r"(r0) : "r"(r1) : "memory");
+  return r0;
+}
+void put(const char* s) { semihost(0x04, s); }
+[[noreturn]] void exit_with(uint32_t code) {
+  const uint32_t block[2] = {0x20026u, code};
+  semihost(0x20, block);
+  for (;;) {
+  }
+}
+
+inline uint32_t now() { return stm32::SysTick()->VAL; }
+inline uint32_t elapsed(uint32_t t0, uint32_t t1) { return (t0 - t1) & 0xFFFFFFu; }  // counts down
+
+// Ticks -> instructions (QEMU icount) or cycles (silicon): scaled by the calibration.
+uint64_t g_cal_instr = 1, g_cal_ticks = 1;
+uint32_t g_overhead = 0;
+uint32_t to_instr(uint64_t ticks) { return uint32_t((ticks * g_cal_instr + g_cal_ticks / 2) / g_cal_ticks); }
+
+__attribute__((noinline)) void spin(uint32_t n) {  // exactly 2 instructions per iteration
+  asm volatile(
+      "1: subs %0, %0, #1\n"
+      "   bne 1b\n"
+      : "+r"(n)::"cc");
+}
+
+void calibrate() {
+  stm32::SysTick()->CTRL = 0;
+  stm32::SysTick()->LOAD = 0xFFFFFFu;
+  stm32::SysTick()->VAL = 0;
+  stm32::SysTick()->CTRL = stm32::SysTick_CTRL_CLKSOURCE | stm32::SysTick_CTRL_ENABLE;
+  constexpr uint32_t kIter = 2'000'000;
+  const uint32_t t0 = now();
+  spin(kIter);
+  const uint32_t t1 = now();
+  g_cal_instr = 2ull * kIter;
+  g_cal_ticks = elapsed(t0, t1);
+  uint32_t best = 0xFFFFFFu;
+  for (int i = 0; i < 16; ++i) {
+    const uint32_t a = now();
+    const uint32_t b = now();
+    if (elapsed(a, b) < best) best = elapsed(a, b);
+  }
+  g_overhead = best;
+}
+
+struct Stat {
+  uint64_t sum = 0;
+  uint32_t max = 0, n = 0;
+  void add(uint32_t ticks) {
+    ticks = ticks > g_overhead ? ticks - g_overhead : 0;
+    sum += ticks;
+    if (ticks > max) max = ticks;
+    ++n;
+  }
+};
+
+void report(const char* name, const Stat& s) {
+  char line[128];
+  std::snprintf(line, sizeof line, "cost %s reps=%u mean=%u max=%u\n", name, unsigned(s.n),
+                unsigned(to_instr(s.n ? s.sum / s.n : 0)), unsigned(to_instr(s.max)));
+  put(line);
+}
+
+void report_value(const char* name, float v) {
+  char line[96];
+  std::snprintf(line, sizeof line, "check %s %.7f\n", name, double(v));
+  put(line);
+}
+
+// Joint configurations spread over the desktop arm's workspace (rad).
+constexpr int kPoses = 24;
+void test_q(int k, float q[armfw::kMaxJoints]) {
+  for (int i = 0; i < armfw::kMaxJoints; ++i) q[i] = 0.9f * std::sin(0.7f * float(k + 1) * float(i + 1) + 0.3f * float(k));
+}
+
+template <class T>
+void bench_ik(const armfw::ArmConfig& cfg, const char* solve_name, const char* best_name, float* max_residual) {
+  armfw::ArmModel<T> m;
+  m.load(cfg);
+  Stat solve, both;
+  T worst = 0;
+  static armfw::IkSolution<T> sol[armfw::kMaxIkSolutions];
+  for (int k = 0; k < kPoses; ++k) {
+    float qf[armfw::kMaxJoints];
+    test_q(k, qf);
+    T q[armfw::kMaxJoints], seed[armfw::kMaxJoints];
+    for (int i = 0; i < armfw::kMaxJoints; ++i) {
+      q[i] = T(qf[i]);
+      seed[i] = T(qf[i]) + T(0.05);
+    }
+    const armfw::Transform<T> target = armfw::fk_tcp(m, q);
+    armfw::IkStatus st;
+    uint32_t t0 = now();
+    int n = armfw::solve_ik(m, target, seed, sol, &st);
+    uint32_t t1 = now();
+    solve.add(elapsed(t0, t1));
+    t0 = now();
+    n = armfw::solve_ik(m, target, seed, sol, &st);
+    const int best = armfw::best_solution(m, sol, n, seed);
+    t1 = now();
+    both.add(elapsed(t0, t1));
+    asm volatile("" ::"r"(best) : "memory");
+    for (int s = 0; s < n; ++s) {  // FK of every branch lands on the target
+      const armfw::Transform<T> back = armfw::fk_tcp(m, sol[s].q);
+      const T d = armfw::norm(back.p - target.p);
+      if (d > worst) worst = d;
+    }
+  }
+  report(solve_name, solve);
+  report(best_name, both);
+  if (max_residual) *max_residual = float(worst);
+}
+
+void bench_trajectory(const armfw::ArmConfig& cfg) {
+  armfw::JointLimits<float> lim[armfw::kMaxJoints];
+  float q0[armfw::kMaxJoints], q1[armfw::kMaxJoints];
+  for (int i = 0; i < armfw::kMaxJoints; ++i) {
+    lim[i].v_max = cfg.joints[i].v_max;
+    lim[i].a_max = cfg.joints[i].a_max;
+    lim[i].j_max = cfg.joints[i].j_max;
+    q0[i] = 0.0f;
+    q1[i] = 0.2f * float(i + 1) - 0.5f;
+  }
+  static armfw::JointTrajectory<float> tr;
+  Stat plan, sample;
+  for (int k = 0; k < 16; ++k) {
+    q1[k % armfw::kMaxJoints] += 0.05f;
+    const uint32_t t0 = now();
+    const bool ok = tr.plan(armfw::kMaxJoints, q0, nullptr, nullptr, q1, lim, 1.0f);
+    const uint32_t t1 = now();
+    plan.add(elapsed(t0, t1));
+    asm volatile("" ::"r"(ok) : "memory");
+  }
+  float q[armfw::kMaxJoints], v[armfw::kMaxJoints], a[armfw::kMaxJoints];
+  const float T = tr.duration();
+  for (int k = 0; k < 200; ++k) {
+    const float t = T * float(k) / 199.0f;
+    const uint32_t t0 = now();
+    tr.sample(t, q, v, a);
+    const uint32_t t1 = now();
+    sample.add(elapsed(t0, t1));
+  }
+  asm volatile("" ::"r"(q), "r"(v), "r"(a) : "memory");
+  report("trajectory_plan_6_joints", plan);
+  report("trajectory_sample_6_joints", sample);
+}
+
+// A board that goes nowhere: the bench drives the core directly.
+class NullHal final : public armfw::Hal {
+ public:
+  size_t serial_write(const uint8_t*, size_t n) override { return n; }
+  void set_servo_pulses(const float*) override {}
+};
+
+size_t frame_of(const armlink_Packet& p, uint8_t* out, size_t cap) { return armlink::packet_to_frame(p, out, cap); }
+
+void bench_frames_and_loop() {
+  static uint8_t frame[armlink::kMaxFrame];
+  static armlink_Packet pk;
+  pk = armlink_Packet_init_zero;
+  pk.seq = 7;
+  pk.which_body = armlink_Packet_command_tag;
+  pk.body.command.which_body = armlink_Command_move_joints_tag;
+  pk.body.command.body.move_joints.q_count = 6;
+  for (int i = 0; i < 6; ++i) pk.body.command.body.move_joints.q[i] = 0.1f * float(i);
+  const size_t n = frame_of(pk, frame, sizeof frame);
+
+  static armlink::Deframer deframer;
+  static armlink_Packet out;
+  Stat decode;
+  for (int k = 0; k < 100; ++k) {
+    const uint32_t t0 = now();
+    bool got = false;
+    for (size_t i = 0; i < n; ++i)
+      if (deframer.push(frame[i])) got = armlink::packet_from_payload(deframer.payload(), deframer.size(), &out);
+    const uint32_t t1 = now();
+    decode.add(elapsed(t0, t1));
+    asm volatile("" ::"r"(got) : "memory");
+  }
+  report("frame_decode_move_joints", decode);
+
+  static armlink_Packet tel;
+  tel = armlink_Packet_init_zero;
+  tel.which_body = armlink_Packet_reply_tag;
+  tel.body.reply.which_body = armlink_Reply_telemetry_tag;
+  armlink_Telemetry& t = tel.body.reply.body.telemetry;
+  t.q_count = t.qd_count = t.q_cmd_count = 6;
+  for (int i = 0; i < 6; ++i) t.q[i] = t.qd[i] = t.q_cmd[i] = 0.123f * float(i);
+  Stat encode;
+  for (int k = 0; k < 100; ++k) {
+    const uint32_t t0 = now();
+    const size_t m = frame_of(tel, frame, sizeof frame);
+    const uint32_t t1 = now();
+    encode.add(elapsed(t0, t1));
+    asm volatile("" ::"r"(m) : "memory");
+  }
+  report("frame_encode_telemetry", encode);
+
+  // The whole 1 kHz control tick, idle and during a joint move, as main() runs it.
+  static NullHal hal;
+  alignas(armfw::Firmware) static unsigned char storage[sizeof(armfw::Firmware)];
+  auto* fw = new (storage) armfw::Firmware(hal);
+  fw->boot(nullptr, 0);
+  pk = armlink_Packet_init_zero;
+  pk.which_body = armlink_Packet_hello_tag;
+  pk.body.hello.protocol_version = armlink_ProtocolVersion_PROTOCOL_VERSION_CURRENT;
+  pk.body.hello.session_id = 0x1234;
+  pk.body.hello.heartbeat_timeout_ms = 60000;
+  fw->on_rx(frame, frame_of(pk, frame, sizeof frame));
+  Stat idle, moving;
+  for (int k = 0; k < 200; ++k) {
+    const uint32_t t0 = now();
+    fw->tick();
+    idle.add(elapsed(t0, now()));
+  }
+  pk = armlink_Packet_init_zero;
+  pk.seq = 1;
+  pk.which_body = armlink_Packet_command_tag;
+  pk.body.command.which_body = armlink_Command_move_joints_tag;
+  pk.body.command.body.move_joints.q_count = 6;
+  for (int i = 0; i < 6; ++i) pk.body.command.body.move_joints.q[i] = 0.4f - 0.1f * float(i);
+  fw->on_rx(frame, frame_of(pk, frame, sizeof frame));
+  for (int k = 0; k < 1000 && fw->arm().state() == armlink_ArmState_STATE_MOVING; ++k) {
+    const uint32_t t0 = now();
+    fw->tick();
+    moving.add(elapsed(t0, now()));
+  }
+  report("control_tick_idle", idle);
+  report("control_tick_joint_move", moving);
+}
+
+}  // namespace
+
+int main() {
+  armfw_board::clock_init();
+  calibrate();
+  char line[96];
+  std::snprintf(line, sizeof line, "calibration instructions=%u ticks=%u overhead_ticks=%u\n",
+                unsigned(g_cal_instr), unsigned(g_cal_ticks), unsigned(g_overhead));
+  put(line);
+  const armfw::ArmConfig cfg = armfw::default_arm_config();
+  float residual_f = 0;
+  bench_ik<float>(cfg, "ik_all_branches_float", "ik_all_branches_and_choice_float", &residual_f);
+  bench_ik<double>(cfg, "ik_all_branches_double_softfp", "ik_all_branches_and_choice_double_softfp", nullptr);
+  report_value("ik_fk_residual_max_um_float", residual_f * 1e6f);
+  bench_trajectory(cfg);
+  bench_frames_and_loop();
+  exit_with(0);
+}
