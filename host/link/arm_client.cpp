@@ -113,7 +113,7 @@ void ArmClient::io_loop() {
           std::vector<uint8_t> copy(s->frame, s->frame + s->len);
           send_frame(copy.data(), copy.size());
         }
-        if (hello_ && last_rx_ms_ != 0 && now - last_rx_ms_ > opt_.mcu_silence_ms) {
+        if (hello_ && rx_seen_ && now > last_rx_ms_ && now - last_rx_ms_ > opt_.mcu_silence_ms) {
           failure_ = "serial port " + port_ + ": the controller fell silent for " +
                      std::to_string(opt_.mcu_silence_ms) + " ms";
           failed_ = true;
@@ -142,7 +142,7 @@ void ArmClient::handle_payload(const uint8_t* payload, size_t len) {
     std::lock_guard<std::mutex> lk(mu_);
     ++stats_.frames_rx;
     last_rx_ms_ = now_ms();
-    if (last_rx_ms_ == 0) last_rx_ms_ = 1;
+    rx_seen_ = true;
     switch (p.which_body) {
       case armlink_Packet_hello_reply_tag: {
         const armlink_HelloReply& h = p.body.hello_reply;

@@ -147,6 +147,7 @@ class ArmClient {
   std::mutex write_mu_;
   std::thread io_;
   uint32_t last_rx_ms_ = 0;
+  bool rx_seen_ = false;
   uint32_t digest_ = 0;
   uint32_t sent_commands_ = 0;
 };

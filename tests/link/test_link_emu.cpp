@@ -1,0 +1,231 @@
+// The host client against the real firmware core in armfw-emu, over a real pseudo-terminal.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <mutex>
+#include <random>
+#include <thread>
+#include <vector>
+
+#include "codec/frame.hpp"
+#include "codec/packet.hpp"
+#include "emu_fixture.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+using sg::link::ArmClient;
+
+
+// Polls status until joint j has moved past `beyond` (emulated time runs slower on a loaded
+// machine, so tests wait for positions, not for wall-clock time).
+void wait_until_past(ArmClient& arm, int j, float beyond) {
+  for (int i = 0; i < 300; ++i) {
+    const auto t = arm.status();
+    if (t && t->q_cmd[j] > beyond) return;
+    std::this_thread::sleep_for(10ms);
+  }
+  FAIL() << "joint " << j << " never passed " << beyond;
+}
+
+TEST(LinkEmu, HandshakeReportsTheController) {
+  sg::test::EmuRig rig;
+  ArmClient arm(rig.host_port);
+  const auto hi = arm.connect();
+  EXPECT_EQ(hi.protocol_version, uint32_t(armlink_ProtocolVersion_PROTOCOL_VERSION_CURRENT));
+  EXPECT_EQ(hi.joint_count, 6u);
+  EXPECT_EQ(hi.arm_model, "sg-desktop6");
+  EXPECT_NE(hi.firmware_build.find("armfw"), std::string::npos);
+}
+
+TEST(LinkEmu, JointMoveWithLiveTelemetry) {
+  sg::test::EmuRig rig;
+  ArmClient arm(rig.host_port);
+  arm.connect();
+  std::mutex mu;
+  std::vector<armlink_Telemetry> seen;
+  arm.on_telemetry([&](const armlink_Telemetry& t) {
+    std::lock_guard<std::mutex> lk(mu);
+    seen.push_back(t);
+  });
+  const std::vector<float> target{0.6f, -0.4f, 0.3f, 0.2f, -0.5f, 0.1f};
+  const auto r = arm.move_joints(target);
+  ASSERT_TRUE(r.ok) << r.error_text();
+  const auto fin = arm.wait_idle(10s);
+  ASSERT_TRUE(fin.has_value());
+  EXPECT_EQ(fin->state, armlink_ArmState_STATE_IDLE);
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(fin->q_cmd[i], target[i], 1e-4) << "joint " << i;
+
+  std::this_thread::sleep_for(300ms);  // let the simulated servos settle
+  const auto st = arm.status();
+  ASSERT_TRUE(st.has_value());
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(st->q[i], target[i], 2e-3) << "joint " << i;
+
+  std::lock_guard<std::mutex> lk(mu);
+  int moving = 0;
+  double max_lag = 0;
+  for (const auto& t : seen) {
+    if (t.state == armlink_ArmState_STATE_MOVING) ++moving;
+    for (int i = 0; i < 6; ++i) max_lag = std::max(max_lag, double(std::fabs(t.q[i] - t.q_cmd[i])));
+  }
+  EXPECT_GE(moving, 3) << "telemetry during the move";
+  EXPECT_GT(max_lag, 1e-3) << "measured positions must lag the command (simulated servos)";
+}
+
+TEST(LinkEmu, StopDeceleratesToRestShortOfTheTarget) {
+  sg::test::EmuRig rig;
+  ArmClient arm(rig.host_port);
+  arm.connect();
+  ASSERT_TRUE(arm.move_joints({2.0f, 0, 0, 0, 0, 0}, 0.3f).ok);
+  wait_until_past(arm, 0, 0.1f);
+  ASSERT_TRUE(arm.stop().ok);
+  const auto fin = arm.wait_idle(5s);
+  ASSERT_TRUE(fin.has_value());
+  EXPECT_EQ(fin->state, armlink_ArmState_STATE_STOPPED);
+  EXPECT_LT(fin->q_cmd[0], 1.9f);
+  EXPECT_GT(fin->q_cmd[0], 0.1f);
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(fin->qd[i], 0.0f);
+}
+
+TEST(LinkEmu, EmergencyStopHoldsAndRefusesMotionUntilReset) {
+  sg::test::EmuRig rig;
+  ArmClient arm(rig.host_port);
+  arm.connect();
+  ASSERT_TRUE(arm.move_joints({0, 1.5f, 0, 0, 0, 0}, 0.3f).ok);
+  wait_until_past(arm, 1, 0.1f);
+  ASSERT_TRUE(arm.estop().ok);
+  const auto a = arm.status();
+  std::this_thread::sleep_for(200ms);
+  const auto b = arm.status();
+  ASSERT_TRUE(a && b);
+  EXPECT_EQ(b->state, armlink_ArmState_STATE_ESTOP);
+  EXPECT_GT(a->q_cmd[1], 0.01f);
+  EXPECT_EQ(a->q_cmd[1], b->q_cmd[1]) << "held, not decelerating";
+  const auto refused = arm.move_joints({0, 0, 0, 0, 0, 0});
+  EXPECT_FALSE(refused.ok);
+  EXPECT_EQ(refused.reason, armlink_NackReason_NACK_BAD_STATE);
+  ASSERT_TRUE(arm.reset().ok);
+  EXPECT_TRUE(arm.move_joints({0, 0, 0, 0, 0, 0}).ok);
+}
+
+TEST(LinkEmu, OutOfRangeJointTargetIsRefusedAndNothingMoves) {
+  sg::test::EmuRig rig;
+  ArmClient arm(rig.host_port);
+  arm.connect();
+  const auto r = arm.move_joints({0, 3.0f, 0, 0, 0, 0});
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.reason, armlink_NackReason_NACK_OUT_OF_LIMITS);
+  EXPECT_NE(r.detail.find("q2"), std::string::npos) << r.detail;
+  const auto wrong_count = arm.move_joints({0, 0.1f});
+  EXPECT_EQ(wrong_count.reason, armlink_NackReason_NACK_MALFORMED);
+  const auto st = arm.status();
+  ASSERT_TRUE(st);
+  EXPECT_EQ(st->state, armlink_ArmState_STATE_IDLE);
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(st->q_cmd[i], 0.0f);
+}
+
+// Reads telemetry without ever sending: watches the arm after the host is gone.
+std::vector<std::pair<double, armlink_Telemetry>> watch(const std::string& port, std::chrono::milliseconds how_long) {
+  sg::link::SerialTransport line(port, 115200);
+  armlink::Deframer d;
+  std::vector<std::pair<double, armlink_Telemetry>> out;
+  const auto t0 = std::chrono::steady_clock::now();
+  uint8_t buf[512];
+  while (std::chrono::steady_clock::now() - t0 < how_long) {
+    const size_t n = line.read(buf, sizeof buf, 10);
+    for (size_t i = 0; i < n; ++i) {
+      if (!d.push(buf[i])) continue;
+      armlink_Packet p;
+      if (armlink::packet_from_payload(d.payload(), d.size(), &p) && p.which_body == armlink_Packet_reply_tag &&
+          p.body.reply.which_body == armlink_Reply_telemetry_tag) {
+        const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        out.emplace_back(t, p.body.reply.body.telemetry);
+      }
+    }
+  }
+  return out;
+}
+
+TEST(LinkEmu, HostKilledMidMoveArmStopsWithinWatchdogTime) {
+  sg::test::EmuRig rig;
+  // A real host process, killed without a word in the middle of a slow move.
+  sg::test::ChildProcess host({sg::test::bin_path("stereograsp").string(), "arm", "--port", rig.host_port,
+                               "move-joints", "2.0", "0", "0", "0", "0", "0", "--speed", "0.2", "--wait"});
+  ASSERT_NE(host.read_line(5s).find("connected"), std::string::npos);
+  std::this_thread::sleep_for(500ms);
+  host.signal(SIGKILL);
+  host.wait();
+  const auto seen = watch(rig.host_port, 2500ms);
+  ASSERT_FALSE(seen.empty());
+  EXPECT_EQ(seen.front().second.state, armlink_ArmState_STATE_MOVING) << "was still moving when the host died";
+  double stopped_at = -1;
+  for (const auto& [t, tel] : seen) {
+    if (tel.state == armlink_ArmState_STATE_STOPPED) {
+      EXPECT_EQ(tel.fault, armlink_FaultCode_FAULT_HOST_TIMEOUT);
+      stopped_at = t;
+      break;
+    }
+  }
+  ASSERT_GE(stopped_at, 0) << "the arm never stopped";
+  // Watchdog 500 ms + deceleration from <= 0.4 rad/s at 8 rad/s^2 (50 ms) + telemetry period.
+  EXPECT_LT(stopped_at, 0.5 + 0.05 + 0.45);  // + scheduling slack on a loaded machine
+  EXPECT_LT(seen.back().second.q_cmd[0], 1.0f) << "did not keep going to the target";
+}
+
+TEST(LinkEmu, FaultyLineEveryCommandExecutedExactlyOnce) {
+  sg::test::EmuRig rig({"--ber", "1e-3", "--loss", "0.01", "--dup", "0.01", "--delay", "0.02", "--seed", "5"}, true);
+  ArmClient arm(rig.host_port);
+  arm.connect();
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> q(-0.8f, 0.8f);
+  int answered = 0;
+  for (int i = 0; i < 300; ++i) {
+    sg::link::Result r;
+    switch (i % 4) {
+      case 0: r = arm.move_joints({q(rng), q(rng), q(rng), q(rng), q(rng), q(rng)}); break;
+      case 1: r = arm.grip(i % 8 == 1); break;
+      case 2: r.ok = arm.status().has_value(); break;
+      default: r.ok = arm.get_config().has_value(); break;
+    }
+    EXPECT_TRUE(r.ok) << "command " << i << ": " << r.error_text();
+    answered += r.ok;
+  }
+  EXPECT_EQ(answered, 300);
+  const auto st = arm.status();
+  ASSERT_TRUE(st);
+  EXPECT_EQ(st->executed, arm.commands_sent());
+  EXPECT_EQ(st->command_digest, arm.command_digest()) << "some command was executed twice or corrupted";
+  const auto s = arm.stats();
+  EXPECT_GT(s.retransmits, 0u) << "the relay injected no loss?";
+  EXPECT_GT(s.rx_errors + st->rx_errors, 0u) << "the relay injected no corruption?";
+  std::printf("faulty line: %llu retransmits, host rx errors %llu, mcu rx errors %u, duplicate replies %llu\n",
+              (unsigned long long)s.retransmits, (unsigned long long)s.rx_errors, st->rx_errors,
+              (unsigned long long)s.duplicate_replies);
+}
+
+TEST(LinkCli, BadInputGivesClearErrorsAndExecutesNothing) {
+  std::string out;
+  EXPECT_NE(sg::test::run_cli("arm --port /dev/does-not-exist status", &out), 0);
+  EXPECT_NE(out.find("/dev/does-not-exist"), std::string::npos) << out;
+
+  sg::test::EmuRig rig;
+  const std::string bad = ::testing::TempDir() + "/garbage.yaml";
+  FILE* f = std::fopen(bad.c_str(), "w");
+  std::fputs("%YAML:1.0\njoints: [ this is not an arm\n", f);
+  std::fclose(f);
+  EXPECT_NE(sg::test::run_cli("arm --port " + rig.host_port + " config set " + bad, &out), 0);
+  EXPECT_NE(out.find("garbage.yaml"), std::string::npos) << out;
+
+  EXPECT_NE(sg::test::run_cli("arm --port " + rig.host_port + " --json move-joints 0 4.0 0 0 0 0", &out), 0);
+  EXPECT_NE(out.find("out_of_limits"), std::string::npos) << out;
+  EXPECT_NE(sg::test::run_cli("arm --port " + rig.host_port + " move-joints 0 abc 0 0 0 0", &out), 0);
+  EXPECT_NE(out.find("abc"), std::string::npos) << out;
+
+  // Nothing of the above moved the arm.
+  ASSERT_EQ(sg::test::run_cli("arm --port " + rig.host_port + " --json status", &out), 0) << out;
+  EXPECT_NE(out.find("\"q_cmd\":[0.0,0.0,0.0,0.0,0.0,0.0]"), std::string::npos) << out;
+}
+
+}  // namespace
