@@ -4,7 +4,8 @@
 // a CPU cycle. Under QEMU with -icount shift=0 guest time advances 1 ns per instruction; a
 // calibration loop of known length turns ticks into instructions. Output (semihosting), one
 // line per operation:
-//   cost <name> reps=<n> mean=<instructions> max=<instructions>
+//   cost <name> reps=<n> mean=<instructions> max=<instructions> mean_ticks=<SysTick ticks>
+// (on silicon mean_ticks are CPU cycles; the instruction figures are only meaningful under QEMU)
 //   check <name> <value>            accuracy measured on the MCU (float): FK(IK) position error
 // then the exit status 0.
 #include <cmath>
@@ -39,7 +40,13 @@ void put(const char* s) { semihost(0x04, s); }
   }
 }
 
-inline uint32_t now() { return stm32::SysTick()->VAL; }
+// A memory barrier on each side keeps the timed work between the two SysTick reads.
+inline uint32_t now() {
+  asm volatile("" ::: "memory");
+  const uint32_t v = stm32::SysTick()->VAL;
+  asm volatile("" ::: "memory");
+  return v;
+}
 inline uint32_t elapsed(uint32_t t0, uint32_t t1) { return (t0 - t1) & 0xFFFFFFu; }  // counts down
 
 // Ticks -> instructions (QEMU icount) or cycles (silicon): scaled by the calibration.
@@ -87,8 +94,9 @@ struct Stat {
 
 void report(const char* name, const Stat& s) {
   char line[128];
-  std::snprintf(line, sizeof line, "cost %s reps=%u mean=%u max=%u\n", name, unsigned(s.n),
-                unsigned(to_instr(s.n ? s.sum / s.n : 0)), unsigned(to_instr(s.max)));
+  std::snprintf(line, sizeof line, "cost %s reps=%u mean=%u max=%u mean_ticks=%u\n", name, unsigned(s.n),
+                unsigned(to_instr(s.n ? s.sum / s.n : 0)), unsigned(to_instr(s.max)),
+                unsigned(s.n ? s.sum / s.n : 0));
   put(line);
 }
 
@@ -174,6 +182,38 @@ void bench_trajectory(const armfw::ArmConfig& cfg) {
   asm volatile("" ::"r"(q), "r"(v), "r"(a) : "memory");
   report("trajectory_plan_6_joints", plan);
   report("trajectory_sample_6_joints", sample);
+}
+
+// The libm calls the IK is built from (newlib, single precision), for attribution.
+void bench_libm() {
+  Stat at2, sc, sq;
+  volatile float sink = 0;
+  for (int k = 0; k < 100; ++k) {
+    float x = 0.37f * float(k) - 18.0f, y = 0.11f * float(k) + 0.5f, r;
+    // Register barriers: the argument is made after the first read, the result used before the second.
+    uint32_t t0 = now();
+    asm volatile("" : "+t"(x), "+t"(y));
+    r = std::atan2(y, x);
+    asm volatile("" ::"t"(r));
+    at2.add(elapsed(t0, now()));
+    sink = r;
+    t0 = now();
+    asm volatile("" : "+t"(x));
+    r = std::sin(x) + std::cos(x);
+    asm volatile("" ::"t"(r));
+    sc.add(elapsed(t0, now()));
+    sink = r;
+    t0 = now();
+    asm volatile("" : "+t"(y));
+    r = std::sqrt(y);
+    asm volatile("" ::"t"(r));
+    sq.add(elapsed(t0, now()));
+    sink = r;
+  }
+  (void)sink;
+  report("libm_atan2f", at2);
+  report("libm_sinf_plus_cosf", sc);
+  report("sqrtf", sq);
 }
 
 // A board that goes nowhere: the bench drives the core directly.
@@ -274,6 +314,7 @@ int main() {
   bench_ik<float>(cfg, "ik_all_branches_float", "ik_all_branches_and_choice_float", &residual_f);
   bench_ik<double>(cfg, "ik_all_branches_double_softfp", "ik_all_branches_and_choice_double_softfp", nullptr);
   report_value("ik_fk_residual_max_um_float", residual_f * 1e6f);
+  bench_libm();
   bench_trajectory(cfg);
   bench_frames_and_loop();
   exit_with(0);
