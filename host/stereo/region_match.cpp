@@ -20,6 +20,8 @@ const char* to_string(RegionStatus s) {
       return "low_score";
     case RegionStatus::range_edge:
       return "range_edge";
+    case RegionStatus::unstable:
+      return "unstable";
     case RegionStatus::left_right:
       return "left_right";
   }
@@ -142,6 +144,15 @@ RegionMatch RegionMatcher::match_range(cv::Point2f pt, double dlo, double dhi) c
   }
   m.disparity = fwd.disparity;
   m.xr = pt.x - fwd.disparity;
+  if (opt_.stability_half_window > 0 && opt_.stability_half_window != h) {
+    const Peak small =
+        search_row(left_, right_, pt, dlo, dhi, +1, opt_.stability_half_window, nullptr);
+    if (!small.found || small.at_edge || small.score < opt_.min_score ||
+        std::abs(small.disparity - fwd.disparity) > opt_.stability_tolerance) {
+      m.status = RegionStatus::unstable;
+      return m;
+    }
+  }
   const Peak back =
       search_row(right_, left_, {static_cast<float>(m.xr), pt.y}, dlo, dhi, -1, h, nullptr);
   if (!back.found || back.at_edge || std::abs(back.disparity - fwd.disparity) > opt_.lr_tolerance) {

@@ -1,7 +1,9 @@
 // Region matching along the epipolar line of a rectified pair: the (2h+1)^2 window around a left
 // point is compared by ZNCC with windows on the same row of the right image; the best integer
 // disparity is refined to sub-pixel by a parabola through the scores around the peak; the
-// right window found is searched back in the left image (left-right consistency check).
+// right window found is searched back in the left image (left-right consistency check). A
+// second, smaller window must find the same disparity ("stable pair"): near a depth edge the
+// two windows see different mixtures of foreground and background and disagree.
 #pragma once
 
 #include <opencv2/core.hpp>
@@ -20,9 +22,11 @@ struct RegionMatchOptions {
   double lr_tolerance = 1.0;         // |d_left_to_right - d_right_to_left| allowed (px)
   double min_texture = 2.0;          // std-dev (grey levels) a left window needs
   double interpolation_sigma = 0.1;  // floor of the disparity uncertainty (px)
+  int stability_half_window = 3;     // second window for the stability check (0 = off)
+  double stability_tolerance = 1.0;  // |d_large - d_small| allowed (px)
 };
 
-enum class RegionStatus { ok, border, flat, low_score, range_edge, left_right };
+enum class RegionStatus { ok, border, flat, low_score, range_edge, unstable, left_right };
 const char* to_string(RegionStatus s);
 
 struct RegionMatch {
