@@ -43,8 +43,8 @@ const FreakPattern& freak_pattern();
 const std::array<std::array<std::uint8_t, 2>, kFreakPairs>& freak_pairs();
 
 struct FreakOptions {
-  float pattern_scale = 7.f;  // outer ring radius in units of the SURF scale s = 1.2 size / 9
-  bool orientation = true;    // false: upright (pattern not turned)
+  float pattern_scale = 10.f;  // outer ring radius in units of the SURF scale s = 1.2 size / 9
+  bool orientation = true;     // false: upright (pattern not turned)
 };
 
 // Pattern radius in pixels for a keypoint.

@@ -12,15 +12,21 @@ namespace {
 constexpr float kPi = 3.14159265358979f;
 
 // Circular neighbourhood of radius 6 (in units of s), Gaussian weight sigma 2.
+// Samples every s/kSub within radius 6s (units of s), Gaussian weight sigma 2s. The paper samples
+// every s; half-s sampling averages out the rounding of the sample positions at small scales.
 struct OrientationSamples {
-  std::vector<cv::Point> offset;
+  std::vector<cv::Point2f> offset;
   std::vector<float> weight;
   OrientationSamples() {
-    for (int j = -6; j <= 6; ++j)
-      for (int i = -6; i <= 6; ++i)
-        if (i * i + j * j <= 36) {
-          offset.emplace_back(i, j);
-          weight.push_back(std::exp(-static_cast<float>(i * i + j * j) / (2.f * 2.f * 2.f)));
+    constexpr float kSigma = 2.f;
+    constexpr int kSub = 2;
+    const int n = 6 * kSub;
+    for (int j = -n; j <= n; ++j)
+      for (int i = -n; i <= n; ++i)
+        if (i * i + j * j <= n * n) {
+          const float x = static_cast<float>(i) / kSub, y = static_cast<float>(j) / kSub;
+          offset.emplace_back(x, y);
+          weight.push_back(std::exp(-(x * x + y * y) / (2.f * kSigma * kSigma)));
         }
   }
 };
@@ -58,8 +64,8 @@ void describe_one(const cv::Mat& sum, const cv::KeyPoint& kp, bool extended, flo
     const float v = t.pos[b] * s;
     for (int a = 0; a < 20; ++a) {
       const float u = t.pos[a] * s;
-      const int px = static_cast<int>(std::lround(kp.pt.x + u * c - v * sn));
-      const int py = static_cast<int>(std::lround(kp.pt.y + u * sn + v * c));
+      const int px = static_cast<int>(std::lround(0.5f + kp.pt.x + u * c - v * sn));
+      const int py = static_cast<int>(std::lround(0.5f + kp.pt.y + u * sn + v * c));
       float dx, dy;
       detail::haar(sum, px, py, k, dx, dy);
       const float w = t.weight[b * 20 + a];
@@ -101,15 +107,15 @@ void describe_one(const cv::Mat& sum, const cv::KeyPoint& kp, bool extended, flo
 }  // namespace
 
 float surf_orientation(const cv::Mat& sum, const cv::KeyPoint& kp) {
-  constexpr int kBins = 72;    // 5 degrees each
-  constexpr int kWindow = 12;  // pi / 3
+  constexpr int kBins = 180;   // 2 degrees each
+  constexpr int kWindow = 30;  // pi / 3
   const OrientationSamples& t = orientation_samples();
   const float s = detail::surf_scale(kp);
   const int k = std::max(1, static_cast<int>(std::lround(2.f * s)));
   std::array<float, kBins> bx{}, by{};
   for (size_t n = 0; n < t.offset.size(); ++n) {
-    const int px = static_cast<int>(std::lround(kp.pt.x + t.offset[n].x * s));
-    const int py = static_cast<int>(std::lround(kp.pt.y + t.offset[n].y * s));
+    const int px = static_cast<int>(std::lround(0.5f + kp.pt.x + t.offset[n].x * s));
+    const int py = static_cast<int>(std::lround(0.5f + kp.pt.y + t.offset[n].y * s));
     float dx, dy;
     detail::haar(sum, px, py, k, dx, dy);
     if (dx == 0.f && dy == 0.f) continue;
