@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "child_process.hpp"
 #include "link/arm_client.hpp"
 #include "qemu_machine.hpp"
 #include "test_data.hpp"
@@ -208,6 +209,36 @@ TEST_F(FirmwareOnQemu, HostSilenceStopsTheArm) {
   EXPECT_EQ(stopped.fault, armlink_FaultCode_FAULT_HOST_TIMEOUT);
   EXPECT_LT(stopped.q_cmd[2], 1.9f);
   EXPECT_GT(relay_->stats().muted, 0u);
+}
+
+TEST_F(FirmwareOnQemu, HostKilledMidMoveTheArmStopsOnItsOwn) {
+  // A real host process, killed without a word in the middle of a slow move.
+  sg::test::ChildProcess host({sg::test::bin_path("stereograsp").string(), "arm", "--port", relay_->pty_path(),
+                               "move-joints", "2.0", "0", "0", "0", "0", "0", "--speed", "0.2", "--wait"});
+  ASSERT_NE(host.read_line(10s).find("connected"), std::string::npos);
+  std::this_thread::sleep_for(500ms);
+  const double killed_at = relay_->elapsed_s();
+  host.signal(SIGKILL);
+  host.wait();
+  // Telemetry keeps flowing to the (now unread) line; look for the stop after the kill.
+  const sg::test::SerialRelay::Seen* stop = nullptr;
+  std::vector<sg::test::SerialRelay::Seen> log;
+  for (int i = 0; i < 100 && stop == nullptr; ++i) {
+    std::this_thread::sleep_for(50ms);
+    log = relay_->telemetry_log();
+    for (const auto& s : log)
+      if (s.t_s > killed_at && s.telemetry.state == armlink_ArmState_STATE_STOPPED) {
+        stop = &s;
+        break;
+      }
+  }
+  ASSERT_NE(stop, nullptr) << "the arm never stopped after its host died";
+  EXPECT_EQ(stop->telemetry.fault, armlink_FaultCode_FAULT_HOST_TIMEOUT);
+  bool moving_after_kill = false;
+  for (const auto& s : log)
+    moving_after_kill |= s.t_s > killed_at && s.telemetry.state == armlink_ArmState_STATE_MOVING;
+  EXPECT_TRUE(moving_after_kill) << "the arm was still moving when the host died";
+  EXPECT_LT(stop->telemetry.q_cmd[0], 1.0f) << "it did not keep going to the target";
 }
 
 TEST_F(FirmwareOnQemu, NoisyLineNeverExecutesACorruptOrDuplicateCommand) {

@@ -188,6 +188,15 @@ RelayStats SerialRelay::stats() const {
   return stats_;
 }
 
+std::vector<SerialRelay::Seen> SerialRelay::telemetry_log() const {
+  std::lock_guard<std::mutex> lk(mu_);
+  return telemetry_;
+}
+
+double SerialRelay::elapsed_s() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+}
+
 std::optional<armlink_HelloReply> SerialRelay::wait_ready(std::chrono::milliseconds timeout) {
   std::unique_lock<std::mutex> lk(mu_);
   cv_.wait_for(lk, timeout, [&] { return last_banner_.has_value(); });
@@ -248,12 +257,15 @@ void SerialRelay::loop() {
       for (ssize_t i = 0; i < n; ++i) {
         if (!banner_watch.push(buf[size_t(i)])) continue;
         armlink_Packet pk = armlink_Packet_init_zero;
-        if (armlink::packet_from_payload(banner_watch.payload(), banner_watch.size(), &pk) &&
-            pk.which_body == armlink_Packet_hello_reply_tag && pk.body.hello_reply.session_id == 0) {
-          std::lock_guard<std::mutex> lk(mu_);
+        if (!armlink::packet_from_payload(banner_watch.payload(), banner_watch.size(), &pk)) continue;
+        std::lock_guard<std::mutex> lk(mu_);
+        if (pk.which_body == armlink_Packet_hello_reply_tag && pk.body.hello_reply.session_id == 0) {
           last_banner_ = pk.body.hello_reply;
           ++stats_.ready_banners;
           cv_.notify_all();
+        } else if (pk.which_body == armlink_Packet_reply_tag &&
+                   pk.body.reply.which_body == armlink_Reply_telemetry_tag && telemetry_.size() < 20000) {
+          telemetry_.push_back({elapsed_s(), pk.body.reply.body.telemetry});
         }
       }
       // With no client on the pty the master reports a hang-up: drop what the MCU sends.

@@ -83,6 +83,15 @@ class SerialRelay {
   // Waits for a READY banner (HelloReply with session_id 0) from the MCU.
   std::optional<armlink_HelloReply> wait_ready(std::chrono::milliseconds timeout);
 
+  // Every Telemetry that passed MCU -> host (also while no client holds the pty), with the
+  // time since the relay started, in seconds.
+  struct Seen {
+    double t_s;
+    armlink_Telemetry telemetry;
+  };
+  std::vector<Seen> telemetry_log() const;
+  double elapsed_s() const;
+
   void set_faults(const LineFaults& f);  // both directions
   void mute_host(bool on);               // host -> MCU bytes are swallowed (the host "falls silent")
   RelayStats stats() const;
@@ -102,6 +111,8 @@ class SerialRelay {
   LineFaults faults_;
   RelayStats stats_;
   std::optional<armlink_HelloReply> last_banner_;
+  std::vector<Seen> telemetry_;
+  std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
   std::mt19937 rng_;
 };
 
