@@ -72,6 +72,10 @@ template <class T>
 bool wrap_into_limits(T& q, T seed, T lo, T hi) {
   const T tol = IkTolerance<T>::kLimit;
   const T base = q - kTwoPi<T> * std::round((q - seed) / kTwoPi<T>);
+  if (base >= lo - tol && base <= hi + tol) {  // the shift nearest the seed is admissible
+    q = base;
+    return true;
+  }
   bool found = false;
   T best = base, best_d = 0;
   for (int k = -2; k <= 2; ++k) {
@@ -89,8 +93,7 @@ bool wrap_into_limits(T& q, T seed, T lo, T hi) {
 }
 
 template <class T>
-Mat3<T> link_rotation(const LinkParams<T>& l, T theta) {
-  const T c = std::cos(theta), s = std::sin(theta);
+Mat3<T> link_rotation_cs(const LinkParams<T>& l, T c, T s) {
   Mat3<T> r;
   r.m[0][0] = c;
   r.m[0][1] = -s * l.ca;
@@ -196,7 +199,6 @@ int solve_ik(const ArmModel<T>& m, const Pose<T>& T_base_tcp, const T* seed_in,
   const T a1 = L[0].a, a2 = L[1].a, a3 = L[2].a, d1 = L[0].d, d4 = L[3].d;
   const T h = L[1].d + L[2].d;
   const T A = std::fabs(a2), Lf = std::sqrt(a3 * a3 + d4 * d4);
-  const T phi = std::atan2(s3 * d4, a3);
   const T th_seed[3] = {seed[0] + L[0].theta_offset, seed[1] + L[1].theta_offset,
                         seed[3] + L[3].theta_offset};
 
@@ -209,17 +211,31 @@ int solve_ik(const ArmModel<T>& m, const Pose<T>& T_base_tcp, const T* seed_in,
   }
   const T r0 = rho - ah <= 0 ? T(0) : std::sqrt((rho - ah) * (rho + ah));
   const bool on_axis = rho < Tol::kAxis;
-  const T az = std::atan2(pw.y, pw.x);
 
+  // All joint sines/cosines follow algebraically from the geometry; atan2 only for the angles.
+  const T cphi = a3 / Lf, sphi = s3 * d4 / Lf;  // phi = atan2(s3 d4, a3)
+  Mat3<T> Rx6;
+  Rx6.m[1][1] = L[5].ca;
+  Rx6.m[1][2] = L[5].sa;
+  Rx6.m[2][1] = -L[5].sa;
+  Rx6.m[2][2] = L[5].ca;
+  const Mat3<T> R06x = T06.R * Rx6;
   int n = 0;
   for (int sh = 0; sh < 2; ++sh) {
     const T r = sh == 0 ? r0 : -r0;
-    T th1;
-    if (on_axis)
-      th1 = th_seed[0] + (sh == 0 ? T(0) : detail::kTwoPi<T> / 2);
-    else
-      th1 = az - std::atan2(-s1 * h, r);
     if (sh == 1 && r0 == T(0) && !on_axis) continue;  // shoulder branches coincide
+    T th1, c1, sn1;
+    if (on_axis) {
+      th1 = th_seed[0] + (sh == 0 ? T(0) : detail::kTwoPi<T> / 2);
+      c1 = std::cos(th1);
+      sn1 = std::sin(th1);
+    } else {
+      // th1 = atan2(py, px) - atan2(-s1 h, r); both vectors have length rho.
+      const T ca = pw.x / rho, sa = pw.y / rho, cb = r / rho, sb = -s1 * h / rho;
+      c1 = ca * cb + sa * sb;
+      sn1 = sa * cb - ca * sb;
+      th1 = std::atan2(sn1, c1);
+    }
     // Planar 2-link in the joint-2 plane: (x1, y1) = e^{i th2} (a2 + Lf e^{i gamma}).
     const T x1 = r - a1, y1 = s1 * (pw.z - d1);
     const T D = std::sqrt(x1 * x1 + y1 * y1);
@@ -236,43 +252,60 @@ int solve_ik(const ArmModel<T>& m, const Pose<T>& T_base_tcp, const T* seed_in,
     if (cgam < -1) cgam = -1;
     for (int el = 0; el < 2; ++el) {
       if (el == 1 && sgam == T(0)) continue;  // elbow branches coincide
-      const T gam = std::atan2(el == 0 ? sgam : -sgam, cgam);
-      T th2;
-      if (D < Tol::kAxis)
+      const T hg = std::sqrt(cgam * cgam + sgam * sgam);
+      const T cg = cgam / hg, sg = (el == 0 ? sgam : -sgam) / hg;
+      const T c3 = cg * cphi - sg * sphi, sn3 = sg * cphi + cg * sphi;  // th3 = gamma + phi
+      const T th3 = std::atan2(sn3, c3);
+      T th2, c2, sn2;
+      const T ex = a2 + Lf * cg, ey = Lf * sg, he = std::sqrt(ex * ex + ey * ey);
+      if (D < Tol::kAxis || he < Tol::kAxis) {
         th2 = th_seed[1];
-      else
-        th2 = std::atan2(y1, x1) - std::atan2(Lf * std::sin(gam), a2 + Lf * std::cos(gam));
-      const T th3 = gam + phi;
+        c2 = std::cos(th2);
+        sn2 = std::sin(th2);
+      } else {
+        const T cy = x1 / D, sy = y1 / D, ce = ex / he, se = ey / he;
+        c2 = cy * ce + sy * se;
+        sn2 = sy * ce - cy * se;
+        th2 = std::atan2(sn2, c2);
+      }
       // Wrist: M = R03^T R06 Rx(alpha6)^T = Rz(th4) Rx(alpha4) Rz(th5) Rx(alpha5) Rz(th6).
-      const Mat3<T> R03 = detail::link_rotation(L[0], th1) * detail::link_rotation(L[1], th2) *
-                          detail::link_rotation(L[2], th3);
-      Mat3<T> Rx6;
-      Rx6.m[1][1] = L[5].ca;
-      Rx6.m[1][2] = L[5].sa;
-      Rx6.m[2][1] = -L[5].sa;
-      Rx6.m[2][2] = L[5].ca;
-      const Mat3<T> M = transpose(R03) * T06.R * Rx6;
+      const Mat3<T> R03 = detail::link_rotation_cs(L[0], c1, sn1) *
+                          detail::link_rotation_cs(L[1], c2, sn2) *
+                          detail::link_rotation_cs(L[2], c3, sn3);
+      const Mat3<T> M = transpose(R03) * R06x;
       const T c5 = -s4 * s5 * M.m[2][2];
       const T s5abs = std::sqrt(M.m[0][2] * M.m[0][2] + M.m[1][2] * M.m[1][2]);
       const bool singular = s5abs < Tol::kWrist;
+      T th4, th5, c4, sn4, c5n, sn5;
+      if (singular) {
+        th4 = th_seed[2];
+        c4 = std::cos(th4);
+        sn4 = std::sin(th4);
+        th5 = std::atan2(T(0), c5);
+        c5n = c5 < 0 ? T(-1) : T(1);
+        sn5 = 0;
+      } else {
+        c4 = s5 * M.m[0][2] / s5abs;
+        sn4 = s5 * M.m[1][2] / s5abs;
+        th4 = std::atan2(sn4, c4);
+        th5 = std::atan2(s5abs, c5);
+        const T h5 = std::sqrt(s5abs * s5abs + c5 * c5);
+        c5n = c5 / h5;
+        sn5 = s5abs / h5;
+      }
+      // th6 from N = (Rz4 Rx4 Rz5 Rx5)^T M = Rz(th6): only its first column is needed. This
+      // absorbs any error of th4 near the singularity, so the pose stays exact.
+      const Mat3<T> Aw =
+          detail::link_rotation_cs(L[3], c4, sn4) * detail::link_rotation_cs(L[4], c5n, sn5);
+      const T n00 = Aw.m[0][0] * M.m[0][0] + Aw.m[1][0] * M.m[1][0] + Aw.m[2][0] * M.m[2][0];
+      const T n10 = Aw.m[0][1] * M.m[0][0] + Aw.m[1][1] * M.m[1][0] + Aw.m[2][1] * M.m[2][0];
+      const T th6 = std::atan2(n10, n00);
       for (int wr = 0; wr < 2; ++wr) {
         if (singular && wr == 1) continue;
-        T th4, th5;
-        if (singular) {
-          th4 = th_seed[2];
-          th5 = std::atan2(T(0), c5);
-        } else {
-          const T sn = wr == 0 ? s5abs : -s5abs;
-          th5 = std::atan2(sn, c5);
-          const T k = sn > 0 ? s5 : -s5;
-          th4 = std::atan2(k * M.m[1][2], k * M.m[0][2]);
-        }
-        // th6 from N = (Rz4 Rx4 Rz5 Rx5)^T M = Rz(th6): only its first column is needed.
-        const Mat3<T> Aw = detail::link_rotation(L[3], th4) * detail::link_rotation(L[4], th5);
-        const T n00 = Aw.m[0][0] * M.m[0][0] + Aw.m[1][0] * M.m[1][0] + Aw.m[2][0] * M.m[2][0];
-        const T n10 = Aw.m[0][1] * M.m[0][0] + Aw.m[1][1] * M.m[1][0] + Aw.m[2][1] * M.m[2][0];
-        const T th6 = std::atan2(n10, n00);
-        const T th[kMaxJoints] = {th1, th2, th3, th4, th5, th6};
+        // The wrist flip (th4 + pi, -th5, th6 + pi) gives the same rotation for +-pi/2 twists.
+        const T pi = detail::kTwoPi<T> / 2;
+        const T th[kMaxJoints] = {
+            th1, th2, th3, wr ? th4 + pi : th4, wr ? -th5 : th5, wr ? th6 + pi : th6};
         IkSolution<T>& s = out[n++];
         bool arm_ok = true, all_ok = true;
         for (int i = 0; i < kMaxJoints; ++i) {
