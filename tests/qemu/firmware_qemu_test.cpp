@@ -68,7 +68,9 @@ class FirmwareOnQemu : public ::testing::Test {
     ASSERT_TRUE(banner_.has_value()) << "no READY banner from " << elf_ << " within 10 s";
   }
 
-  std::string arm(const std::string& args) const { return "arm --port " + relay_->pty_path() + " --json " + args; }
+  std::string arm(const std::string& args) const {
+    return "arm --port " + relay_->pty_path() + " --json " + args;
+  }
 
   std::unique_ptr<sg::link::ArmClient> client(sg::link::ClientOptions opt = {}) const {
     auto c = std::make_unique<sg::link::ArmClient>(relay_->pty_path(), opt);
@@ -127,12 +129,14 @@ TEST_F(FirmwareOnQemu, JointMoveArrivesThroughTheCli) {
   const json& fin = r.doc["final"];
   EXPECT_EQ(fin["state"], sg::link::state_name(armlink_ArmState_STATE_IDLE));
   ASSERT_EQ(fin["q_cmd"].size(), 6u);
-  for (size_t i = 0; i < 6; ++i) EXPECT_NEAR(fin["q_cmd"][i].get<double>(), target[i], 1e-4) << "joint " << i + 1;
+  for (size_t i = 0; i < 6; ++i)
+    EXPECT_NEAR(fin["q_cmd"][i].get<double>(), target[i], 1e-4) << "joint " << i + 1;
 
   // A second connection sees where the arm is now.
   const CliResult s = run_cli(arm("status"));
   ASSERT_EQ(s.status, 0) << s.output;
-  for (size_t i = 0; i < 6; ++i) EXPECT_NEAR(s.doc["status"]["q_cmd"][i].get<double>(), target[i], 1e-4);
+  for (size_t i = 0; i < 6; ++i)
+    EXPECT_NEAR(s.doc["status"]["q_cmd"][i].get<double>(), target[i], 1e-4);
 }
 
 TEST_F(FirmwareOnQemu, OutOfLimitMoveIsRefusedWithAReason) {
@@ -153,7 +157,8 @@ TEST_F(FirmwareOnQemu, ConfigGetReturnsTheActiveConfiguration) {
 TEST_F(FirmwareOnQemu, TelemetryStreamsDuringAMove) {
   auto c = client();
   int moving = 0;
-  c->on_telemetry([&](const armlink_Telemetry& t) { moving += t.state == armlink_ArmState_STATE_MOVING; });
+  c->on_telemetry(
+      [&](const armlink_Telemetry& t) { moving += t.state == armlink_ArmState_STATE_MOVING; });
   ASSERT_TRUE(c->move_joints({0.5, 0.4, -0.3, 0.2, 0.1, -0.2}).ok);
   const auto fin = c->wait_idle(20s);
   ASSERT_TRUE(fin.has_value());
@@ -165,21 +170,27 @@ TEST_F(FirmwareOnQemu, TelemetryStreamsDuringAMove) {
 TEST_F(FirmwareOnQemu, StopDeceleratesShortOfTheTarget) {
   auto c = client();
   ASSERT_TRUE(c->move_joints({2.0, 0, 0, 0, 0, 0}, 0.3f).ok);
-  const auto moving = wait_for(*c, [](const armlink_Telemetry& t) { return t.q_cmd[0] > 0.1f; }, 10s);
+  const auto moving = wait_for(
+      *c, [](const armlink_Telemetry& t) { return t.q_cmd[0] > 0.1f; }, 10s);
   ASSERT_GT(moving.q_cmd[0], 0.1f);
   ASSERT_TRUE(c->stop().ok);
-  const auto rest = wait_for(*c, [](const armlink_Telemetry& t) { return t.state == armlink_ArmState_STATE_STOPPED; }, 10s);
+  const auto rest = wait_for(
+      *c, [](const armlink_Telemetry& t) { return t.state == armlink_ArmState_STATE_STOPPED; },
+      10s);
   EXPECT_EQ(rest.state, armlink_ArmState_STATE_STOPPED);
   EXPECT_LT(rest.q_cmd[0], 1.9f) << "a stop must not run on to the target";
-  EXPECT_GE(rest.q_cmd[0], moving.q_cmd[0]) << "a controlled stop decelerates forward, it does not jump back";
+  EXPECT_GE(rest.q_cmd[0], moving.q_cmd[0])
+      << "a controlled stop decelerates forward, it does not jump back";
 }
 
 TEST_F(FirmwareOnQemu, EmergencyStopHoldsAndRefusesMotionUntilReset) {
   auto c = client();
   ASSERT_TRUE(c->move_joints({0, 1.5, 0, 0, 0, 0}, 0.3f).ok);
-  wait_for(*c, [](const armlink_Telemetry& t) { return t.q_cmd[1] > 0.1f; }, 10s);
+  wait_for(
+      *c, [](const armlink_Telemetry& t) { return t.q_cmd[1] > 0.1f; }, 10s);
   ASSERT_TRUE(c->estop().ok);
-  const auto held = wait_for(*c, [](const armlink_Telemetry& t) { return t.state == armlink_ArmState_STATE_ESTOP; }, 5s);
+  const auto held = wait_for(
+      *c, [](const armlink_Telemetry& t) { return t.state == armlink_ArmState_STATE_ESTOP; }, 5s);
   ASSERT_EQ(held.state, armlink_ArmState_STATE_ESTOP);
   std::this_thread::sleep_for(300ms);
   const auto later = c->status();
@@ -202,9 +213,12 @@ TEST_F(FirmwareOnQemu, HostSilenceStopsTheArm) {
   opt.mcu_silence_ms = 5000;
   auto c = client(opt);
   ASSERT_TRUE(c->move_joints({0, 0, 2.0, 0, 0, 0}, 0.3f).ok);
-  wait_for(*c, [](const armlink_Telemetry& t) { return t.q_cmd[2] > 0.1f; }, 10s);
+  wait_for(
+      *c, [](const armlink_Telemetry& t) { return t.q_cmd[2] > 0.1f; }, 10s);
   relay_->mute_host(true);  // the host falls silent; the MCU still talks
-  const auto stopped = wait_for(*c, [](const armlink_Telemetry& t) { return t.state == armlink_ArmState_STATE_STOPPED; }, 10s);
+  const auto stopped = wait_for(
+      *c, [](const armlink_Telemetry& t) { return t.state == armlink_ArmState_STATE_STOPPED; },
+      10s);
   EXPECT_EQ(stopped.state, armlink_ArmState_STATE_STOPPED);
   EXPECT_EQ(stopped.fault, armlink_FaultCode_FAULT_HOST_TIMEOUT);
   EXPECT_LT(stopped.q_cmd[2], 1.9f);
@@ -213,8 +227,9 @@ TEST_F(FirmwareOnQemu, HostSilenceStopsTheArm) {
 
 TEST_F(FirmwareOnQemu, HostKilledMidMoveTheArmStopsOnItsOwn) {
   // A real host process, killed without a word in the middle of a slow move.
-  sg::test::ChildProcess host({sg::test::bin_path("stereograsp").string(), "arm", "--port", relay_->pty_path(),
-                               "move-joints", "2.0", "0", "0", "0", "0", "0", "--speed", "0.2", "--wait"});
+  sg::test::ChildProcess host({sg::test::bin_path("stereograsp").string(), "arm", "--port",
+                               relay_->pty_path(), "move-joints", "2.0", "0", "0", "0", "0", "0",
+                               "--speed", "0.2", "--wait"});
   ASSERT_NE(host.read_line(10s).find("connected"), std::string::npos);
   std::this_thread::sleep_for(500ms);
   const double killed_at = relay_->elapsed_s();
@@ -247,7 +262,8 @@ TEST_F(FirmwareOnQemu, NoisyLineNeverExecutesACorruptOrDuplicateCommand) {
   opt.max_tries = 40;
   auto c = client(opt);
   const std::vector<std::vector<float>> moves = {
-      {0.1f, 0, 0, 0, 0, 0}, {0.1f, 0.2f, 0, 0, 0, 0}, {0, 0.2f, 0.3f, 0, 0, 0}, {0, 0, 0.3f, 0.1f, 0, 0},
+      {0.1f, 0, 0, 0, 0, 0},           {0.1f, 0.2f, 0, 0, 0, 0},
+      {0, 0.2f, 0.3f, 0, 0, 0},        {0, 0, 0.3f, 0.1f, 0, 0},
       {0.2f, -0.1f, 0.1f, 0, 0.2f, 0}, {-0.1f, 0.1f, 0.2f, 0.1f, 0, 0.3f}};
   for (const auto& q : moves) {
     const sg::link::Result r = c->move_joints(q);
@@ -257,11 +273,13 @@ TEST_F(FirmwareOnQemu, NoisyLineNeverExecutesACorruptOrDuplicateCommand) {
   relay_->set_faults({});
   const auto t = c->status();
   ASSERT_TRUE(t.has_value());
-  for (int i = 0; i < 6; ++i) EXPECT_NEAR(t->q_cmd[i], moves.back()[size_t(i)], 1e-4f) << "joint " << i + 1;
+  for (int i = 0; i < 6; ++i)
+    EXPECT_NEAR(t->q_cmd[i], moves.back()[size_t(i)], 1e-4f) << "joint " << i + 1;
   EXPECT_EQ(t->executed, c->commands_sent()) << "every command executed exactly once";
   EXPECT_EQ(t->command_digest, c->command_digest()) << "and uncorrupted";
   const sg::test::RelayStats s = relay_->stats();
-  EXPECT_GT(s.dropped + s.flipped + s.inserted, 0u) << "the relay must actually have injected faults";
+  EXPECT_GT(s.dropped + s.flipped + s.inserted, 0u)
+      << "the relay must actually have injected faults";
 }
 
 }  // namespace

@@ -35,7 +35,8 @@ namespace {
 
 std::filesystem::path make_temp_dir() {
   std::string tmpl = (std::filesystem::temp_directory_path() / "sg-qemu-XXXXXX").string();
-  if (::mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp failed: " + std::string(std::strerror(errno)));
+  if (::mkdtemp(tmpl.data()) == nullptr)
+    throw std::runtime_error("mkdtemp failed: " + std::string(std::strerror(errno)));
   return tmpl;
 }
 
@@ -57,20 +58,22 @@ pid_t spawn(const std::vector<std::string>& argv, int stdout_fd) {
 }
 
 std::vector<std::string> base_args(const std::filesystem::path& elf) {
-  return {"qemu-system-arm", "-M", "netduinoplus2", "-display", "none", "-monitor", "none",
-          "-kernel", elf.string()};
+  return {"qemu-system-arm", "-M",   "netduinoplus2", "-display",  "none",
+          "-monitor",        "none", "-kernel",       elf.string()};
 }
 
 }  // namespace
 
-QemuMachine::QemuMachine(const std::filesystem::path& elf, const std::vector<std::string>& extra_args) {
-  if (!std::filesystem::exists(elf)) throw std::runtime_error("firmware not found: " + elf.string());
+QemuMachine::QemuMachine(const std::filesystem::path& elf,
+                         const std::vector<std::string>& extra_args) {
+  if (!std::filesystem::exists(elf))
+    throw std::runtime_error("firmware not found: " + elf.string());
   dir_ = make_temp_dir();
   const std::string sock_path = (dir_ / "usart1.sock").string();
   std::vector<std::string> argv = base_args(elf);
-  for (const std::string& a : {std::string("-chardev"),
-                               "socket,id=usart1,path=" + sock_path + ",server=on,wait=on",
-                               std::string("-serial"), std::string("chardev:usart1")})
+  for (const std::string& a :
+       {std::string("-chardev"), "socket,id=usart1,path=" + sock_path + ",server=on,wait=on",
+        std::string("-serial"), std::string("chardev:usart1")})
     argv.push_back(a);
   argv.insert(argv.end(), extra_args.begin(), extra_args.end());
   pid_ = spawn(argv, -1);
@@ -84,7 +87,8 @@ QemuMachine::QemuMachine(const std::filesystem::path& elf, const std::vector<std
     if (::connect(sock_, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0) return;
     ::close(sock_);
     sock_ = -1;
-    if (!running()) throw std::runtime_error("qemu-system-arm exited before opening its serial socket");
+    if (!running())
+      throw std::runtime_error("qemu-system-arm exited before opening its serial socket");
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   throw std::runtime_error("qemu-system-arm did not open its serial socket within 20 s");
@@ -121,13 +125,15 @@ GuestRun run_semihosting_guest(const std::filesystem::path& elf, std::chrono::se
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error("pipe failed");
   std::vector<std::string> argv = base_args(elf);
-  for (const char* a : {"-serial", "null", "-semihosting-config", "enable=on,target=native"}) argv.push_back(a);
+  for (const char* a : {"-serial", "null", "-semihosting-config", "enable=on,target=native"})
+    argv.push_back(a);
   const pid_t pid = spawn(argv, fds[1]);
   ::close(fds[1]);
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   char buf[512];
   for (;;) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        deadline - std::chrono::steady_clock::now());
     if (left.count() <= 0) break;
     pollfd p{fds[0], POLLIN, 0};
     if (::poll(&p, 1, int(left.count())) <= 0) break;
@@ -154,7 +160,8 @@ GuestRun run_semihosting_guest(const std::filesystem::path& elf, std::chrono::se
 SerialRelay::SerialRelay(int mcu_fd, uint32_t seed) : mcu_fd_(mcu_fd), rng_(seed) {
   master_ = ::posix_openpt(O_RDWR | O_NOCTTY | O_CLOEXEC);
   if (master_ < 0 || ::grantpt(master_) != 0 || ::unlockpt(master_) != 0)
-    throw std::runtime_error("cannot create a pseudo-terminal: " + std::string(std::strerror(errno)));
+    throw std::runtime_error("cannot create a pseudo-terminal: " +
+                             std::string(std::strerror(errno)));
   pty_path_ = ::ptsname(master_);
   // Raw from the start, so that nothing the relay writes is echoed back before a client
   // configures the port.
@@ -181,7 +188,9 @@ void SerialRelay::set_faults(const LineFaults& f) {
   faults_ = f;
 }
 
-void SerialRelay::mute_host(bool on) { mute_ = on; }
+void SerialRelay::mute_host(bool on) {
+  mute_ = on;
+}
 
 RelayStats SerialRelay::stats() const {
   std::lock_guard<std::mutex> lk(mu_);
@@ -257,14 +266,17 @@ void SerialRelay::loop() {
       for (ssize_t i = 0; i < n; ++i) {
         if (!banner_watch.push(buf[size_t(i)])) continue;
         armlink_Packet pk = armlink_Packet_init_zero;
-        if (!armlink::packet_from_payload(banner_watch.payload(), banner_watch.size(), &pk)) continue;
+        if (!armlink::packet_from_payload(banner_watch.payload(), banner_watch.size(), &pk))
+          continue;
         std::lock_guard<std::mutex> lk(mu_);
-        if (pk.which_body == armlink_Packet_hello_reply_tag && pk.body.hello_reply.session_id == 0) {
+        if (pk.which_body == armlink_Packet_hello_reply_tag &&
+            pk.body.hello_reply.session_id == 0) {
           last_banner_ = pk.body.hello_reply;
           ++stats_.ready_banners;
           cv_.notify_all();
         } else if (pk.which_body == armlink_Packet_reply_tag &&
-                   pk.body.reply.which_body == armlink_Reply_telemetry_tag && telemetry_.size() < 20000) {
+                   pk.body.reply.which_body == armlink_Reply_telemetry_tag &&
+                   telemetry_.size() < 20000) {
           telemetry_.push_back({elapsed_s(), pk.body.reply.body.telemetry});
         }
       }

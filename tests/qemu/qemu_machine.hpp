@@ -38,7 +38,8 @@ class QemuMachine {
  public:
   // Starts qemu-system-arm -M netduinoplus2 -kernel elf with USART1 on a unix socket and
   // connects to it (which starts the guest). Throws std::runtime_error on failure.
-  explicit QemuMachine(const std::filesystem::path& elf, const std::vector<std::string>& extra_args = {});
+  explicit QemuMachine(const std::filesystem::path& elf,
+                       const std::vector<std::string>& extra_args = {});
   ~QemuMachine();
   QemuMachine(const QemuMachine&) = delete;
   QemuMachine& operator=(const QemuMachine&) = delete;
@@ -93,7 +94,7 @@ class SerialRelay {
   double elapsed_s() const;
 
   void set_faults(const LineFaults& f);  // both directions
-  void mute_host(bool on);               // host -> MCU bytes are swallowed (the host "falls silent")
+  void mute_host(bool on);  // host -> MCU bytes are swallowed (the host "falls silent")
   RelayStats stats() const;
 
  private:

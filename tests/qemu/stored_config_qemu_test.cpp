@@ -29,7 +29,8 @@ std::vector<uint8_t> config_record(const armfw::ArmConfig& cfg) {
   payload.resize(os.bytes_written);
   const uint32_t magic = 0x47464341u, version = 1, length = uint32_t(payload.size());
   const uint32_t crc = armlink::crc32c(payload.data(), payload.size());
-  const uint32_t words[4] = {magic, version | (length << 16), crc, ~(magic ^ (version << 16) ^ length ^ crc)};
+  const uint32_t words[4] = {magic, version | (length << 16), crc,
+                             ~(magic ^ (version << 16) ^ length ^ crc)};
   std::vector<uint8_t> rec(sizeof words + payload.size());
   std::memcpy(rec.data(), words, sizeof words);
   std::memcpy(rec.data() + sizeof words, payload.data(), payload.size());
@@ -44,7 +45,8 @@ class StoredConfigOnQemu : public ::testing::Test {
     if (!std::filesystem::exists(elf_))
       GTEST_SKIP() << "SKIPPED: firmware ELF not found at " << elf_
                    << " (build the stm32f4 preset, or set SG_FIRMWARE_ELF)";
-    file_ = std::filesystem::temp_directory_path() / ("sg-config-record-" + std::to_string(::getpid()) + ".bin");
+    file_ = std::filesystem::temp_directory_path() /
+            ("sg-config-record-" + std::to_string(::getpid()) + ".bin");
   }
   void TearDown() override {
     std::error_code ec;
@@ -53,8 +55,10 @@ class StoredConfigOnQemu : public ::testing::Test {
 
   // Boots the firmware with `record` in the configuration sector; returns the READY banner.
   armlink_HelloReply boot_with(const std::vector<uint8_t>& record) {
-    std::ofstream(file_, std::ios::binary).write(reinterpret_cast<const char*>(record.data()), std::streamsize(record.size()));
-    sg::test::QemuMachine m(elf_, {"-device", "loader,file=" + file_.string() + ",addr=0x080E0000,force-raw=on"});
+    std::ofstream(file_, std::ios::binary)
+        .write(reinterpret_cast<const char*>(record.data()), std::streamsize(record.size()));
+    sg::test::QemuMachine m(
+        elf_, {"-device", "loader,file=" + file_.string() + ",addr=0x080E0000,force-raw=on"});
     sg::test::SerialRelay relay(m.serial_fd());
     auto banner = relay.wait_ready(10s);
     EXPECT_TRUE(banner.has_value());

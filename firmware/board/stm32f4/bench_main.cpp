@@ -32,7 +32,9 @@ int semihost(int op, const void* arg) {
   asm volatile("bkpt 0xAB" : "+r"(r0) : "r"(r1) : "memory");
   return r0;
 }
-void put(const char* s) { semihost(0x04, s); }
+void put(const char* s) {
+  semihost(0x04, s);
+}
 [[noreturn]] void exit_with(uint32_t code) {
   const uint32_t block[2] = {0x20026u, code};
   semihost(0x20, block);
@@ -47,12 +49,16 @@ inline uint32_t now() {
   asm volatile("" ::: "memory");
   return v;
 }
-inline uint32_t elapsed(uint32_t t0, uint32_t t1) { return (t0 - t1) & 0xFFFFFFu; }  // counts down
+inline uint32_t elapsed(uint32_t t0, uint32_t t1) {
+  return (t0 - t1) & 0xFFFFFFu;
+}  // counts down
 
 // Ticks -> instructions (QEMU icount) or cycles (silicon): scaled by the calibration.
 uint64_t g_cal_instr = 1, g_cal_ticks = 1;
 uint32_t g_overhead = 0;
-uint32_t to_instr(uint64_t ticks) { return uint32_t((ticks * g_cal_instr + g_cal_ticks / 2) / g_cal_ticks); }
+uint32_t to_instr(uint64_t ticks) {
+  return uint32_t((ticks * g_cal_instr + g_cal_ticks / 2) / g_cal_ticks);
+}
 
 __attribute__((noinline)) void spin(uint32_t n) {  // exactly 2 instructions per iteration
   asm volatile(
@@ -94,8 +100,8 @@ struct Stat {
 
 void report(const char* name, const Stat& s) {
   char line[128];
-  std::snprintf(line, sizeof line, "cost %s reps=%u mean=%u max=%u mean_ticks=%u\n", name, unsigned(s.n),
-                unsigned(to_instr(s.n ? s.sum / s.n : 0)), unsigned(to_instr(s.max)),
+  std::snprintf(line, sizeof line, "cost %s reps=%u mean=%u max=%u mean_ticks=%u\n", name,
+                unsigned(s.n), unsigned(to_instr(s.n ? s.sum / s.n : 0)), unsigned(to_instr(s.max)),
                 unsigned(s.n ? s.sum / s.n : 0));
   put(line);
 }
@@ -109,11 +115,13 @@ void report_value(const char* name, float v) {
 // Joint configurations spread over the desktop arm's workspace (rad).
 constexpr int kPoses = 24;
 void test_q(int k, float q[armfw::kMaxJoints]) {
-  for (int i = 0; i < armfw::kMaxJoints; ++i) q[i] = 0.9f * std::sin(0.7f * float(k + 1) * float(i + 1) + 0.3f * float(k));
+  for (int i = 0; i < armfw::kMaxJoints; ++i)
+    q[i] = 0.9f * std::sin(0.7f * float(k + 1) * float(i + 1) + 0.3f * float(k));
 }
 
 template <class T>
-void bench_ik(const armfw::ArmConfig& cfg, const char* solve_name, const char* best_name, float* max_residual) {
+void bench_ik(const armfw::ArmConfig& cfg, const char* solve_name, const char* best_name,
+              float* max_residual) {
   armfw::ArmModel<T> m;
   m.load(cfg);
   Stat solve, both;
@@ -190,7 +198,8 @@ void bench_libm() {
   volatile float sink = 0;
   for (int k = 0; k < 100; ++k) {
     float x = 0.37f * float(k) - 18.0f, y = 0.11f * float(k) + 0.5f, r;
-    // Register barriers: the argument is made after the first read, the result used before the second.
+    // Register barriers: the argument is made after the first read, the result used before the
+    // second.
     uint32_t t0 = now();
     asm volatile("" : "+t"(x), "+t"(y));
     r = std::atan2(y, x);
@@ -223,7 +232,9 @@ class NullHal final : public armfw::Hal {
   void set_servo_pulses(const float*) override {}
 };
 
-size_t frame_of(const armlink_Packet& p, uint8_t* out, size_t cap) { return armlink::packet_to_frame(p, out, cap); }
+size_t frame_of(const armlink_Packet& p, uint8_t* out, size_t cap) {
+  return armlink::packet_to_frame(p, out, cap);
+}
 
 void bench_frames_and_loop() {
   static uint8_t frame[armlink::kMaxFrame];
@@ -243,7 +254,8 @@ void bench_frames_and_loop() {
     const uint32_t t0 = now();
     bool got = false;
     for (size_t i = 0; i < n; ++i)
-      if (deframer.push(frame[i])) got = armlink::packet_from_payload(deframer.payload(), deframer.size(), &out);
+      if (deframer.push(frame[i]))
+        got = armlink::packet_from_payload(deframer.payload(), deframer.size(), &out);
     const uint32_t t1 = now();
     decode.add(elapsed(t0, t1));
     asm volatile("" ::"r"(got) : "memory");
@@ -312,7 +324,8 @@ int main() {
   const armfw::ArmConfig cfg = armfw::default_arm_config();
   float residual_f = 0;
   bench_ik<float>(cfg, "ik_all_branches_float", "ik_all_branches_and_choice_float", &residual_f);
-  bench_ik<double>(cfg, "ik_all_branches_double_softfp", "ik_all_branches_and_choice_double_softfp", nullptr);
+  bench_ik<double>(cfg, "ik_all_branches_double_softfp", "ik_all_branches_and_choice_double_softfp",
+                   nullptr);
   report_value("ik_fk_residual_max_um_float", residual_f * 1e6f);
   bench_libm();
   bench_trajectory(cfg);

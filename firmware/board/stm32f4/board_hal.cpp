@@ -10,7 +10,9 @@
 
 namespace armfw_board {
 
-size_t BoardHal::serial_write(const uint8_t* data, size_t n) { return usart1_write(data, n); }
+size_t BoardHal::serial_write(const uint8_t* data, size_t n) {
+  return usart1_write(data, n);
+}
 
 void BoardHal::set_servo_pulses(const float pulse_us[armfw::kServoChannels]) {
   static_assert(armfw::kServoChannels == kPwmChannels);
@@ -21,9 +23,13 @@ void BoardHal::set_servo_pulses(const float pulse_us[armfw::kServoChannels]) {
   pwm_set_us(pulse_us);
 }
 
-bool BoardHal::persist_config(const uint8_t* blob, size_t n) { return config_store_save(blob, n); }
+bool BoardHal::persist_config(const uint8_t* blob, size_t n) {
+  return config_store_save(blob, n);
+}
 
-void BoardHal::set_servo_rate(uint32_t rate_hz) { rate_hz_ = rate_hz; }
+void BoardHal::set_servo_rate(uint32_t rate_hz) {
+  rate_hz_ = rate_hz;
+}
 
 // The stored blob is the configuration in its wire form (a nanopb-encoded armlink.ArmConfig),
 // so the board decodes it with the very code that accepts SetConfig.

@@ -18,9 +18,9 @@ enum class ClockSource : uint8_t { PllFromHse, PllFromHsi, Hsi, NotModelled };
 
 struct Clocks {
   uint32_t sysclk_hz = 16'000'000;
-  uint32_t apb1_hz = 16'000'000;       // TIM2..TIM7 run at 2x this when APB1 is divided
+  uint32_t apb1_hz = 16'000'000;  // TIM2..TIM7 run at 2x this when APB1 is divided
   uint32_t apb1_timer_hz = 16'000'000;
-  uint32_t apb2_hz = 16'000'000;       // USART1
+  uint32_t apb2_hz = 16'000'000;  // USART1
   ClockSource source = ClockSource::Hsi;
 };
 

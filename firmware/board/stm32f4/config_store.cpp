@@ -25,7 +25,9 @@ bool wait_not_busy() {
   return false;
 }
 
-bool wait_idle() { return wait_not_busy() && (stm32::FLASH()->SR & stm32::FLASH_SR_ERRORS) == 0; }
+bool wait_idle() {
+  return wait_not_busy() && (stm32::FLASH()->SR & stm32::FLASH_SR_ERRORS) == 0;
+}
 
 bool program_word(uint32_t addr, uint32_t value) {
   stm32::FLASH()->CR = stm32::FLASH_CR_PSIZE_x32 | stm32::FLASH_CR_PG;
@@ -59,7 +61,8 @@ bool erase_and_program(const ConfigRecordHeader& h, const uint8_t* blob, size_t 
 }  // namespace
 
 ConfigRecordHeader config_record_header(const uint8_t* payload, size_t n) {
-  ConfigRecordHeader h{kConfigMagic, kConfigFormatVersion, uint16_t(n), armlink::crc32c(payload, n), 0};
+  ConfigRecordHeader h{kConfigMagic, kConfigFormatVersion, uint16_t(n), armlink::crc32c(payload, n),
+                       0};
   h.check = header_check(h);
   return h;
 }

@@ -96,11 +96,16 @@ int format(char* buf, size_t cap, const char* fmt, va_list ap) {
     }
     Spec s;
     for (++p;; ++p) {
-      if (*p == '-') s.left = true;
-      else if (*p == '0') s.zero = true;
-      else if (*p == '+') s.plus = true;
-      else if (*p == ' ') s.space = true;
-      else break;
+      if (*p == '-')
+        s.left = true;
+      else if (*p == '0')
+        s.zero = true;
+      else if (*p == '+')
+        s.plus = true;
+      else if (*p == ' ')
+        s.space = true;
+      else
+        break;
     }
     if (*p == '*') {
       s.width = va_arg(ap, int);
@@ -118,15 +123,21 @@ int format(char* buf, size_t cap, const char* fmt, va_list ap) {
     int lng = 0;  // 0 int, 1 long, 2 long long, 3 size_t/intmax
     for (;; ++p) {
       if (*p == 'h') continue;
-      if (*p == 'l') ++lng;
-      else if (*p == 'z' || *p == 'j' || *p == 't') lng = 3;
-      else break;
+      if (*p == 'l')
+        ++lng;
+      else if (*p == 'z' || *p == 'j' || *p == 't')
+        lng = 3;
+      else
+        break;
     }
     if (*p == '\0') break;
     switch (*p) {
       case 'd':
       case 'i': {
-        int64_t v = lng == 2 ? va_arg(ap, long long) : lng == 1 ? va_arg(ap, long) : lng == 3 ? int64_t(va_arg(ap, ptrdiff_t)) : va_arg(ap, int);
+        int64_t v = lng == 2   ? va_arg(ap, long long)
+                    : lng == 1 ? va_arg(ap, long)
+                    : lng == 3 ? int64_t(va_arg(ap, ptrdiff_t))
+                               : va_arg(ap, int);
         const char* sign = v < 0 ? "-" : (s.plus ? "+" : (s.space ? " " : ""));
         emit_uint(o, s, v < 0 ? uint64_t(-(v + 1)) + 1 : uint64_t(v), 10, false, sign);
         break;
@@ -134,7 +145,10 @@ int format(char* buf, size_t cap, const char* fmt, va_list ap) {
       case 'u':
       case 'x':
       case 'X': {
-        uint64_t v = lng == 2 ? va_arg(ap, unsigned long long) : lng == 1 ? va_arg(ap, unsigned long) : lng == 3 ? uint64_t(va_arg(ap, size_t)) : va_arg(ap, unsigned);
+        uint64_t v = lng == 2   ? va_arg(ap, unsigned long long)
+                     : lng == 1 ? va_arg(ap, unsigned long)
+                     : lng == 3 ? uint64_t(va_arg(ap, size_t))
+                                : va_arg(ap, unsigned);
         emit_uint(o, s, v, *p == 'u' ? 10 : 16, *p == 'X', "");
         break;
       }
@@ -177,7 +191,9 @@ int format(char* buf, size_t cap, const char* fmt, va_list ap) {
 
 }  // namespace
 
-extern "C" int vsnprintf(char* buf, size_t cap, const char* fmt, va_list ap) { return format(buf, cap, fmt, ap); }
+extern "C" int vsnprintf(char* buf, size_t cap, const char* fmt, va_list ap) {
+  return format(buf, cap, fmt, ap);
+}
 
 extern "C" int snprintf(char* buf, size_t cap, const char* fmt, ...) {
   va_list ap;

@@ -42,6 +42,8 @@ void iwdg_start(uint32_t timeout_ms) {
   iwdg_set_timeout_ms(timeout_ms);
 }
 
-void iwdg_refresh() { stm32::IWDG()->KR = stm32::IWDG_KEY_RELOAD; }
+void iwdg_refresh() {
+  stm32::IWDG()->KR = stm32::IWDG_KEY_RELOAD;
+}
 
 }  // namespace armfw_board

@@ -128,31 +128,77 @@ constexpr uint32_t kCPACR = 0xE000ED88u;  // coprocessor access control (CP10/CP
 constexpr int USART1_IRQn = 37;
 
 // ---- Peripheral base addresses (RM0090 table 1) ----------------------------------------------
-inline RCC_Regs* RCC() { return reinterpret_cast<RCC_Regs*>(0x40023800u); }
-inline PWR_Regs* PWR() { return reinterpret_cast<PWR_Regs*>(0x40007000u); }
-inline FLASH_Regs* FLASH() { return reinterpret_cast<FLASH_Regs*>(0x40023C00u); }
-inline GPIO_Regs* GPIOA() { return reinterpret_cast<GPIO_Regs*>(0x40020000u); }
-inline GPIO_Regs* GPIOB() { return reinterpret_cast<GPIO_Regs*>(0x40020400u); }
-inline GPIO_Regs* GPIOC() { return reinterpret_cast<GPIO_Regs*>(0x40020800u); }
-inline GPIO_Regs* GPIOD() { return reinterpret_cast<GPIO_Regs*>(0x40020C00u); }
-inline USART_Regs* USART1() { return reinterpret_cast<USART_Regs*>(0x40011000u); }
-inline TIM_Regs* TIM3() { return reinterpret_cast<TIM_Regs*>(0x40000400u); }
-inline TIM_Regs* TIM4() { return reinterpret_cast<TIM_Regs*>(0x40000800u); }
-inline IWDG_Regs* IWDG() { return reinterpret_cast<IWDG_Regs*>(0x40003000u); }
-inline SysTick_Regs* SysTick() { return reinterpret_cast<SysTick_Regs*>(0xE000E010u); }
-inline SCB_Regs* SCB() { return reinterpret_cast<SCB_Regs*>(0xE000ED00u); }
-inline NVIC_Regs* NVIC() { return reinterpret_cast<NVIC_Regs*>(0xE000E100u); }
+inline RCC_Regs* RCC() {
+  return reinterpret_cast<RCC_Regs*>(0x40023800u);
+}
+inline PWR_Regs* PWR() {
+  return reinterpret_cast<PWR_Regs*>(0x40007000u);
+}
+inline FLASH_Regs* FLASH() {
+  return reinterpret_cast<FLASH_Regs*>(0x40023C00u);
+}
+inline GPIO_Regs* GPIOA() {
+  return reinterpret_cast<GPIO_Regs*>(0x40020000u);
+}
+inline GPIO_Regs* GPIOB() {
+  return reinterpret_cast<GPIO_Regs*>(0x40020400u);
+}
+inline GPIO_Regs* GPIOC() {
+  return reinterpret_cast<GPIO_Regs*>(0x40020800u);
+}
+inline GPIO_Regs* GPIOD() {
+  return reinterpret_cast<GPIO_Regs*>(0x40020C00u);
+}
+inline USART_Regs* USART1() {
+  return reinterpret_cast<USART_Regs*>(0x40011000u);
+}
+inline TIM_Regs* TIM3() {
+  return reinterpret_cast<TIM_Regs*>(0x40000400u);
+}
+inline TIM_Regs* TIM4() {
+  return reinterpret_cast<TIM_Regs*>(0x40000800u);
+}
+inline IWDG_Regs* IWDG() {
+  return reinterpret_cast<IWDG_Regs*>(0x40003000u);
+}
+inline SysTick_Regs* SysTick() {
+  return reinterpret_cast<SysTick_Regs*>(0xE000E010u);
+}
+inline SCB_Regs* SCB() {
+  return reinterpret_cast<SCB_Regs*>(0xE000ED00u);
+}
+inline NVIC_Regs* NVIC() {
+  return reinterpret_cast<NVIC_Regs*>(0xE000E100u);
+}
 
-inline void nvic_enable(int irq) { NVIC()->ISER[irq >> 5] = 1u << (irq & 31); }
-inline void nvic_disable(int irq) { NVIC()->ICER[irq >> 5] = 1u << (irq & 31); }
-inline void nvic_set_pending(int irq) { NVIC()->ISPR[irq >> 5] = 1u << (irq & 31); }
-inline void nvic_set_priority(int irq, uint8_t prio) { NVIC()->IP[irq] = uint8_t(prio << 4); }
+inline void nvic_enable(int irq) {
+  NVIC()->ISER[irq >> 5] = 1u << (irq & 31);
+}
+inline void nvic_disable(int irq) {
+  NVIC()->ICER[irq >> 5] = 1u << (irq & 31);
+}
+inline void nvic_set_pending(int irq) {
+  NVIC()->ISPR[irq >> 5] = 1u << (irq & 31);
+}
+inline void nvic_set_priority(int irq, uint8_t prio) {
+  NVIC()->IP[irq] = uint8_t(prio << 4);
+}
 
-inline void disable_irq() { asm volatile("cpsid i" ::: "memory"); }
-inline void enable_irq() { asm volatile("cpsie i" ::: "memory"); }
-inline void wait_for_interrupt() { asm volatile("wfi" ::: "memory"); }
-inline void dsb() { asm volatile("dsb 0xF" ::: "memory"); }
-inline void isb() { asm volatile("isb 0xF" ::: "memory"); }
+inline void disable_irq() {
+  asm volatile("cpsid i" ::: "memory");
+}
+inline void enable_irq() {
+  asm volatile("cpsie i" ::: "memory");
+}
+inline void wait_for_interrupt() {
+  asm volatile("wfi" ::: "memory");
+}
+inline void dsb() {
+  asm volatile("dsb 0xF" ::: "memory");
+}
+inline void isb() {
+  asm volatile("isb 0xF" ::: "memory");
+}
 
 // Saves PRIMASK, masks interrupts; the destructor restores it (nesting-safe critical section).
 class IrqLock {

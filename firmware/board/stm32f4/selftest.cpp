@@ -26,7 +26,9 @@ int semihost(int op, const void* arg) {
   asm volatile("bkpt 0xAB" : "+r"(r0) : "r"(r1) : "memory");
   return r0;
 }
-void put(const char* s) { semihost(0x04, s); }
+void put(const char* s) {
+  semihost(0x04, s);
+}
 [[noreturn]] void exit_with(uint32_t code) {
   const uint32_t block[2] = {0x20026u /* ADP_Stopped_ApplicationExit */, code};
   semihost(0x20, block);
@@ -68,7 +70,8 @@ void stage_one() {
   check(std::fabs(std::sqrt(x) - 1.41421356f) < 1e-6f, "single-precision float works");
 
   const armfw_board::Clocks c = armfw_board::clock_init();
-  check(c.sysclk_hz == armfw_board::kSysclkHz, "clock_init returns (every ready-poll has a timeout)");
+  check(c.sysclk_hz == armfw_board::kSysclkHz,
+        "clock_init returns (every ready-poll has a timeout)");
   check(c.apb2_hz == c.sysclk_hz / 2 && c.apb1_timer_hz == c.sysclk_hz / 2, "bus clocks derived");
 
   armfw_board::systick_init(c.sysclk_hz);
@@ -79,7 +82,8 @@ void stage_one() {
 
   armfw_board::usart1_init(c.apb2_hz, armfw_board::kUsartBaud);
   const uint8_t hello[] = "armfw-selftest usart1\n";
-  check(armfw_board::usart1_write(hello, sizeof hello - 1) == sizeof hello - 1, "usart1 accepts TX bytes");
+  check(armfw_board::usart1_write(hello, sizeof hello - 1) == sizeof hello - 1,
+        "usart1 accepts TX bytes");
   for (int i = 0; i < 5 && !armfw_board::usart1_tx_idle(); ++i) stm32::wait_for_interrupt();
   check(armfw_board::usart1_tx_idle(), "usart1 TX ring drained by the interrupt");
 
@@ -94,15 +98,19 @@ void stage_one() {
 
   uint8_t rec[sizeof(armfw_board::ConfigRecordHeader) + 8];
   const uint8_t payload[8] = {1, 2, 3, 4, 5, 6, 7, 8};
-  const armfw_board::ConfigRecordHeader h = armfw_board::config_record_header(payload, sizeof payload);
+  const armfw_board::ConfigRecordHeader h =
+      armfw_board::config_record_header(payload, sizeof payload);
   std::memcpy(rec, &h, sizeof h);
   std::memcpy(rec + sizeof h, payload, sizeof payload);
-  check(armfw_board::config_record_check(rec, sizeof rec) == 8, "config record accepted when intact");
+  check(armfw_board::config_record_check(rec, sizeof rec) == 8,
+        "config record accepted when intact");
   rec[sizeof h + 3] ^= 0x10;
-  check(armfw_board::config_record_check(rec, sizeof rec) == -1, "config record refused on a payload CRC error");
+  check(armfw_board::config_record_check(rec, sizeof rec) == -1,
+        "config record refused on a payload CRC error");
   rec[sizeof h + 3] ^= 0x10;
   rec[4] = uint8_t(armfw_board::kConfigFormatVersion + 1);
-  check(armfw_board::config_record_check(rec, sizeof rec) == -1, "config record refused for another format version");
+  check(armfw_board::config_record_check(rec, sizeof rec) == -1,
+        "config record refused for another format version");
   check(armfw_board::config_record_check(rec, 10) == -1, "config record refused when truncated");
   check(!armfw_board::config_store_save(payload, 0), "empty configuration refused");
 

@@ -32,7 +32,9 @@ void SysTick_Handler() __attribute__((weak, nothrow, alias("Default_Handler")));
 void USART1_IRQHandler() __attribute__((weak, nothrow, alias("Default_Handler")));
 
 // A pure virtual call can only come from a corrupted object: treat it as a fault.
-void __cxa_pure_virtual() { fault_entry(nullptr, armfw_board::kFaultKindPureVirtual); }
+void __cxa_pure_virtual() {
+  fault_entry(nullptr, armfw_board::kFaultKindPureVirtual);
+}
 }
 
 namespace {
@@ -40,7 +42,8 @@ using Handler = void (*)();
 constexpr int kIrqCount = 82;  // STM32F405/407: IRQ 0 (WWDG) .. 81 (FPU)
 }  // namespace
 
-extern "C" __attribute__((section(".isr_vector"), used)) const Handler g_vector_table[16 + kIrqCount] = {
+extern "C" __attribute__((section(".isr_vector"), used))
+const Handler g_vector_table[16 + kIrqCount] = {
     reinterpret_cast<Handler>(&__stack_top),
     Reset_Handler,
     NMI_Handler,
@@ -48,26 +51,97 @@ extern "C" __attribute__((section(".isr_vector"), used)) const Handler g_vector_
     MemManage_Handler,
     BusFault_Handler,
     UsageFault_Handler,
-    nullptr, nullptr, nullptr, nullptr,
+    nullptr,
+    nullptr,
+    nullptr,
+    nullptr,
     SVC_Handler,
     DebugMon_Handler,
     nullptr,
     PendSV_Handler,
     SysTick_Handler,
-    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,  // IRQ 0..5
-    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,  // IRQ 6..11
-    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,  // IRQ 12..17
-    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,  // IRQ 18..23
-    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,  // IRQ 24..29
-    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,  // IRQ 30..35
-    Default_Handler, USART1_IRQHandler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,  // IRQ 36..41
-    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,  // IRQ 42..47
-    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,  // IRQ 48..53
-    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,  // IRQ 54..59
-    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,  // IRQ 60..65
-    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,  // IRQ 66..71
-    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,  // IRQ 72..77
-    Default_Handler, Default_Handler, Default_Handler, Default_Handler,  // IRQ 78..81
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,  // IRQ 0..5
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,  // IRQ 6..11
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,  // IRQ 12..17
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,  // IRQ 18..23
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,  // IRQ 24..29
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,  // IRQ 30..35
+    Default_Handler,
+    USART1_IRQHandler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,  // IRQ 36..41
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,  // IRQ 42..47
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,  // IRQ 48..53
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,  // IRQ 54..59
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,  // IRQ 60..65
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,  // IRQ 66..71
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,  // IRQ 72..77
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,  // IRQ 78..81
 };
 
 // Runs before anything else: grant CP10/CP11 full access (the FPU), then continue in C++.
@@ -95,15 +169,15 @@ extern "C" __attribute__((noreturn, used)) void reset_continue() {
 }
 
 // Each fault handler passes the stacked exception frame (MSP or PSP, per EXC_RETURN bit 2).
-#define ARMFW_FAULT_HANDLER(name, kind)                      \
-  extern "C" __attribute__((naked)) void name() {            \
-    asm volatile(                                            \
-        "tst lr, #4\n"                                       \
-        "ite eq\n"                                           \
-        "mrseq r0, msp\n"                                    \
-        "mrsne r0, psp\n"                                    \
-        "mov r1, %0\n"                                       \
-        "b fault_entry\n" ::"i"(kind));                      \
+#define ARMFW_FAULT_HANDLER(name, kind)           \
+  extern "C" __attribute__((naked)) void name() { \
+    asm volatile(                                 \
+        "tst lr, #4\n"                            \
+        "ite eq\n"                                \
+        "mrseq r0, msp\n"                         \
+        "mrsne r0, psp\n"                         \
+        "mov r1, %0\n"                            \
+        "b fault_entry\n" ::"i"(kind));           \
   }
 ARMFW_FAULT_HANDLER(HardFault_Handler, armfw_board::kFaultKindHard)
 ARMFW_FAULT_HANDLER(MemManage_Handler, armfw_board::kFaultKindMemManage)

@@ -16,8 +16,12 @@ void systick_init(uint32_t hclk_hz) {
   SysTick()->CTRL = SysTick_CTRL_CLKSOURCE | SysTick_CTRL_TICKINT | SysTick_CTRL_ENABLE;
 }
 
-uint32_t systick_ms() { return g_ms; }
+uint32_t systick_ms() {
+  return g_ms;
+}
 
 }  // namespace armfw_board
 
-extern "C" void SysTick_Handler() { armfw_board::g_ms = armfw_board::g_ms + 1; }
+extern "C" void SysTick_Handler() {
+  armfw_board::g_ms = armfw_board::g_ms + 1;
+}

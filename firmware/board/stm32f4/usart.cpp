@@ -47,13 +47,21 @@ size_t usart1_write(const uint8_t* data, size_t n) {
   return k;
 }
 
-size_t usart1_read(uint8_t* out, size_t n) { return g_rx.pop(out, n); }
+size_t usart1_read(uint8_t* out, size_t n) {
+  return g_rx.pop(out, n);
+}
 
-bool usart1_rx_empty() { return g_rx.empty(); }
+bool usart1_rx_empty() {
+  return g_rx.empty();
+}
 
-bool usart1_tx_idle() { return g_tx.empty(); }
+bool usart1_tx_idle() {
+  return g_tx.empty();
+}
 
-UsartStats usart1_stats() { return {g_rx_overruns, g_rx_errors, g_tx_dropped}; }
+UsartStats usart1_stats() {
+  return {g_rx_overruns, g_rx_errors, g_tx_dropped};
+}
 
 }  // namespace armfw_board
 
