@@ -226,14 +226,39 @@ void bench_libm() {
 }
 
 // A board that goes nowhere: the bench drives the core directly.
+// It keeps the last Nack the firmware sent, so that a refused command shows up in the output.
 class NullHal final : public armfw::Hal {
  public:
-  size_t serial_write(const uint8_t*, size_t n) override { return n; }
+  size_t serial_write(const uint8_t* data, size_t n) override {
+    for (size_t i = 0; i < n; ++i) {
+      if (!deframer_.push(data[i])) continue;
+      if (armlink::packet_from_payload(deframer_.payload(), deframer_.size(), &p_) &&
+          p_.which_body == armlink_Packet_reply_tag &&
+          p_.body.reply.which_body == armlink_Reply_nack_tag)
+        last_nack = p_.body.reply.body.nack;
+    }
+    return n;
+  }
   void set_servo_pulses(const float*) override {}
+  armlink_Nack last_nack = armlink_Nack_init_zero;
+
+ private:
+  armlink::Deframer deframer_;
+  armlink_Packet p_ = armlink_Packet_init_zero;
 };
 
 size_t frame_of(const armlink_Packet& p, uint8_t* out, size_t cap) {
   return armlink::packet_to_frame(p, out, cap);
+}
+
+// The host's heartbeat, fed between timed ticks so the host watchdog never stops the arm.
+void heartbeat(armfw::Firmware& fw, uint32_t k) {
+  if (k % 100 != 0) return;
+  static uint8_t f[64];
+  armlink_Packet hb = armlink_Packet_init_zero;
+  hb.which_body = armlink_Packet_heartbeat_tag;
+  hb.body.heartbeat.uptime_ms = k;
+  fw.on_rx(f, frame_of(hb, f, sizeof f));
 }
 
 void bench_frames_and_loop() {
@@ -292,6 +317,7 @@ void bench_frames_and_loop() {
   fw->on_rx(frame, frame_of(pk, frame, sizeof frame));
   Stat idle, moving;
   for (int k = 0; k < 200; ++k) {
+    heartbeat(*fw, uint32_t(k));
     const uint32_t t0 = now();
     fw->tick();
     idle.add(elapsed(t0, now()));
@@ -303,13 +329,80 @@ void bench_frames_and_loop() {
   pk.body.command.body.move_joints.q_count = 6;
   for (int i = 0; i < 6; ++i) pk.body.command.body.move_joints.q[i] = 0.4f - 0.1f * float(i);
   fw->on_rx(frame, frame_of(pk, frame, sizeof frame));
-  for (int k = 0; k < 1000 && fw->arm().state() == armlink_ArmState_STATE_MOVING; ++k) {
+  for (int k = 0; k < 20000 && fw->arm().state() == armlink_ArmState_STATE_MOVING; ++k) {
+    heartbeat(*fw, uint32_t(k));
     const uint32_t t0 = now();
     fw->tick();
     moving.add(elapsed(t0, now()));
   }
   report("control_tick_idle", idle);
   report("control_tick_joint_move", moving);
+
+  // The telemetry the core sends: filling it (FK of q_cmd for the TCP pose) and framing it.
+  Stat fill, encode_full;
+  for (int k = 0; k < 20; ++k) {
+    uint32_t t0 = now();
+    fw->arm().telemetry(fw->uptime_ms(), &t);
+    fill.add(elapsed(t0, now()));
+    t0 = now();
+    const size_t m = frame_of(tel, frame, sizeof frame);
+    encode_full.add(elapsed(t0, now()));
+    asm volatile("" ::"r"(m) : "memory");
+  }
+  report("telemetry_fill_core", fill);
+  report("frame_encode_telemetry_core", encode_full);
+
+  // A grasp: MoveToPose with approach, grip and retreat. The command itself (decode, every IK
+  // and both line checks up front), then the ticks of each phase.
+  armfw::ArmModel<float> model;
+  model.load(fw->arm().config());
+  const float qg[armfw::kMaxJoints] = {0.3f, 0.5f, -0.4f, 0.2f, 0.6f, -0.3f};
+  const armfw::Transform<float> T = armfw::fk_tcp(model, qg);
+  const armfw::Quat<float> o = armfw::to_quat(T.R);
+  pk = armlink_Packet_init_zero;
+  pk.seq = 2;
+  pk.which_body = armlink_Packet_command_tag;
+  pk.body.command.which_body = armlink_Command_move_to_pose_tag;
+  armlink_MoveToPose& mp = pk.body.command.body.move_to_pose;
+  mp.has_target = true;
+  mp.target.has_position = mp.target.has_orientation = true;
+  mp.target.position = {T.p.x, T.p.y, T.p.z};
+  mp.target.orientation = {o.w, o.x, o.y, o.z};
+  mp.approach = 0.04f;
+  mp.retreat = 0.05f;
+  mp.grip = true;
+  const size_t fn = frame_of(pk, frame, sizeof frame);
+  Stat command;
+  uint32_t t0 = now();
+  fw->on_rx(frame, fn);
+  command.add(elapsed(t0, now()));
+  report("move_to_pose_command", command);
+  if (fw->arm().state() != armlink_ArmState_STATE_MOVING) {
+    char why[160];
+    std::snprintf(why, sizeof why, "refused move_to_pose state=%d reason=%d detail=%s\n",
+                  int(fw->arm().state()), int(hal.last_nack.reason), hal.last_nack.detail);
+    put(why);
+  }
+  Stat phase_stat[10];
+  for (int k = 0; k < 20000 && fw->arm().state() == armlink_ArmState_STATE_MOVING; ++k) {
+    heartbeat(*fw, uint32_t(k));
+    const int ph = int(fw->arm().phase());
+    t0 = now();
+    fw->tick();
+    phase_stat[ph >= 0 && ph < 10 ? ph : 0].add(elapsed(t0, now()));
+  }
+  const char* names[10] = {nullptr,
+                           nullptr,
+                           "control_tick_grasp_to_pregrasp",
+                           "control_tick_grasp_approach",
+                           "control_tick_grasp_grip",
+                           "control_tick_grasp_retreat",
+                           nullptr,
+                           nullptr,
+                           nullptr,
+                           nullptr};
+  for (int ph = 0; ph < 10; ++ph)
+    if (names[ph] && phase_stat[ph].n) report(names[ph], phase_stat[ph]);
 }
 
 }  // namespace
