@@ -160,6 +160,8 @@ extern "C" __attribute__((noreturn, used)) void reset_continue() {
   for (uint32_t *src = &__data_load, *dst = &__data_start; dst < &__data_end;) *dst++ = *src++;
   for (uint32_t* dst = &__bss_start; dst < &__bss_end;) *dst++ = 0;
   for (InitFn* f = __init_array_start; f < __init_array_end; ++f) (*f)();
+  // Interrupts use this table even when a bootloader started us with its own in VTOR.
+  stm32::SCB()->VTOR = uint32_t(reinterpret_cast<uintptr_t>(g_vector_table));
   // Memory, bus and usage faults get their own handlers; divide by zero traps.
   stm32::SCB()->SHCSR |=
       stm32::SCB_SHCSR_MEMFAULTENA | stm32::SCB_SHCSR_BUSFAULTENA | stm32::SCB_SHCSR_USGFAULTENA;
