@@ -18,3 +18,4 @@ sg_add_gtest(qemu_firmware_test SOURCES firmware_qemu_test.cpp
 add_dependencies(qemu_firmware_test stereograsp)
 sg_add_gtest(qemu_stored_config_test SOURCES stored_config_qemu_test.cpp
   LIBS sg_qemu_harness armfw_core LABELS qemu)
+sg_add_gtest(qemu_fault_report_test SOURCES fault_report_qemu_test.cpp LIBS sg_qemu_harness sg_link LABELS qemu)
