@@ -24,7 +24,22 @@
 #include "core/kinematics/inverse.hpp"
 #include "core/motion/joint_trajectory.hpp"
 
+extern "C" uint32_t __stack_limit, __stack_top;
+
 namespace {
+
+// Stack high-water mark: paint the unused stack, later find the deepest word overwritten.
+constexpr uint32_t kPaint = 0xA5A5A5A5u;
+__attribute__((noinline)) void paint_stack() {
+  uint32_t* sp;
+  asm volatile("mov %0, sp" : "=r"(sp));
+  for (uint32_t* p = &__stack_limit; p < sp - 16; ++p) *p = kPaint;
+}
+uint32_t stack_used_bytes() {
+  const uint32_t* p = &__stack_limit;
+  while (p < &__stack_top && *p == kPaint) ++p;
+  return uint32_t(reinterpret_cast<uintptr_t>(&__stack_top) - reinterpret_cast<uintptr_t>(p));
+}
 
 int semihost(int op, const void* arg) {
   register int r0 asm("r0") = op;
@@ -408,6 +423,7 @@ void bench_frames_and_loop() {
 }  // namespace
 
 int main() {
+  paint_stack();
   armfw_board::clock_init();
   calibrate();
   char line[96];
@@ -423,5 +439,10 @@ int main() {
   bench_libm();
   bench_trajectory(cfg);
   bench_frames_and_loop();
+  std::snprintf(line, sizeof line, "check stack_used_bytes %u of %u\n",
+                unsigned(stack_used_bytes()),
+                unsigned(reinterpret_cast<uintptr_t>(&__stack_top) -
+                         reinterpret_cast<uintptr_t>(&__stack_limit)));
+  put(line);
   exit_with(0);
 }
