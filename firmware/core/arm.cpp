@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "core/config_wire.hpp"
+#include "core/kinematics/classify.hpp"
 
 namespace armfw {
 namespace {
@@ -22,6 +23,8 @@ Arm::Arm() { configure(default_arm_config()); }
 
 void Arm::configure(const ArmConfig& cfg) {
   cfg_ = cfg;
+  model_.load(cfg_);
+  grasp_active_ = false;
   for (int i = 0; i < cfg_.joint_count; ++i) {
     if (state_ == armlink_ArmState_STATE_DISCONNECTED && phase_ == armlink_MotionPhase_PHASE_NONE)
       q_[i] = cfg_.joints[i].home;  // at power-up the servos are driven to home
@@ -48,6 +51,50 @@ void Arm::nack(armlink_Reply* r, uint32_t seq, armlink_NackReason why, const cha
 static void ack(armlink_Reply* r, uint32_t seq) {
   r->which_body = armlink_Reply_ack_tag;
   r->body.ack.seq = seq;
+}
+
+void Arm::start_grasp(uint32_t seq, const armlink_MoveToPose& m, armlink_Reply* reply) {
+  if (!m.has_target || !m.target.has_position || !m.target.has_orientation) {
+    nack(reply, seq, armlink_NackReason_NACK_MALFORMED, "target pose missing");
+    return;
+  }
+  auto to_pose = [](const armlink_Pose& w, Pose<float>* out) {
+    const float n2 = w.orientation.w * w.orientation.w + w.orientation.x * w.orientation.x +
+                     w.orientation.y * w.orientation.y + w.orientation.z * w.orientation.z;
+    if (!std::isfinite(n2) || std::fabs(n2 - 1.0f) > 1e-3f) return false;
+    out->R = to_matrix(Quat<float>{w.orientation.w, w.orientation.x, w.orientation.y, w.orientation.z});
+    out->p = {w.position.x, w.position.y, w.position.z};
+    return true;
+  };
+  GraspRequest<float> req;
+  if (!to_pose(m.target, &req.target) || (m.has_place && !to_pose(m.place, &req.place))) {
+    nack(reply, seq, armlink_NackReason_NACK_BAD_QUATERNION, "quaternion not unit length (w,x,y,z)");
+    return;
+  }
+  req.approach = m.approach;
+  req.retreat = m.retreat;
+  req.has_place = m.has_place;
+  req.speed_scale = m.speed_scale > 0.0f ? m.speed_scale : 1.0f;
+  // A new grasp starts from rest: blend only joint moves (a line needs a standing start).
+  if (state_ == armlink_ArmState_STATE_MOVING || state_ == armlink_ArmState_STATE_STOPPING) {
+    nack(reply, seq, armlink_NackReason_NACK_BUSY, "arm is moving: stop it first");
+    return;
+  }
+  const GraspRefusal r = grasp_.start(model_, cfg_, q_, req);
+  if (r != GraspRefusal::kNone) {
+    static const char* why[] = {"", "malformed", "", "outside the joint limits", "out of reach",
+                                "orientation unreachable", "every IK branch outside the limits",
+                                "", "", "", "straight line crosses a singularity or leaves the workspace"};
+    const int k = int(r);
+    nack(reply, seq, armlink_NackReason(k), k < 11 ? why[k] : "refused");
+    return;
+  }
+  grasp_active_ = true;
+  grasp_grips_ = m.grip;
+  state_ = armlink_ArmState_STATE_MOVING;
+  phase_ = armlink_MotionPhase_PHASE_TO_PREGRASP;
+  if (fault_ == armlink_FaultCode_FAULT_HOST_TIMEOUT) fault_ = armlink_FaultCode_FAULT_NONE;
+  ack(reply, seq);
 }
 
 bool Arm::start_joint_move(const float* target, float speed_scale, armlink_MotionPhase phase,
@@ -132,14 +179,16 @@ void Arm::execute(uint32_t seq, const armlink_Command& cmd, uint32_t now_ms, arm
       ack(reply, seq);
       return;
     case armlink_Command_move_to_pose_tag:
-      nack(reply, seq, armlink_NackReason_NACK_UNSUPPORTED_ARM, "Cartesian moves need kinematics");
+      start_grasp(seq, cmd.body.move_to_pose, reply);
       return;
     case armlink_Command_stop_tag:
+      grasp_active_ = false;
       begin_stop();
       ack(reply, seq);
       return;
     case armlink_Command_estop_tag:
       // Immediate hold: the command freezes where it is, no deceleration.
+      grasp_active_ = false;
       for (int i = 0; i < kMaxJoints; ++i) v_[i] = a_[i] = 0;
       state_ = armlink_ArmState_STATE_ESTOP;
       phase_ = armlink_MotionPhase_PHASE_NONE;
@@ -166,6 +215,11 @@ void Arm::execute(uint32_t seq, const armlink_Command& cmd, uint32_t now_ms, arm
         nack(reply, seq, armlink_NackReason_NACK_BAD_CONFIG, d);
         return;
       }
+      char why[48];
+      if (classify(c, why, sizeof why) != KinematicClass::kOrthoParallelSphericalWrist) {
+        nack(reply, seq, armlink_NackReason_NACK_UNSUPPORTED_ARM, why);
+        return;
+      }
       configure(c);
       ack(reply, seq);
       return;
@@ -186,6 +240,7 @@ void Arm::execute(uint32_t seq, const armlink_Command& cmd, uint32_t now_ms, arm
 
 bool Arm::tick(float dt, uint32_t now_ms) {
   const armlink_ArmState before = state_;
+  const armlink_MotionPhase phase_before = phase_;
   const int n = cfg_.joint_count;
 
   // Supervisor: the host watchdog. A silent host means nobody watches the arm: stop it.
@@ -200,6 +255,28 @@ bool Arm::tick(float dt, uint32_t now_ms) {
 
   switch (state_) {
     case armlink_ArmState_STATE_MOVING: {
+      if (grasp_active_) {
+        bool closed = gripper_closed_;
+        const GraspPhase ph = grasp_.tick(dt, q_, v_, &closed);
+        if (grasp_grips_) gripper_closed_ = closed;
+        for (int i = 0; i < n; ++i) a_[i] = 0;
+        if (ph == GraspPhase::kDone) {
+          grasp_active_ = false;
+          for (int i = 0; i < n; ++i) v_[i] = 0;
+          state_ = armlink_ArmState_STATE_IDLE;
+          phase_ = armlink_MotionPhase_PHASE_DONE;
+        } else if (ph == GraspPhase::kNone) {
+          // The line lost its IK branch mid-path: hold where the last good step left the arm.
+          grasp_active_ = false;
+          for (int i = 0; i < n; ++i) v_[i] = 0;
+          state_ = armlink_ArmState_STATE_FAULT;
+          fault_ = armlink_FaultCode_FAULT_IK_LOST;
+          phase_ = armlink_MotionPhase_PHASE_NONE;
+        } else {
+          phase_ = armlink_MotionPhase(int(ph));
+        }
+        break;
+      }
       traj_t_ += dt;
       traj_.sample(traj_t_, q_, v_, a_);
       if (traj_t_ >= traj_.duration()) {
@@ -242,7 +319,7 @@ bool Arm::tick(float dt, uint32_t now_ms) {
       fault_ = armlink_FaultCode_FAULT_LIMIT;
     }
   }
-  return state_ != before;
+  return state_ != before || phase_ != phase_before;
 }
 
 void Arm::servo_pulses(float out[kServoChannels]) const {
@@ -274,6 +351,13 @@ void Arm::telemetry(uint32_t now_ms, armlink_Telemetry* t) const {
   t->gripper_closed = gripper_closed_;
   t->fault = fault_;
   t->last_seq = last_seq_;
+  const Transform<float> tcp = fk_tcp(model_, q_);
+  const Quat<float> tq = to_quat(tcp.R);
+  t->has_tcp = true;
+  t->tcp.has_position = true;
+  t->tcp.position = {tcp.p.x, tcp.p.y, tcp.p.z};
+  t->tcp.has_orientation = true;
+  t->tcp.orientation = {tq.w, tq.x, tq.y, tq.z};
   t->motion_remaining_s = state_ == armlink_ArmState_STATE_MOVING ? traj_.duration() - traj_t_ : 0.0f;
 }
 

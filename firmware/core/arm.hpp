@@ -7,7 +7,9 @@
 //   any --EStop--> ESTOP (outputs held where they are)  --Reset--> IDLE
 //   FAULT (limit violation) --Reset--> IDLE
 // Motion commands are refused (Nack with a reason) in DISCONNECTED, FAULT and ESTOP. A new
-// move while MOVING retargets from the current state.
+// joint move while MOVING retargets from the current state (position, velocity, acceleration).
+// MoveToPose runs the grasp sequence (core/motion/grasp_sequence.hpp); every IK and both
+// straight lines are checked before the arm moves, so a refusal leaves it where it is.
 #pragma once
 
 #include <cstdint>
@@ -15,6 +17,8 @@
 #include "armlink.pb.h"
 #include "core/arm_config.hpp"
 #include "core/hal.hpp"
+#include "core/kinematics/arm_model.hpp"
+#include "core/motion/grasp_sequence.hpp"
 #include "core/motion/joint_trajectory.hpp"
 
 namespace armfw {
@@ -57,6 +61,7 @@ class Arm {
 
  private:
   void nack(armlink_Reply* r, uint32_t seq, armlink_NackReason why, const char* detail) const;
+  void start_grasp(uint32_t seq, const armlink_MoveToPose& m, armlink_Reply* reply);
   bool start_joint_move(const float* target, float speed_scale, armlink_MotionPhase phase,
                         uint32_t seq, armlink_Reply* reply);
   void begin_stop();
@@ -75,6 +80,10 @@ class Arm {
   float q_meas_[kMaxJoints] = {};
   bool have_measured_ = false;
 
+  ArmModel<float> model_;
+  GraspSequence<float> grasp_;
+  bool grasp_active_ = false;
+  bool grasp_grips_ = true;  // MoveToPose.grip: false = the GRIP phase leaves the gripper alone
   JointTrajectory<float> traj_;
   float traj_t_ = 0;
   bool gripper_closed_ = false;

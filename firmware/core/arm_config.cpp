@@ -58,22 +58,29 @@ ConfigError validate(const ArmConfig& cfg) {
 }
 
 ArmConfig default_arm_config() {
+  // The StereoGrasp desktop arm; firmware/arms/desktop6.yaml holds the same numbers (a test
+  // checks they agree). Six 270-degree hobby servos (500-2500 us over 3*pi/2 rad), spherical
+  // wrist: 0.10 m base column, 0.15 m upper arm, 0.02 m elbow offset, 0.15 m forearm to the
+  // wrist centre, 0.05 m wrist to flange, TCP 0.06 m beyond the flange. Reach ~0.35 m.
   ArmConfig c;
   std::snprintf(c.arm_model, sizeof c.arm_model, "%s", "sg-desktop6");
   constexpr float kPi = 3.14159265358979f;
-  // Desktop 6-DOF servo arm: 0.10 m base column, 0.15 m upper arm, 0.02 m elbow offset,
-  // 0.15 m forearm to the spherical wrist, 0.05 m flange. Reach ~0.35 m.
-  const DhRow dh[kMaxJoints] = {{0.0f, kPi / 2, 0.10f, 0.0f},    {0.15f, 0.0f, 0.0f, kPi / 2},
-                                {0.02f, kPi / 2, 0.0f, 0.0f},    {0.0f, -kPi / 2, 0.15f, 0.0f},
-                                {0.0f, kPi / 2, 0.0f, 0.0f},     {0.0f, 0.0f, 0.05f, 0.0f}};
+  const DhRow dh[kMaxJoints] = {{0.0f, kPi / 2, 0.10f, 0.0f},  {0.15f, 0.0f, 0.0f, kPi / 2},
+                                {0.02f, kPi / 2, 0.0f, 0.0f},  {0.0f, -kPi / 2, 0.15f, 0.0f},
+                                {0.0f, kPi / 2, 0.0f, 0.0f},   {0.0f, 0.0f, 0.05f, 0.0f}};
   for (int i = 0; i < kMaxJoints; ++i) {
-    c.joints[i].dh = dh[i];
-    c.joints[i].q_min = -2.6f;
-    c.joints[i].q_max = 2.6f;
-    c.joints[i].v_max = 2.0f;
-    c.joints[i].a_max = 8.0f;
-    c.joints[i].j_max = 80.0f;
+    JointConfig& j = c.joints[i];
+    j.dh = dh[i];
+    j.q_min = -2.3f;
+    j.q_max = 2.3f;
+    const bool wrist = i >= 3;
+    j.v_max = wrist ? 3.0f : 2.0f;
+    j.a_max = wrist ? 12.0f : 8.0f;
+    j.j_max = wrist ? 120.0f : 80.0f;
+    j.direction = i == 2 ? -1.0f : 1.0f;
+    j.servo_us_per_rad = 424.413f;
   }
+  c.tool.p[2] = 0.06f;
   return c;
 }
 

@@ -27,6 +27,9 @@ struct ArmOptions {
   double timeout_s = 30;
   double speed = 1.0;
   std::vector<std::string> joints;
+  std::vector<double> pose;  // x y z qw qx qy qz (m, unit quaternion)
+  double approach = 0.05, retreat = 0.05;
+  bool no_grip = false;
   std::string grip_action;
   std::string config_action;
   std::string config_file;
@@ -140,6 +143,12 @@ void run(const std::string& action, const ArmOptions& o) {
     } else if (action == "move-joints") {
       r = arm->move_joints(q, float(o.speed));
       motion = true;
+    } else if (action == "move-pose") {
+      armfw::Pose3 p;
+      for (int i = 0; i < 3; ++i) p.p[i] = float(o.pose[i]);
+      for (int i = 0; i < 4; ++i) p.q[i] = float(o.pose[3 + i]);
+      r = arm->move_to_pose(p, float(o.approach), float(o.retreat), !o.no_grip, std::nullopt, float(o.speed));
+      motion = true;
     } else if (action == "grip") {
       r = arm->grip(o.grip_action == "close");
     } else if (action == "stop") {
@@ -208,6 +217,14 @@ void add_arm(CLI::App& app) {
   mj->add_option("--speed", o->speed, "fraction of the configured joint limits (0, 1]")->check(CLI::Range(0.01, 1.0));
   mj->add_flag("--wait", o->wait, "wait for the motion to finish, printing live telemetry");
   mj->add_option("--timeout", o->timeout_s, "seconds to wait with --wait");
+  auto* mp = add("move-pose", "grasp at a TCP pose in the base frame: X Y Z (m) QW QX QY QZ");
+  mp->add_option("pose", o->pose, "x y z qw qx qy qz")->required()->expected(7);
+  mp->add_option("--approach", o->approach, "pre-grasp distance along the tool's -z, m");
+  mp->add_option("--retreat", o->retreat, "retreat distance along the tool's -z, m");
+  mp->add_flag("--no-grip", o->no_grip, "do not close the gripper at the target");
+  mp->add_option("--speed", o->speed, "fraction of the configured limits (0, 1]")->check(CLI::Range(0.01, 1.0));
+  mp->add_flag("--wait", o->wait, "wait for the sequence to finish, printing live telemetry");
+  mp->add_option("--timeout", o->timeout_s, "seconds to wait with --wait");
   auto* grip = add("grip", "open or close the gripper");
   grip->add_option("action", o->grip_action, "open|close")->required()->check(CLI::IsMember({"open", "close"}));
   auto* stop = add("stop", "controlled stop (decelerate to rest)");

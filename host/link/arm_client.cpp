@@ -136,8 +136,17 @@ void ArmClient::io_loop() {
 void ArmClient::handle_payload(const uint8_t* payload, size_t len) {
   armlink_Packet p;
   if (!armlink::packet_from_payload(payload, len, &p)) return;
-  std::function<void(const armlink_Telemetry&)> cb;
-  armlink_Telemetry tel;
+  // Unsolicited telemetry goes to the callback first, so that whoever waits on it (wait_idle)
+  // wakes only after the callback has seen the same frame.
+  if (p.which_body == armlink_Packet_reply_tag && p.body.reply.which_body == armlink_Reply_telemetry_tag &&
+      p.ack == 0) {
+    std::function<void(const armlink_Telemetry&)> cb;
+    {
+      std::lock_guard<std::mutex> lk(mu_);
+      cb = telemetry_cb_;
+    }
+    if (cb) cb(p.body.reply.body.telemetry);
+  }
   {
     std::lock_guard<std::mutex> lk(mu_);
     ++stats_.frames_rx;
@@ -170,10 +179,6 @@ void ArmClient::handle_payload(const uint8_t* payload, size_t len) {
           telemetry_ = r.body.telemetry;
           ++telemetry_count_;
           ++stats_.telemetry;
-          if (p.ack == 0) {
-            cb = telemetry_cb_;
-            tel = r.body.telemetry;
-          }
         }
         if (p.ack != 0) {
           if (!window_.complete(p.ack)) {
@@ -199,7 +204,6 @@ void ArmClient::handle_payload(const uint8_t* payload, size_t len) {
         break;  // heartbeats only refresh last_rx_ms_
     }
   }
-  if (cb) cb(tel);
 }
 
 HelloInfo ArmClient::connect() {

@@ -11,6 +11,7 @@
 
 #include "codec/frame.hpp"
 #include "codec/packet.hpp"
+#include "arm/arm_yaml.hpp"
 #include "emu_fixture.hpp"
 
 namespace {
@@ -226,6 +227,90 @@ TEST(LinkCli, BadInputGivesClearErrorsAndExecutesNothing) {
   // Nothing of the above moved the arm.
   ASSERT_EQ(sg::test::run_cli("arm --port " + rig.host_port + " --json status", &out), 0) << out;
   EXPECT_NE(out.find("\"q_cmd\":[0.0,0.0,0.0,0.0,0.0,0.0]"), std::string::npos) << out;
+}
+
+}  // namespace
+
+namespace {
+
+TEST(LinkEmu, GraspSequenceReportsEveryPhase) {
+  sg::test::EmuRig rig;
+  ArmClient arm(rig.host_port);
+  arm.connect();
+  std::mutex mu;
+  std::vector<armlink_MotionPhase> phases;
+  arm.on_telemetry([&](const armlink_Telemetry& t) {
+    std::lock_guard<std::mutex> lk(mu);
+    if (phases.empty() || phases.back() != t.phase) phases.push_back(t.phase);
+  });
+  // Tool pointing straight down, 0.20 m in front of the base, 0.05 m above it.
+  armfw::Pose3 target;
+  target.p[0] = 0.20f;
+  target.p[2] = 0.05f;
+  target.q[0] = 0;
+  target.q[1] = 1;
+  const auto r = arm.move_to_pose(target, 0.05f, 0.04f, true);
+  ASSERT_TRUE(r.ok) << r.error_text();
+  const auto fin = arm.wait_idle(20s);
+  ASSERT_TRUE(fin);
+  EXPECT_EQ(fin->phase, armlink_MotionPhase_PHASE_DONE);
+  EXPECT_TRUE(fin->gripper_closed);
+  // After the retreat the TCP sits 0.04 m above the grasp point (tool -z is world +z here).
+  ASSERT_TRUE(fin->has_tcp);
+  EXPECT_NEAR(fin->tcp.position.x, 0.20, 1e-3);
+  EXPECT_NEAR(fin->tcp.position.y, 0.0, 1e-3);
+  EXPECT_NEAR(fin->tcp.position.z, 0.09, 1e-3);
+  std::lock_guard<std::mutex> lk(mu);
+  const std::vector<armlink_MotionPhase> want{armlink_MotionPhase_PHASE_TO_PREGRASP, armlink_MotionPhase_PHASE_APPROACH,
+                                              armlink_MotionPhase_PHASE_GRIP, armlink_MotionPhase_PHASE_RETREAT,
+                                              armlink_MotionPhase_PHASE_DONE};
+  size_t k = 0;
+  for (auto p : phases)
+    if (k < want.size() && p == want[k]) ++k;
+  std::string seen;
+  for (auto p : phases) seen += std::string(sg::link::phase_name(p)) + " ";
+  EXPECT_EQ(k, want.size()) << "phases seen in telemetry out of order or missing: " << seen;
+}
+
+TEST(LinkEmu, UnreachablePoseIsRefusedWithAReason) {
+  sg::test::EmuRig rig;
+  ArmClient arm(rig.host_port);
+  arm.connect();
+  armfw::Pose3 far;
+  far.p[0] = 1.0f;  // reach is ~0.35 m
+  far.q[0] = 0;
+  far.q[1] = 1;
+  const auto r = arm.move_to_pose(far, 0.05f, 0.05f, true);
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.reason, armlink_NackReason_NACK_UNREACHABLE) << r.error_text();
+  armfw::Pose3 bad = far;
+  bad.p[0] = 0.2f;
+  bad.q[1] = 0.5f;  // not unit length
+  EXPECT_EQ(arm.move_to_pose(bad, 0, 0, true).reason, armlink_NackReason_NACK_BAD_QUATERNION);
+  const auto st = arm.status();
+  ASSERT_TRUE(st);
+  EXPECT_EQ(st->state, armlink_ArmState_STATE_IDLE);
+}
+
+TEST(ArmFiles, FirmwareDefaultIsTheShippedDesktopArm) {
+  const armfw::ArmConfig file = sg::arm::load_arm_yaml(sg::test::source_path("firmware/arms/desktop6.yaml"));
+  const armfw::ArmConfig def = armfw::default_arm_config();
+  EXPECT_STREQ(file.arm_model, def.arm_model);
+  for (int i = 0; i < 6; ++i) {
+    const auto &a = file.joints[i], &b = def.joints[i];
+    EXPECT_NEAR(a.dh.a, b.dh.a, 1e-6);
+    EXPECT_NEAR(a.dh.alpha, b.dh.alpha, 1e-6);
+    EXPECT_NEAR(a.dh.d, b.dh.d, 1e-6);
+    EXPECT_NEAR(a.dh.theta_offset, b.dh.theta_offset, 1e-6);
+    EXPECT_NEAR(a.q_min, b.q_min, 1e-6);
+    EXPECT_NEAR(a.q_max, b.q_max, 1e-6);
+    EXPECT_NEAR(a.v_max, b.v_max, 1e-6);
+    EXPECT_NEAR(a.a_max, b.a_max, 1e-6);
+    EXPECT_NEAR(a.j_max, b.j_max, 1e-6);
+    EXPECT_EQ(a.direction, b.direction);
+    EXPECT_NEAR(a.servo_us_per_rad, b.servo_us_per_rad, 1e-3);
+  }
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(file.tool.p[k], def.tool.p[k], 1e-6);
 }
 
 }  // namespace
