@@ -171,3 +171,16 @@ TEST(Deframer, OversizeGarbageIsDroppedAndNextFrameRecovered) {
 }
 
 }  // namespace
+
+namespace {
+// The worked example of docs/protocol.md, byte for byte.
+TEST(Frame, DocumentedHeartbeatExample) {
+  armlink_Packet p = armlink_Packet_init_zero;
+  p.which_body = armlink_Packet_heartbeat_tag;
+  p.body.heartbeat.uptime_ms = 1;
+  uint8_t f[64];
+  const size_t n = armlink::packet_to_frame(p, f, sizeof f);
+  const std::vector<uint8_t> want{0x00, 0x09, 0x62, 0x02, 0x08, 0x01, 0x9C, 0x31, 0x93, 0xAB, 0x00};
+  EXPECT_EQ(std::vector<uint8_t>(f, f + n), want);
+}
+}  // namespace
