@@ -128,6 +128,10 @@ void save_stereo_calibration(const std::string& path, const StereoCalibration& c
   } catch (const cv::Exception&) {
     throw std::runtime_error("calibration " + path + ": cannot write the file");
   }
+  write_stereo_calibration(fs, c);
+}
+
+void write_stereo_calibration(cv::FileStorage& fs, const StereoCalibration& c) {
   fs << "image_width" << c.image_size.width << "image_height" << c.image_size.height;
   fs << "K1" << c.K1 << "D1" << c.D1 << "K2" << c.K2 << "D2" << c.D2;
   fs << "R" << c.R << "T" << c.T << "E" << c.E << "F" << c.F;

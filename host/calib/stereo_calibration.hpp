@@ -51,4 +51,7 @@ StereoCalibration load_stereo_calibration(const std::string& path);
 // Writes the calibration YAML. Throws std::runtime_error when the file cannot be written.
 void save_stereo_calibration(const std::string& path, const StereoCalibration& calib);
 
+// Writes the calibration keys into an open FileStorage (for files that hold more than it).
+void write_stereo_calibration(cv::FileStorage& fs, const StereoCalibration& calib);
+
 }  // namespace sg::calib

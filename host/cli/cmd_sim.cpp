@@ -157,8 +157,9 @@ void run_boards(const SimArgs& a) {
   }
   nlohmann::json out = nlohmann::json::array();
   const std::string truth = (std::filesystem::path(a.out) / "truth.yaml").string();
-  sg::calib::save_stereo_calibration(truth, calib);
-  cv::FileStorage fs(truth, cv::FileStorage::APPEND);
+  cv::FileStorage fs(truth, cv::FileStorage::WRITE);
+  if (!fs.isOpened()) throw sg::cli::Failure("cannot write " + truth, 2);
+  sg::calib::write_stereo_calibration(fs, calib);
   fs << "board_inner_cols" << b.inner_cols << "board_inner_rows" << b.inner_rows << "square_m"
      << b.square_m << "views"
      << "[";

@@ -2,6 +2,7 @@ sg_host_library(sg_sim
   textures.cpp
   scene_io.cpp
   scene_generator.cpp
+  ray_cast.cpp
   renderer.cpp
   chessboard_views.cpp
   default_rig.cpp

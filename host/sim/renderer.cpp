@@ -1,5 +1,7 @@
 #include "sim/renderer.hpp"
 
+#include "sim/ray_cast.hpp"
+
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -35,87 +37,7 @@ struct Prepared {
   int face_salt = 0;
 };
 
-struct Hit {
-  double t = kInf;
-  cv::Vec3d n_obj;      // normal in object frame
-  double u = 0, v = 0;  // texture coordinates (m)
-  int face = 0;
-};
-
-bool hit_box(const cv::Vec3d& o, const cv::Vec3d& d, const cv::Vec3d& h, Hit& hit) {
-  double tmin = -kInf, tmax = kInf;
-  int axis = -1;
-  double sign = 0;
-  for (int i = 0; i < 3; ++i) {
-    if (std::abs(d[i]) < 1e-15) {
-      if (std::abs(o[i]) > h[i]) return false;
-      continue;
-    }
-    double t1 = (-h[i] - o[i]) / d[i], t2 = (h[i] - o[i]) / d[i];
-    if (t1 > t2) std::swap(t1, t2);
-    if (t1 > tmin) {
-      tmin = t1;
-      axis = i;
-      sign = d[i] > 0 ? -1.0 : 1.0;
-    }
-    tmax = std::min(tmax, t2);
-  }
-  if (axis < 0 || tmin > tmax || tmin <= 0 || tmin >= hit.t) return false;
-  const cv::Vec3d p = o + tmin * d;
-  hit.t = tmin;
-  hit.n_obj = {0, 0, 0};
-  hit.n_obj[axis] = sign;
-  hit.face = axis * 2 + (sign > 0 ? 1 : 0);
-  if (axis == 0) {
-    hit.u = p[1] + h[1];
-    hit.v = h[2] - p[2];
-  } else if (axis == 1) {
-    hit.u = p[0] + h[0];
-    hit.v = h[2] - p[2];
-  } else {
-    hit.u = p[0] + h[0];
-    hit.v = p[1] + h[1];
-  }
-  return true;
-}
-
-bool hit_cylinder(const cv::Vec3d& o, const cv::Vec3d& d, double r, double hz, Hit& hit) {
-  bool any = false;
-  const double a = d[0] * d[0] + d[1] * d[1];
-  if (a > 1e-15) {
-    const double b = 2 * (o[0] * d[0] + o[1] * d[1]);
-    const double c = o[0] * o[0] + o[1] * o[1] - r * r;
-    const double disc = b * b - 4 * a * c;
-    if (disc >= 0) {
-      const double t = (-b - std::sqrt(disc)) / (2 * a);
-      const double z = o[2] + t * d[2];
-      if (t > 0 && t < hit.t && std::abs(z) <= hz) {
-        const double x = o[0] + t * d[0], y = o[1] + t * d[1];
-        hit.t = t;
-        hit.n_obj = {x / r, y / r, 0};
-        hit.u = (std::atan2(y, x) + CV_PI) * r;
-        hit.v = hz - z;
-        hit.face = 0;
-        any = true;
-      }
-    }
-  }
-  if (std::abs(d[2]) > 1e-15) {
-    for (double zc : {hz, -hz}) {
-      const double t = (zc - o[2]) / d[2];
-      if (t <= 0 || t >= hit.t) continue;
-      const double x = o[0] + t * d[0], y = o[1] + t * d[1];
-      if (x * x + y * y > r * r) continue;
-      hit.t = t;
-      hit.n_obj = {0, 0, zc > 0 ? 1.0 : -1.0};
-      hit.u = x + r;
-      hit.v = y + r;
-      hit.face = zc > 0 ? 1 : 2;
-      any = true;
-    }
-  }
-  return any;
-}
+using Hit = PrimitiveHit;
 
 Prepared prepare(const cv::Affine3d& T_left_cam, const cv::Affine3d& T_cam_obj_left,
                  const SimObject* obj, int salt) {
@@ -238,14 +160,14 @@ cv::Mat StereoRenderer::render_view(const Camera& cam, const SimScene& scene,
     return c * 0.5f;
   };
 
-  const cv::Matx33d R = cam.T_left_cam.rotation();
+  // Rays stay in this camera's frame: the primitives were prepared in it.
   cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
     for (int v = rows.start; v < rows.end; ++v) {
       auto* dst = out.ptr<cv::Vec3f>(v);
       const auto* ray = cam.rays.ptr<cv::Vec2d>(v);
       for (int u = 0; u < size.width; ++u) {
         if (ss == 1) {
-          dst[u] = shade_ray(R * cv::Vec3d(ray[u][0], ray[u][1], 1.0));
+          dst[u] = shade_ray(cv::Vec3d(ray[u][0], ray[u][1], 1.0));
           continue;
         }
         cv::Vec3f acc(0, 0, 0);
@@ -261,7 +183,7 @@ cv::Mat StereoRenderer::render_view(const Camera& cam, const SimScene& scene,
             const auto& r10 = cam.rays.at<cv::Vec2d>(v0 + 1, u0);
             const auto& r11 = cam.rays.at<cv::Vec2d>(v0 + 1, u0 + 1);
             const cv::Vec2d r = (r00 * (1 - a) + r01 * a) * (1 - b) + (r10 * (1 - a) + r11 * a) * b;
-            acc += shade_ray(R * cv::Vec3d(r[0], r[1], 1.0));
+            acc += shade_ray(cv::Vec3d(r[0], r[1], 1.0));
           }
         dst[u] = acc * (1.0f / static_cast<float>(ss * ss));
       }

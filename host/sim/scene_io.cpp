@@ -25,9 +25,13 @@ cv::Affine3d read_pose(const cv::FileNode& n, const std::string& path, const cha
 
 void save_ground_truth(const std::string& path, const SimScene& s,
                        const calib::StereoCalibration& truth) {
-  calib::save_stereo_calibration(path, truth);
-  cv::FileStorage fs(path, cv::FileStorage::APPEND);
+  cv::FileStorage fs;
+  try {
+    fs.open(path, cv::FileStorage::WRITE);
+  } catch (const cv::Exception&) {
+  }
   if (!fs.isOpened()) throw std::runtime_error("ground truth " + path + ": cannot write");
+  calib::write_stereo_calibration(fs, truth);
   fs << "seed" << static_cast<double>(s.seed);
   fs << "T_cam_table" << to_mat(s.T_cam_table);
   fs << "table_size" << cv::Mat(cv::Vec2d(s.table_size));

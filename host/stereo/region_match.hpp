@@ -21,9 +21,9 @@ struct RegionMatchOptions {
   double min_score = 0.8;            // ZNCC a match needs (-1..1)
   double lr_tolerance = 1.0;         // |d_left_to_right - d_right_to_left| allowed (px)
   double min_texture = 2.0;          // std-dev (grey levels) a left window needs
-  double interpolation_sigma = 0.1;  // floor of the disparity uncertainty (px)
+  double interpolation_sigma = 0.2;  // sub-pixel bias floor of the disparity uncertainty (px)
   int stability_half_window = 3;     // second window for the stability check (0 = off)
-  double stability_tolerance = 1.0;  // |d_large - d_small| allowed (px)
+  double stability_tolerance = 0.5;  // |d_large - d_small| allowed (px)
 };
 
 enum class RegionStatus { ok, border, flat, low_score, range_edge, unstable, left_right };

@@ -1,0 +1,87 @@
+// The renderer's geometry is exact: a rendered chessboard's detected corners sit where
+// cv::projectPoints (pinhole + OpenCV distortion) puts the board's corners, in both cameras.
+#include <gtest/gtest.h>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cstdio>
+#include <memory>
+
+#include "sim/chessboard_views.hpp"
+#include "sim/default_rig.hpp"
+#include "sim/renderer.hpp"
+#include "sim/scene_generator.hpp"
+
+namespace sg::sim {
+
+TEST(Renderer, ChessboardCornersLandWhereProjectPointsPutsThem) {
+  const calib::StereoCalibration rig = default_rig();
+  const StereoRenderer r(rig, std::make_shared<const TextureSet>());
+  BoardSpec b;
+  BoardViewOptions vo;
+  vo.noise_sigma = 0;
+  vo.blur_sigma = 0.5;
+  vo.max_tilt_deg = 25;
+  const auto views = generate_board_views(r, b, 3, 11, vo);
+  std::vector<cv::Point3d> obj;
+  for (int j = 0; j < b.inner_rows; ++j)
+    for (int i = 0; i < b.inner_cols; ++i) obj.push_back(b.corner(i, j));
+  cv::Vec3d rv_r;
+  cv::Rodrigues(rig.R, rv_r);
+  double worst = 0, sum = 0;
+  int n = 0;
+  for (const auto& v : views) {
+    for (int cam = 0; cam < 2; ++cam) {
+      cv::Mat grey;
+      cv::cvtColor(cam ? v.right : v.left, grey, cv::COLOR_BGR2GRAY);
+      std::vector<cv::Point2f> found;
+      ASSERT_TRUE(cv::findChessboardCorners(grey, {b.inner_cols, b.inner_rows}, found));
+      cv::cornerSubPix(grey, found, {5, 5}, {-1, -1},
+                       {cv::TermCriteria::EPS | cv::TermCriteria::COUNT, 50, 1e-4});
+      cv::Affine3d T = v.T_cam_board;
+      if (cam) T = cv::Affine3d(cv::Matx33d(rig.R), cv::Vec3d(rig.T)) * T;
+      cv::Vec3d rv;
+      cv::Rodrigues(T.rotation(), rv);
+      std::vector<cv::Point2d> proj;
+      cv::projectPoints(obj, rv, T.translation(), cam ? rig.K2 : rig.K1, cam ? rig.D2 : rig.D1,
+                        proj);
+      // Compare each projected corner with the nearest detected one (the detector may number
+      // the corners from another end of the board).
+      double e = 0;
+      for (const auto& q : proj) {
+        double best = 1e9;
+        for (const auto& f : found) best = std::min(best, cv::norm(cv::Point2d(f) - q));
+        e = std::max(e, best);
+        sum += best;
+        ++n;
+      }
+      worst = std::max(worst, e);
+    }
+  }
+  std::printf("corner error vs cv::projectPoints: mean %.3f px, worst %.3f px\n", sum / n, worst);
+  EXPECT_LT(sum / n, 0.1);  // px, over 3 views x 2 cameras x 54 corners
+  EXPECT_LT(worst, 0.4);    // strongly foreshortened corners bias cornerSubPix a little
+}
+
+TEST(Renderer, ImagesHaveTheCalibrationSizeAndShowTheScene) {
+  const calib::StereoCalibration rig = default_rig();
+  auto tex = std::make_shared<const TextureSet>();
+  const StereoRenderer r(rig, tex);
+  SceneOptions o;
+  const SimScene s = generate_scene(rig, *tex, o, 5);
+  const RenderedPair p = r.render(s);
+  ASSERT_EQ(p.left.size(), rig.image_size);
+  ASSERT_EQ(p.right.size(), rig.image_size);
+  EXPECT_EQ(p.left.type(), CV_8UC3);
+  cv::Scalar mean, sd;
+  cv::meanStdDev(p.left, mean, sd);
+  EXPECT_GT(sd[0], 20.0);  // textured, not blank
+  // The workpiece centre projects inside both images.
+  std::vector<cv::Point2d> px;
+  cv::projectPoints(std::vector<cv::Point3d>{cv::Point3d(s.objects[0].T_cam_obj.translation())},
+                    cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), rig.K1, rig.D1, px);
+  EXPECT_TRUE(cv::Rect(0, 0, 640, 480).contains(cv::Point(px[0])));
+}
+
+}  // namespace sg::sim

@@ -1,0 +1,114 @@
+#include <gtest/gtest.h>
+
+#include <opencv2/core.hpp>
+
+#include <filesystem>
+#include <memory>
+
+#include "sim/default_rig.hpp"
+#include "sim/ray_cast.hpp"
+#include "sim/renderer.hpp"
+#include "sim/scene_generator.hpp"
+#include "sim/sim_stereo_source.hpp"
+
+namespace sg::sim {
+
+TEST(SceneGenerator, IsDeterministicFromTheSeedAndMeetsTheRanges) {
+  const auto rig = default_rig();
+  const TextureSet tex;
+  SceneOptions o;
+  o.random_workpieces = 2;
+  for (uint64_t seed : {1u, 2u, 3u, 4u, 5u, 6u}) {
+    const SimScene a = generate_scene(rig, tex, o, seed);
+    const SimScene b = generate_scene(rig, tex, o, seed);
+    ASSERT_EQ(a.objects.size(), b.objects.size());
+    int work = 0;
+    for (size_t i = 0; i < a.objects.size(); ++i) {
+      EXPECT_EQ(
+          cv::norm(cv::Mat(a.objects[i].T_cam_obj.matrix), cv::Mat(b.objects[i].T_cam_obj.matrix)),
+          0.0);
+      const double d = cv::norm(a.objects[i].T_cam_obj.translation());
+      EXPECT_GE(d, 0.4);
+      EXPECT_LE(d, 0.9);
+      if (a.objects[i].workpiece) ++work;
+      if (i > 0) {  // random objects: sizes in 30-120 mm
+        for (int k = 0; k < 3; ++k) {
+          EXPECT_GE(a.objects[i].size[k], 0.03 - 1e-12);
+          EXPECT_LE(a.objects[i].size[k], 0.12 + 1e-12);
+        }
+      }
+      // Objects stand on the table: the bottom face centre lies in the table plane.
+      const cv::Vec3d bottom =
+          a.objects[i].T_cam_obj * cv::Vec3d(0, 0, -0.5 * a.objects[i].size[2]);
+      EXPECT_NEAR((a.T_cam_table.inv() * bottom)[2], 0.0, 1e-9);
+    }
+    EXPECT_EQ(work, 3);
+  }
+  const SimScene c = generate_scene(rig, tex, o, 1), d = generate_scene(rig, tex, o, 2);
+  EXPECT_GT(cv::norm(c.objects[0].T_cam_obj.translation() - d.objects[0].T_cam_obj.translation()),
+            1e-3);
+}
+
+TEST(SceneGenerator, RenderingIsDeterministic) {
+  const auto rig = default_rig();
+  auto tex = std::make_shared<const TextureSet>();
+  const StereoRenderer r(rig, tex);
+  const SimScene s = generate_scene(rig, *tex, SceneOptions{}, 9);
+  const RenderedPair a = r.render(s, 0), b = r.render(s, 0), c = r.render(s, 1);
+  EXPECT_EQ(cv::norm(a.left, b.left, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(a.right, b.right, cv::NORM_INF), 0.0);
+  EXPECT_GT(cv::norm(a.left, c.left, cv::NORM_INF), 0.0);  // new frame, new noise
+}
+
+TEST(RayCast, HitsTheWorkpieceAtItsCentreRay) {
+  const auto rig = default_rig();
+  const TextureSet tex;
+  const SimScene s = generate_scene(rig, tex, SceneOptions{}, 3);
+  const SimObject& w = s.objects[0];
+  const cv::Vec3d top = w.T_cam_obj * cv::Vec3d(0, 0, 0.5 * w.size[2]);  // top face centre
+  const RayHit h = cast_ray(s, {0, 0, 0}, top);
+  EXPECT_EQ(h.object, 0);
+  EXPECT_NEAR(cv::norm(cv::Vec3d(h.point.x, h.point.y, h.point.z) - top), 0.0, 1e-9);
+  const RayHit up = cast_ray(s, {0, 0, 0}, {0, -1, -0.2});  // away from the table
+  EXPECT_EQ(up.object, RayHit::kNothing);
+}
+
+TEST(GroundTruth, RoundTripsThroughYaml) {
+  const auto rig = default_rig();
+  const TextureSet tex;
+  const SimScene s = generate_scene(rig, tex, SceneOptions{}, 4);
+  const auto path = (std::filesystem::temp_directory_path() / "sg_sim_truth_test.yaml").string();
+  save_ground_truth(path, s, rig);
+  const SimScene t = load_ground_truth(path);
+  const auto c = calib::load_stereo_calibration(path);
+  ASSERT_EQ(t.objects.size(), s.objects.size());
+  for (size_t i = 0; i < s.objects.size(); ++i) {
+    EXPECT_EQ(t.objects[i].name, s.objects[i].name);
+    EXPECT_EQ(t.objects[i].shape, s.objects[i].shape);
+    EXPECT_LT(
+        cv::norm(cv::Mat(t.objects[i].T_cam_obj.matrix), cv::Mat(s.objects[i].T_cam_obj.matrix)),
+        1e-12);
+  }
+  EXPECT_LT(cv::norm(c.K1, rig.K1), 1e-12);
+  EXPECT_LT(cv::norm(c.T, rig.T), 1e-15);
+  std::filesystem::remove(path);
+}
+
+TEST(SimStereoSource, DeliversNumberedTimestampedFramesAndEnds) {
+  SimSourceOptions o;
+  o.seed = 2;
+  o.max_frames = 3;
+  SimStereoSource src(default_rig(), o);
+  EXPECT_NE(src.describe().find("sim seed=2"), std::string::npos);
+  for (uint64_t i = 0; i < 3; ++i) {
+    const auto f = src.next(std::chrono::milliseconds(100));
+    ASSERT_TRUE(f.has_value());
+    EXPECT_EQ(f->index, i);
+    EXPECT_EQ(f->t_left_ns, static_cast<int64_t>(i) * o.frame_period_ns);
+    EXPECT_EQ(f->left.size(), cv::Size(640, 480));
+  }
+  EXPECT_FALSE(src.next(std::chrono::milliseconds(100)).has_value());
+  EXPECT_TRUE(src.scene().objects[0].workpiece);
+}
+
+}  // namespace sg::sim
