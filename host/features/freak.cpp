@@ -65,7 +65,7 @@ void freak_field_means(const cv::Mat& sum, cv::Point2f centre, float radius_px, 
     const float fx = centre.x + q.x * c - q.y * s;
     const float fy = centre.y + q.x * s + q.y * c;
     const int h = static_cast<int>(p.sigma[f] * radius_px + 0.5f);  // box half side
-    const int x = static_cast<int>(std::lround(fx)), y = static_cast<int>(std::lround(fy));
+    const int x = cvFloor(fx + 0.5f), y = cvFloor(fy + 0.5f);
     const int x0 = x - h, y0 = y - h, x1 = x + h + 1, y1 = y + h + 1;
     if (x0 >= 0 && y0 >= 0 && x1 <= cols && y1 <= rows) {
       const float inv = 1.f / static_cast<float>((2 * h + 1) * (2 * h + 1));

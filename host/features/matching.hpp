@@ -39,6 +39,11 @@ int hamming_distance(const std::uint8_t* a, const std::uint8_t* b, int bytes);
 // candidate is dropped as soon as that partial distance cannot beat the current second best.
 void hamming_knn2(const cv::Mat& query, const cv::Mat& train, std::vector<Knn2>& out);
 
+// hamming_knn2 plus, in the same pass over the distance matrix, the nearest query row of every
+// train row (bwd[j], -1 for an empty query set): the cross-check at the cost of one direction.
+void hamming_knn2_cross(const cv::Mat& query, const cv::Mat& train, std::vector<Knn2>& fwd,
+                        std::vector<int>& bwd);
+
 // Nearest neighbours with the chosen method and norm (cv::NORM_HAMMING or cv::NORM_L2).
 void knn2(const cv::Mat& query, const cv::Mat& train, int norm, const MatchOptions& options,
           std::vector<Knn2>& out);

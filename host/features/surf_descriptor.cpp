@@ -55,7 +55,7 @@ const DescriptorSamples& descriptor_samples() {
 void describe_one(const cv::Mat& sum, const cv::KeyPoint& kp, bool extended, float* out) {
   const DescriptorSamples& t = descriptor_samples();
   const float s = detail::surf_scale(kp);
-  const int k = std::max(1, static_cast<int>(std::lround(s)));
+  const int k = std::max(1, cvRound(s));
   const float theta = kp.angle < 0 ? 0.f : kp.angle * kPi / 180.f;
   const float c = std::cos(theta), sn = std::sin(theta);
   const int dims = extended ? 128 : 64;
@@ -64,8 +64,8 @@ void describe_one(const cv::Mat& sum, const cv::KeyPoint& kp, bool extended, flo
     const float v = t.pos[b] * s;
     for (int a = 0; a < 20; ++a) {
       const float u = t.pos[a] * s;
-      const int px = static_cast<int>(std::lround(0.5f + kp.pt.x + u * c - v * sn));
-      const int py = static_cast<int>(std::lround(0.5f + kp.pt.y + u * sn + v * c));
+      const int px = cvFloor(kp.pt.x + u * c - v * sn + 1.f);  // the corner nearest p + 0.5
+      const int py = cvFloor(kp.pt.y + u * sn + v * c + 1.f);  // the corner nearest p + 0.5
       float dx, dy;
       detail::haar(sum, px, py, k, dx, dy);
       const float w = t.weight[b * 20 + a];
@@ -111,11 +111,11 @@ float surf_orientation(const cv::Mat& sum, const cv::KeyPoint& kp) {
   constexpr int kWindow = 30;  // pi / 3
   const OrientationSamples& t = orientation_samples();
   const float s = detail::surf_scale(kp);
-  const int k = std::max(1, static_cast<int>(std::lround(2.f * s)));
+  const int k = std::max(1, cvRound(2.f * s));
   std::array<float, kBins> bx{}, by{};
   for (size_t n = 0; n < t.offset.size(); ++n) {
-    const int px = static_cast<int>(std::lround(0.5f + kp.pt.x + t.offset[n].x * s));
-    const int py = static_cast<int>(std::lround(0.5f + kp.pt.y + t.offset[n].y * s));
+    const int px = cvFloor(kp.pt.x + t.offset[n].x * s + 1.f);  // the corner nearest p + 0.5
+    const int py = cvFloor(kp.pt.y + t.offset[n].y * s + 1.f);  // the corner nearest p + 0.5
     float dx, dy;
     detail::haar(sum, px, py, k, dx, dy);
     if (dx == 0.f && dy == 0.f) continue;

@@ -113,3 +113,22 @@ TEST(Matching, EmptyAndMismatchedSets) {
   EXPECT_THROW(sf::match_descriptors(a, random_bits(10, 32, 13), cv::NORM_HAMMING),
                std::invalid_argument);
 }
+
+TEST(Hamming, OnePassCrossCheckEqualsTwoPasses) {
+  const cv::Mat train = random_bits(500, 64, 14);
+  const cv::Mat query = noisy_copy(random_bits(400, 64, 15), 0, 0);
+  std::vector<sf::Knn2> fwd, ref_fwd, ref_bwd;
+  std::vector<int> bwd;
+  sf::hamming_knn2_cross(query, train, fwd, bwd);
+  sf::hamming_knn2(query, train, ref_fwd);
+  sf::hamming_knn2(train, query, ref_bwd);
+  ASSERT_EQ(bwd.size(), 500u);
+  for (size_t i = 0; i < fwd.size(); ++i) {
+    EXPECT_EQ(fwd[i][0].distance, ref_fwd[i][0].distance);
+    EXPECT_EQ(fwd[i][1].distance, ref_fwd[i][1].distance);
+  }
+  for (size_t j = 0; j < bwd.size(); ++j) {
+    ASSERT_GE(bwd[j], 0);
+    EXPECT_EQ(sf::hamming_distance(train.ptr(j), query.ptr(bwd[j]), 64), ref_bwd[j][0].distance);
+  }
+}
