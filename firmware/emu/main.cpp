@@ -4,6 +4,7 @@
 //   armfw-emu                 creates a pty, prints its path as the first line of stdout
 //   armfw-emu --port /dev/X   uses an existing serial device instead
 //   armfw-emu --speed 5       runs emulated time 5x faster than real time (tests)
+//   armfw-emu --baud 115200   paces both directions as a UART at that rate would
 #include <CLI/CLI.hpp>
 
 #include <csignal>
@@ -11,6 +12,7 @@
 #include <ctime>
 
 #include "core/firmware.hpp"
+#include "line_pacer.hpp"
 #include "serial_port.hpp"
 #include "sim_servo.hpp"
 
@@ -19,10 +21,17 @@ namespace {
 volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
 
+int64_t now_ns();
+
 class EmuHal final : public armfw::Hal {
  public:
-  EmuHal(armfw::emu::SerialEnd& port, armfw::emu::SimServos& servos) : port_(port), servos_(servos) {}
-  size_t serial_write(const uint8_t* data, size_t n) override { return port_.write_all(data, n); }
+  EmuHal(armfw::emu::SerialEnd& port, armfw::emu::SimServos& servos, armfw::emu::LinePacer& tx)
+      : port_(port), servos_(servos), tx_(tx) {}
+  size_t serial_write(const uint8_t* data, size_t n) override {
+    if (!tx_.enabled()) return port_.write_all(data, n);
+    tx_.push(data, n, now_ns());
+    return n;
+  }
   void set_servo_pulses(const float us[armfw::kServoChannels]) override { servos_.command(us); }
   bool read_joint_positions(float q[armfw::kMaxJoints]) override {
     if (!servos_.started()) return false;
@@ -34,6 +43,7 @@ class EmuHal final : public armfw::Hal {
  private:
   armfw::emu::SerialEnd& port_;
   armfw::emu::SimServos& servos_;
+  armfw::emu::LinePacer& tx_;
 };
 
 int64_t now_ns() {
@@ -55,8 +65,11 @@ int main(int argc, char** argv) {
   double speed = 1.0;
   bool log = false;
   double run_for = 0;
+  int baud = 0;
   app.add_option("--port", port, "serial device to use instead of a new pseudo-terminal");
   app.add_option("--speed", speed, "emulated time per real time (1 = real time)")->check(CLI::Range(0.1, 100.0));
+  app.add_option("--baud", baud, "pace the line like a UART at this baud rate (0 = as fast as the pty)")
+      ->check(CLI::Range(0, 4000000));
   app.add_flag("--log", log, "log state changes to stderr");
   app.add_option("--run-for", run_for, "exit after this many emulated seconds (0 = run until signalled)");
   CLI11_PARSE(app, argc, argv);
@@ -73,7 +86,8 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
 
   static armfw::emu::SimServos servos;
-  static EmuHal hal(serial, servos);
+  static armfw::emu::LinePacer tx_line(baud), rx_line(baud);
+  static EmuHal hal(serial, servos, tx_line);
   static armfw::Firmware fw(hal);
   servos.configure(fw.arm().config());
   fw.boot(nullptr, 0);
@@ -81,11 +95,25 @@ int main(int argc, char** argv) {
   const int64_t period_ns = int64_t(1e6 / speed);
   int64_t next = now_ns();
   uint8_t buf[512];
+  // Everything read from the port passes the RX pacer; everything written, the TX pacer.
+  auto pump = [&] {
+    for (size_t n; (n = serial.read_some(buf, sizeof buf)) > 0;) {
+      if (!rx_line.enabled()) {
+        fw.on_rx(buf, n);
+      } else {
+        rx_line.push(buf, n, now_ns());
+      }
+    }
+    if (rx_line.enabled()) {
+      for (size_t n; (n = rx_line.pop(now_ns(), buf, sizeof buf)) > 0;) fw.on_rx(buf, n);
+      for (size_t n; (n = tx_line.pop(now_ns(), buf, sizeof buf)) > 0;) serial.write_all(buf, n);
+    }
+  };
   armlink_ArmState last_state = fw.arm().state();
   const uint64_t max_ticks = run_for > 0 ? uint64_t(run_for * 1000.0) : 0;
   for (uint64_t ticks = 0; !g_stop && (max_ticks == 0 || ticks < max_ticks); ++ticks) {
     // Drain the line, then one control period: what the MCU's main loop and SysTick do.
-    for (size_t n; (n = serial.read_some(buf, sizeof buf)) > 0;) fw.on_rx(buf, n);
+    pump();
     fw.tick();
     servos.configure(fw.arm().config());
     servos.step(0.001f);
@@ -97,8 +125,8 @@ int main(int argc, char** argv) {
     next += period_ns;
     int64_t wait = next - now_ns();
     while (wait > 0 && !g_stop) {
-      serial.wait_readable(int(wait / 1000));
-      for (size_t n; (n = serial.read_some(buf, sizeof buf)) > 0;) fw.on_rx(buf, n);
+      serial.wait_readable(int(wait / 1000 < 200 || !rx_line.enabled() ? wait / 1000 : 200));
+      pump();
       wait = next - now_ns();
     }
     if (wait < -50 * period_ns) next = now_ns();  // fell far behind (debugger, load): resync
