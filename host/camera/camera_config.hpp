@@ -1,17 +1,23 @@
 // Camera configuration: the `camera:` section of a cell YAML file (OpenCV FileStorage).
 //
 //   camera:
-//     backend: libcamera        # files | v4l2 | libcamera | sim (or any backend a caller adds)
-//     layout: pair              # pair: two sensors; side_by_side: one frame, left half | right
-//     half width: 640                # per eye, pixels height: 480 fps: 30 exposure_s: 0 # 0 =
-//     automatic exposure analogue_gain: 0          # 0 = automatic gain max_skew_s: 0.004         #
-//     left/right sensor timestamps further apart are warned about
-//                               # (frames more than max(max_skew_s, half a frame period) apart
-//                               never pair)
-//     left: "/base/soc/i2c0mux/i2c@1/imx219@10"   # libcamera id, V4L2 device, or (files) name
-//     prefix right: "/base/soc/i2c0mux/i2c@0/imx219@10" path: pairs/              # files: a folder
-//     of pairs or a side-by-side video loop: false               # files: start over at the end
-//     grey: false               # deliver 8-bit grey instead of BGR
+//     backend: libcamera     files | v4l2 | libcamera | sim (or any backend a caller adds)
+//     layout: pair           pair: two sensors; side_by_side: one frame, left half | right half
+//     width: 640             per eye, pixels (0 and 0: the device's default)
+//     height: 480
+//     fps: 30
+//     exposure_s: 0          0 = automatic exposure
+//     analogue_gain: 0       0 = automatic gain
+//     max_skew_s: 0.004      left/right sensor timestamps further apart are warned about (frames
+//                            more than max(max_skew_s, half a frame period) apart never pair)
+//     left: "0"              libcamera id or index / V4L2 device / (files) name prefix
+//     right: "1"
+//     path: pairs/           files: a folder of pairs or a side-by-side video
+//     loop: false            files: start over at the end
+//     grey: false            deliver 8-bit grey instead of BGR
+//
+// In the YAML itself, put comments on lines of their own: FileStorage reads "pair  # x" as the
+// string "pair  # x".
 #pragma once
 
 #include <opencv2/core.hpp>
