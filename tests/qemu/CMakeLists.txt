@@ -19,3 +19,4 @@ add_dependencies(qemu_firmware_test stereograsp)
 sg_add_gtest(qemu_stored_config_test SOURCES stored_config_qemu_test.cpp
   LIBS sg_qemu_harness armfw_core LABELS qemu)
 sg_add_gtest(qemu_fault_report_test SOURCES fault_report_qemu_test.cpp LIBS sg_qemu_harness sg_link LABELS qemu)
+sg_add_gtest(qemu_grasp_test SOURCES grasp_qemu_test.cpp LIBS sg_qemu_harness sg_link LABELS qemu TIMEOUT 120)
