@@ -134,6 +134,55 @@ TEST(Scurve, FromMovingStatesFloat) {
   random_plans<float>(true, 23, 500);
 }
 
+// Many more starts, wider limits, checked at the segment boundaries (where the extremes of a
+// piecewise-cubic profile lie): includes starts whose coasting velocity makes some durations
+// unreachable, so the common duration has to grow past them.
+template <class T>
+void segment_checks(uint64_t seed, int count) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  const double rel = Tol<T>::kRel;
+  double worst_end = 0, worst_sync = 0;
+  for (int n = 0; n < count; ++n) {
+    Case<T> c;
+    for (int i = 0; i < kN; ++i) {
+      const double V = 0.2 + 3 * u(rng), A = 1 + 20 * u(rng), J = 5 + 200 * u(rng);
+      c.lim[i] = {T(V), T(A), T(J)};
+      c.q0[i] = T(-2 + 4 * u(rng));
+      c.q1[i] = u(rng) < 0.2 ? c.q0[i] + T(1e-4 * u(rng)) : T(-2 + 4 * u(rng));
+      double v, a;
+      do {
+        v = V * (2 * u(rng) - 1);
+        a = A * (2 * u(rng) - 1);
+      } while (std::fabs(v + a * std::fabs(a) / (2 * J)) > V);
+      if (u(rng) < 0.3) v = a = 0;
+      c.v0[i] = T(v);
+      c.a0[i] = T(a);
+    }
+    JointTrajectory<T> tr;
+    ASSERT_TRUE(tr.plan(kN, c.q0, c.v0, c.a0, c.q1, c.lim));
+    for (int i = 0; i < kN; ++i) {
+      const auto& P = tr.profile(i);
+      for (int k = 0; k < 8; ++k) {
+        ASSERT_LE(std::fabs(P.v[k]), c.lim[i].v_max * (1 + rel)) << "plan " << n;
+        ASSERT_LE(std::fabs(P.a[k]), c.lim[i].a_max * (1 + rel)) << "plan " << n;
+      }
+      worst_end = std::max(worst_end, double(std::fabs(P.p[7] - c.q1[i])));
+      const bool moves = std::fabs(c.q1[i] - c.q0[i]) > 1e-3 || c.v0[i] != 0 || c.a0[i] != 0;
+      if (moves) worst_sync = std::max(worst_sync, double(std::fabs(P.t[7] - tr.duration())));
+    }
+  }
+  EXPECT_LT(worst_end, Tol<T>::kPos);
+  EXPECT_LT(worst_sync, Tol<T>::kSync);
+}
+
+TEST(Scurve, WideRangeStartsDouble) {
+  segment_checks<double>(99, 20000);
+}
+TEST(Scurve, WideRangeStartsFloat) {
+  segment_checks<float>(98, 20000);
+}
+
 TEST(Scurve, MinimumTimeMatchesClosedForm) {
   // Rest to rest, long move reaching v and a: T = D/V + V/A + A/J.
   const double q0 = 0, q1 = 3;

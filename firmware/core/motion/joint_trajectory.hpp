@@ -100,7 +100,69 @@ void displacement(T v0, T a0, T vp, T A, T J, T& dist, T& time) {
 }
 
 template <class T>
-constexpr int kIterations = sizeof(T) <= 4 ? 40 : 64;
+constexpr int kIterations = 80;
+template <class T>
+constexpr T kRootTol = sizeof(T) <= 4 ? T(1e-7) : T(1e-15);
+
+// Root of g between lo and hi (g(lo), g(hi) of opposite signs or zero): Illinois false
+// position, falling back to bisection; stops when |g| <= gtol. Returns the best point seen.
+template <class T, class G>
+T find_root(const G& g, T lo, T hi, T glo, T ghi, T gtol) {
+  T best = std::fabs(glo) < std::fabs(ghi) ? lo : hi;
+  T gbest = std::fabs(glo) < std::fabs(ghi) ? std::fabs(glo) : std::fabs(ghi);
+  int side = 0;
+  for (int it = 0; it < kIterations<T> && gbest > gtol; ++it) {
+    T x = (lo * ghi - hi * glo) / (ghi - glo);
+    const T a = lo < hi ? lo : hi, b = lo < hi ? hi : lo;
+    if (!(x > a && x < b) || it % 8 == 7) x = (lo + hi) / 2;
+    if (!(x > a && x < b)) break;  // interval exhausted
+    const T gx = g(x);
+    if (std::fabs(gx) < gbest) {
+      gbest = std::fabs(gx);
+      best = x;
+    }
+    if ((gx < 0) == (glo < 0)) {
+      lo = x;
+      glo = gx;
+      if (side == -1) ghi /= 2;
+      side = -1;
+    } else {
+      hi = x;
+      ghi = gx;
+      if (side == 1) glo /= 2;
+      side = 1;
+    }
+  }
+  return best;
+}
+
+// Roots of g on [lo, hi] located by a scan of kScan intervals and refined; among those with
+// valid(x), the one with the lowest cost(x). false if there is none.
+template <class T, class G, class V, class C>
+bool scan_roots(const G& g, T lo, T hi, T gtol, const V& valid, const C& cost, T& out) {
+  constexpr int kScan = 24;
+  bool found = false;
+  T best_cost = 0;
+  T x0 = lo, g0 = g(lo);
+  for (int k = 1; k <= kScan; ++k) {
+    const T x1 = lo + (hi - lo) * T(k) / T(kScan);
+    const T g1 = g(x1);
+    if ((g0 <= 0 && g1 >= 0) || (g0 >= 0 && g1 <= 0)) {
+      const T x = find_root(g, x0, x1, g0, g1, gtol);
+      if (std::fabs(g(x)) <= 8 * gtol && valid(x)) {
+        const T c = cost(x);
+        if (!found || c < best_cost) {
+          found = true;
+          best_cost = c;
+          out = x;
+        }
+      }
+    }
+    x0 = x1;
+    g0 = g1;
+  }
+  return found;
+}
 
 }  // namespace scurve
 
@@ -132,10 +194,21 @@ class JointTrajectory {
       min_time(J);
       if (J.time > tmax) tmax = J.time;
     }
-    for (int i = 0; i < n; ++i) {
-      if (jt[i].time < tmax) stretch(jt[i], tmax);
-      build(jt[i], q1[i], prof_[i]);
+    // Stretch every faster joint to tmax. From a moving start a joint can have durations it
+    // cannot take (a blocked interval just above its minimum); then the common duration grows
+    // until every joint fits.
+    Joint st[kMaxJoints];
+    for (int attempt = 0; attempt < 40; ++attempt) {
+      bool all = true;
+      for (int i = 0; i < n && all; ++i) {
+        st[i] = jt[i];
+        if (jt[i].time < tmax) all = stretch(st[i], tmax);
+      }
+      if (all) break;
+      tmax *= T(1.03);
+      for (int i = 0; i < n; ++i) st[i] = jt[i];
     }
+    for (int i = 0; i < n; ++i) build(st[i], q1[i], prof_[i]);
     n_ = n;
     duration_ = 0;
     for (int i = 0; i < n; ++i)
@@ -197,47 +270,79 @@ class JointTrajectory {
       return;
     }
     // The peak lies between: f(vp) = D with no cruise; f grows with vp.
-    T lo = -J.V, hi = J.V;
-    for (int it = 0; it < scurve::kIterations<T>; ++it) {
-      const T mid = (lo + hi) / 2;
-      scurve::displacement(J.v0, J.a0, mid, J.A, J.Jm, dist, time);
-      if (dist < J.D)
-        lo = mid;
-      else
-        hi = mid;
+    const T sgn = J.D < 0 ? T(-1) : T(1), d = std::fabs(J.D);
+    if (J.v0 == T(0) && J.a0 == T(0)) {
+      // From rest, closed form: D = 2 vp^1.5 / sqrt(J) below vp = A^2/J, else vp^2/A + vp A/J.
+      const T vj = J.A * J.A / J.Jm;
+      T vp = std::cbrt(d * d * J.Jm / 4);
+      if (vp > vj) vp = (-vj + std::sqrt(vj * vj + 4 * J.A * d)) / 2;
+      J.vp = sgn * vp;
+    } else {
+      // f is monotone except near the start's coasting velocity, where several peaks can
+      // land on D: try the whole bracket first, scan for the fastest root if that fails.
+      auto g = [&J](T vp) {
+        T f, tm;
+        scurve::displacement(J.v0, J.a0, vp, J.A, J.Jm, f, tm);
+        return f - J.D;
+      };
+      T f_lo, f_hi, tm;
+      scurve::displacement(J.v0, J.a0, -J.V, J.A, J.Jm, f_lo, tm);
+      scurve::displacement(J.v0, J.a0, J.V, J.A, J.Jm, f_hi, tm);
+      const T gtol = scurve::kRootTol<T> * (d + T(1));
+      J.vp = scurve::find_root(g, -J.V, J.V, f_lo - J.D, f_hi - J.D, gtol);
+      if (!(std::fabs(g(J.vp)) <= 8 * gtol)) {
+        auto any = [](T) { return true; };
+        auto duration = [&J](T vp) {
+          T f, t;
+          scurve::displacement(J.v0, J.a0, vp, J.A, J.Jm, f, t);
+          return t;
+        };
+        scurve::scan_roots(g, -J.V, J.V, gtol, any, duration, J.vp);
+      }
     }
-    J.vp = (lo + hi) / 2;
     scurve::displacement(J.v0, J.a0, J.vp, J.A, J.Jm, dist, time);
     J.tc = 0;
     J.time = time;
   }
 
-  // Lowers |vp| (towards 0, same sign) until the profile lasts `target` seconds.
-  static void stretch(Joint& J, T target) {
-    if (J.vp == T(0)) return;  // already stopping exactly on target: it holds there
-    auto total = [&J](T vp, T& tc) {
-      T dist, time;
-      scurve::displacement(J.v0, J.a0, vp, J.A, J.Jm, dist, time);
-      tc = (J.D - dist) / vp;
-      if (tc < 0) tc = 0;
-      return time + tc;
+  // Lowers |vp| (towards 0, same sign) until the profile lasts `target` seconds. Solved as
+  // g(vp) = vp (target - t_ramps(vp)) - (D - f(vp)) = 0, which is smooth down to vp = 0
+  // (a stop), unlike the duration itself.
+  static bool stretch(Joint& J, T target) {
+    if (J.vp == T(0)) return true;  // already stopping exactly on target: it holds there
+    auto g = [&J, target](T vp) {
+      T f, tm;
+      scurve::displacement(J.v0, J.a0, vp, J.A, J.Jm, f, tm);
+      return vp * (target - tm) - (J.D - f);
     };
-    T tc;
-    T hi = J.vp, lo = J.vp * T(1e-6);
-    if (total(lo, tc) < target) {  // cannot be slowed that far: take the slowest
-      J.vp = lo;
-      J.tc = tc;
-      return;
+    const T gtol = scurve::kRootTol<T> * (std::fabs(J.D) + T(1));
+    auto ramps = [&J](T vp) {
+      T f, tm;
+      scurve::displacement(J.v0, J.a0, vp, J.A, J.Jm, f, tm);
+      return tm;
+    };
+    const T g0 = g(T(0)), g1 = g(J.vp);
+    T vp = J.vp;
+    bool ok = false;
+    if ((g0 <= 0 && g1 >= 0) || (g0 >= 0 && g1 <= 0)) {
+      vp = scurve::find_root(g, T(0), J.vp, g0, g1, gtol);
+      ok = std::fabs(g(vp)) <= 8 * gtol && ramps(vp) <= target + gtol;
     }
-    for (int it = 0; it < scurve::kIterations<T>; ++it) {
-      const T mid = (lo + hi) / 2;
-      if (total(mid, tc) > target)
-        lo = mid;
-      else
-        hi = mid;
+    if (!ok) {
+      // Non-monotone near the coasting velocity: any peak whose ramps fit in the time will do.
+      auto fits = [&](T x) { return ramps(x) <= target + gtol; };
+      auto none = [](T) { return T(0); };
+      ok = scurve::scan_roots(g, -J.V, J.V, gtol, fits, none, vp);
     }
-    J.vp = hi;
-    total(hi, J.tc);
+    if (!ok) return false;
+    J.vp = vp;
+    // Cruise for the exact remaining time: the arrival is synchronous, and the position
+    // error is the root residual |g| (<= kRootTol * (|D| + 1)), removed at the end.
+    T f, tm;
+    scurve::displacement(J.v0, J.a0, J.vp, J.A, J.Jm, f, tm);
+    J.tc = target - tm;
+    if (J.tc < 0) J.tc = 0;
+    return true;
   }
 
   static void build(const Joint& J, T q1, ScurveProfile<T>& P) {
@@ -254,6 +359,10 @@ class JointTrajectory {
       P.v[k + 1] = P.v[k];
       P.a[k + 1] = P.a[k];
       scurve::advance(P.p[k + 1], P.v[k + 1], P.a[k + 1], dur[k], P.jerk[k]);
+      if (k == 2) {  // the cruise starts exactly at (vp, 0): no rounding left to integrate
+        P.v[3] = J.vp;
+        P.a[3] = 0;
+      }
     }
     P.target = q1;
   }
