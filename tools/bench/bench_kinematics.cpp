@@ -115,8 +115,9 @@ void BM_IkNearestDouble(benchmark::State& st) {
   }
 }
 
-// KDL Levenberg-Marquardt from a zero seed; success = converged to the pose (1e-5), and how
-// many of those are within the joint limits.
+// KDL Levenberg-Marquardt from a zero seed (default settings: eps 1e-5, 500 iterations):
+// converged = the solver reports success; success = it also reproduces the pose (1e-5 m,
+// 1e-3 rad); in_limits = those whose joints also fit the limits (modulo 2*pi).
 void BM_KdlLma(benchmark::State& st) {
   const PoseSet& s = poses(int(st.range(0)));
   const KDL::Chain chain = kdl_chain(s.md);
@@ -124,14 +125,15 @@ void BM_KdlLma(benchmark::State& st) {
   KDL::ChainFkSolverPos_recursive fk(chain);
   KDL::JntArray q0(6), q(6);
   size_t k = 0;
-  long ok = 0, in_limits = 0;
+  long ok = 0, in_limits = 0, converged = 0;
   for (auto _ : st) {
     const int rc = solver.CartToJnt(q0, to_kdl(s.pd[k]), q);
     st.PauseTiming();
     KDL::Frame f;
     fk.JntToCart(q, f);
     const KDL::Twist e = KDL::diff(f, to_kdl(s.pd[k]));
-    if (rc >= 0 && e.vel.Norm() < 1e-5 && e.rot.Norm() < 1e-5) {
+    converged += rc >= 0;
+    if (rc >= 0 && e.vel.Norm() < 1e-5 && e.rot.Norm() < 1e-3) {
       ++ok;
       bool lim = true;
       for (int i = 0; i < kMaxJoints; ++i) {
@@ -148,6 +150,7 @@ void BM_KdlLma(benchmark::State& st) {
     st.ResumeTiming();
     k = (k + 1) % s.pd.size();
   }
+  st.counters["converged"] = benchmark::Counter(double(converged) / st.iterations());
   st.counters["success"] = benchmark::Counter(double(ok) / st.iterations());
   st.counters["in_limits"] = benchmark::Counter(double(in_limits) / st.iterations());
 }
