@@ -248,7 +248,8 @@ CalibrationReport calibrate_stereo(const std::vector<cv::Mat>& left,
     for (double e : sv.view_s) dev.push_back(std::abs(e - med));
     const double mad = 1.4826 * median(dev);
     for (size_t i = 0; i < sv.view_s.size(); ++i)
-      if (sv.view_s[i] > med + o.outlier_factor * mad && sv.view_s[i] > 2.0 * med)
+      if (sv.view_s[i] > med + o.outlier_factor * mad && sv.view_s[i] > 2.0 * med &&
+          sv.view_s[i] > med + o.outlier_min_excess)
         out.push_back(static_cast<int>(i));
     return out;
   };

@@ -20,13 +20,13 @@ namespace sg::calib {
 struct CalibrateOptions {
   Board board;
   DetectOptions detect;
-  int camera_flags = 0;        // cv::calibrateCamera flags for each camera
-  bool drop_outliers = false;  // remove flagged views and calibrate again
-  double outlier_factor =
-      3.0;  // flagged: stereo RMS > median + factor * 1.4826 * MAD (and > 2x median)
-  double rectify_alpha = 0.0;       // cv::stereoRectify alpha
-  double min_coverage = 0.6;        // warn below this fraction of the image covered by boards
-  double min_tilt_spread_deg = 20;  // warn when board normals span less than this
+  int camera_flags = 0;              // cv::calibrateCamera flags for each camera
+  bool drop_outliers = false;        // remove flagged views and calibrate again
+  double outlier_factor = 3.0;       // flagged: stereo RMS > median + factor * 1.4826 * MAD,
+  double outlier_min_excess = 0.15;  // and > 2x median, and > median + this (px)
+  double rectify_alpha = 0.0;        // cv::stereoRectify alpha
+  double min_coverage = 0.6;         // warn below this fraction of the image covered by boards
+  double min_tilt_spread_deg = 20;   // warn when board normals span less than this
   std::function<void(const std::string&)> progress;  // one line per step, may be empty
 };
 
