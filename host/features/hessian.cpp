@@ -164,7 +164,7 @@ void hessian_layer(const cv::Mat& sum, int filter_size, int step, ResponseLayer&
   cv::parallel_for_(
       cv::Range(out.valid.y, out.valid.y + n),
       [&](const cv::Range& r) { compute_rows(sum, g, out, r.start, r.end); },
-      std::max(1.0, n / 16.0));
+      std::min(static_cast<double>(n), 2.0 * cv::getNumThreads()));  // few stripes: cheap hand-over
 }
 
 float hessian_at(const cv::Mat& sum, int filter_size, int x, int y, bool* laplacian) {
