@@ -11,5 +11,7 @@ exe=$(find "$build" -name sg-freak-train -type f | head -n 1)
 set -- "$data"/middlebury/tsukuba/im2.png "$data"/middlebury/tsukuba/im6.png \
        "$data"/middlebury/venus/im2.png "$data"/middlebury/venus/im6.png
 for i in 01 03 05 07 09 11 13; do set -- "$@" "$data/stereo-calib-opencv/left$i.jpg"; done
-"$exe" --scales 1,0.7,0.5 --rotations 4 --out "$root/host/features/freak_pairs.cpp" "$@"
-echo "wrote $root/host/features/freak_pairs.cpp"
+out="$root/host/features/freak_pairs.cpp"
+"$exe" --scales 1,0.7,0.5 --rotations 4 --out "$out" "$@"
+if command -v clang-format >/dev/null; then clang-format -i --style=file "$out"; fi
+echo "wrote $out"
