@@ -4,6 +4,8 @@
 
 #include "codec/crc32c.hpp"
 #include "codec/packet.hpp"
+
+#include <pb_encode.h>
 #include "core/arm.hpp"
 
 namespace armfw {
@@ -94,6 +96,9 @@ void Protocol::handle(const armlink_Packet& p, Arm& arm, uint32_t now_ms) {
           ++executed_;
           digest_ = armlink::crc32c(deframer_.payload(), deframer_.size(), digest_);
           arm.execute(p.seq, p.body.command, now_ms, &reply_);
+          if (p.body.command.which_body == armlink_Command_set_config_tag &&
+              p.body.command.body.set_config.persist && reply_.which_body == armlink_Reply_ack_tag)
+            persist(p.body.command.body.set_config.config, p.seq);
           if (reply_.which_body == armlink_Reply_telemetry_tag) {
             reply_.body.telemetry.rx_errors = rx_errors();
             reply_.body.telemetry.executed = executed_;
@@ -114,6 +119,19 @@ void Protocol::handle(const armlink_Packet& p, Arm& arm, uint32_t now_ms) {
       ++decode_errors_;  // a packet type the MCU never receives
       return;
   }
+}
+
+// The stored blob is the configuration's wire form (nanopb armlink.ArmConfig); the board adds
+// its own header, CRC and version. Applied but not stored is reported as NACK_FLASH.
+void Protocol::persist(const armlink_ArmConfig& cfg, uint32_t seq) {
+  pb_ostream_t os = pb_ostream_from_buffer(config_blob_, sizeof config_blob_);
+  if (pb_encode(&os, armlink_ArmConfig_fields, &cfg) && hal_.persist_config(config_blob_, os.bytes_written))
+    return;
+  reply_ = armlink_Reply_init_zero;
+  reply_.which_body = armlink_Reply_nack_tag;
+  reply_.body.nack.seq = seq;
+  reply_.body.nack.reason = armlink_NackReason_NACK_FLASH;
+  std::snprintf(reply_.body.nack.detail, sizeof reply_.body.nack.detail, "applied, but not written to flash");
 }
 
 void Protocol::send_telemetry(const Arm& arm, uint32_t now_ms) {

@@ -36,6 +36,7 @@ class Protocol {
   void handle(const armlink_Packet& p, Arm& arm, uint32_t now_ms);
   void send(armlink_Packet& p, uint32_t now_ms);
   void send_reply(uint32_t ack, const armlink_Reply& r, uint32_t now_ms);
+  void persist(const armlink_ArmConfig& cfg, uint32_t seq);
 
   Hal& hal_;
   armlink::Deframer deframer_;
@@ -51,6 +52,7 @@ class Protocol {
   armlink_Packet tx_packet_ = armlink_Packet_init_zero;
   armlink_Reply reply_ = armlink_Reply_init_zero;
   uint8_t tx_frame_[armlink::kMaxFrame];
+  uint8_t config_blob_[armlink_ArmConfig_size];
 };
 
 }  // namespace armfw

@@ -314,3 +314,39 @@ TEST(ArmFiles, FirmwareDefaultIsTheShippedDesktopArm) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(LinkEmu, ConfigurationSetGetAndRefusals) {
+  sg::test::EmuRig rig;
+  ArmClient arm(rig.host_port);
+  arm.connect();
+  armfw::ArmConfig cfg = sg::arm::load_arm_yaml(sg::test::source_path("firmware/arms/puma560.yaml"));
+  const auto ok = arm.set_config(cfg, true);
+  ASSERT_TRUE(ok.ok) << ok.error_text();
+  const auto got = arm.get_config();
+  ASSERT_TRUE(got);
+  EXPECT_STREQ(got->arm_model, cfg.arm_model);
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_FLOAT_EQ(got->joints[i].dh.a, cfg.joints[i].dh.a);
+    EXPECT_FLOAT_EQ(got->joints[i].dh.d, cfg.joints[i].dh.d);
+    EXPECT_FLOAT_EQ(got->joints[i].q_max, cfg.joints[i].q_max);
+  }
+  armfw::ArmConfig bad = cfg;
+  bad.joints[2].q_min = 1.0f;
+  bad.joints[2].q_max = -1.0f;
+  const auto r1 = arm.set_config(bad);
+  EXPECT_EQ(r1.reason, armlink_NackReason_NACK_BAD_CONFIG);
+  EXPECT_NE(r1.detail.find("joints[2]"), std::string::npos) << r1.detail;
+  armfw::ArmConfig odd = cfg;
+  odd.joints[1].dh.alpha = 0.7f;  // joints 2 and 3 no longer parallel: no closed form
+  const auto r2 = arm.set_config(odd);
+  EXPECT_EQ(r2.reason, armlink_NackReason_NACK_UNSUPPORTED_ARM) << r2.error_text();
+  // The refused tables changed nothing.
+  const auto still = arm.get_config();
+  ASSERT_TRUE(still);
+  EXPECT_FLOAT_EQ(still->joints[1].dh.alpha, cfg.joints[1].dh.alpha);
+  EXPECT_FLOAT_EQ(still->joints[2].q_min, cfg.joints[2].q_min);
+}
+
+}  // namespace
