@@ -2,5 +2,6 @@ sg_host_library(sg_calib
   stereo_calibration.cpp
   board.cpp
   calibrate_stereo.cpp
-  calibration_report.cpp)
+  calibration_report.cpp
+  handeye.cpp)
 target_link_libraries(sg_calib PUBLIC ${OpenCV_LIBS} Eigen3::Eigen)

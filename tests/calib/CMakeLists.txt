@@ -1,5 +1,5 @@
 sg_add_gtest(test_calib
-  SOURCES test_calib_real.cpp test_calib_generated.cpp test_calibration_yaml.cpp
+  SOURCES test_calib_real.cpp test_calib_generated.cpp test_calibration_yaml.cpp test_handeye.cpp
   LIBS sg_calib sg_sim
   LABELS unit)
 
