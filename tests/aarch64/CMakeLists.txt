@@ -48,8 +48,32 @@ function(sg_aarch64_case name)
                        ENVIRONMENT "${C_ENVIRONMENT}")
 endfunction()
 
+option(SG_AARCH64_SUBSET_ONLY
+       "cross build: of the test executables, build by default only those the aarch64 subset runs" ON)
+set(SG_AARCH64_NEEDED test_codec test_kinematics_ik camera_tests test_link_emu sg-fault-relay aarch64_neon_test
+    CACHE INTERNAL "test executables the aarch64 subset runs")
+
+# Every other test executable leaves the default build (ctest reports it as <name>_NOT_BUILT,
+# outside the label); `cmake --build build/aarch64 --target <name>` still builds it.
+function(sg_aarch64_trim dir)
+  get_property(_subdirs DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
+  foreach(d IN LISTS _subdirs)
+    sg_aarch64_trim(${d})
+  endforeach()
+  get_property(_targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+  foreach(t IN LISTS _targets)
+    get_target_property(_type ${t} TYPE)
+    if(_type STREQUAL "EXECUTABLE" AND NOT t IN_LIST SG_AARCH64_NEEDED)
+      set_target_properties(${t} PROPERTIES EXCLUDE_FROM_ALL ON)
+    endif()
+  endforeach()
+endfunction()
+
 # Registered at the end of the top-level directory, once every test directory has its targets.
 function(sg_aarch64_register)
+  if(SG_AARCH64_SUBSET_ONLY)
+    sg_aarch64_trim(${PROJECT_SOURCE_DIR}/tests)
+  endif()
   sg_aarch64_case(codec TARGET test_codec FILTER "Crc32c.*:Cobs.*:Packet.*:McuSession.*:HostWindow.*")
   sg_aarch64_case(kinematics TARGET test_kinematics_ik
                   FILTER "IkSingular.*:Classify.*:ArmYaml.*")
