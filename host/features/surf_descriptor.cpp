@@ -11,20 +11,19 @@ namespace {
 
 constexpr float kPi = 3.14159265358979f;
 
-// Circular neighbourhood of radius 6 (in units of s), Gaussian weight sigma 2.
-// Samples every s/kSub within radius 6s (units of s), Gaussian weight sigma 2s. The paper samples
-// every s; half-s sampling averages out the rounding of the sample positions at small scales.
+// Samples every s/sub within radius 6s (units of s), Gaussian weight sigma 2s. The paper samples
+// every s; at small scales (s of 1-3 px) half-s sampling averages out the rounding of the sample
+// positions to pixels, so orientation_samples() uses it below s = 3 px.
 struct OrientationSamples {
   std::vector<cv::Point2f> offset;
   std::vector<float> weight;
-  OrientationSamples() {
+  explicit OrientationSamples(int sub) {
     constexpr float kSigma = 2.f;
-    constexpr int kSub = 2;
-    const int n = 6 * kSub;
+    const int n = 6 * sub;
     for (int j = -n; j <= n; ++j)
       for (int i = -n; i <= n; ++i)
         if (i * i + j * j <= n * n) {
-          const float x = static_cast<float>(i) / kSub, y = static_cast<float>(j) / kSub;
+          const float x = static_cast<float>(i) / sub, y = static_cast<float>(j) / sub;
           offset.emplace_back(x, y);
           weight.push_back(std::exp(-(x * x + y * y) / (2.f * kSigma * kSigma)));
         }
@@ -43,9 +42,9 @@ struct DescriptorSamples {
   }
 };
 
-const OrientationSamples& orientation_samples() {
-  static const OrientationSamples s;
-  return s;
+const OrientationSamples& orientation_samples(float s) {
+  static const OrientationSamples fine(2), coarse(1);
+  return s < 3.f ? fine : coarse;
 }
 const DescriptorSamples& descriptor_samples() {
   static const DescriptorSamples s;
@@ -109,8 +108,8 @@ void describe_one(const cv::Mat& sum, const cv::KeyPoint& kp, bool extended, flo
 float surf_orientation(const cv::Mat& sum, const cv::KeyPoint& kp) {
   constexpr int kBins = 180;   // 2 degrees each
   constexpr int kWindow = 30;  // pi / 3
-  const OrientationSamples& t = orientation_samples();
   const float s = detail::surf_scale(kp);
+  const OrientationSamples& t = orientation_samples(s);
   const int k = std::max(1, cvRound(2.f * s));
   std::array<float, kBins> bx{}, by{};
   for (size_t n = 0; n < t.offset.size(); ++n) {

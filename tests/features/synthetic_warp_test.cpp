@@ -146,7 +146,7 @@ TEST_F(SyntheticWarp, SurfOrientationFollowsTheRotation) {
   ASSERT_GT(err.size(), 300u);
   std::printf("SURF orientation error: median %.2f deg over %zu, %.2f over the 200 strongest\n",
               median(err), err.size(), median(strongest_errors(k1_, k2_, corr_, 200)));
-  EXPECT_LT(median(err), 5.0);  // measured 4.7 (round blobs have no clear direction)
+  EXPECT_LT(median(err), 5.0);  // measured 4.8 (round blobs have no clear direction)
 }
 
 TEST_F(SyntheticWarp, FreakOrientationFollowsTheRotationAndDescriptorsMatch) {
