@@ -1,0 +1,46 @@
+#include "target/evaluation.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sg::target {
+
+PoseError pose_error(const cv::Affine3d& est, const cv::Affine3d& truth) {
+  PoseError e;
+  e.position_m = cv::norm(est.translation() - truth.translation());
+  const cv::Matx33d D = truth.rotation().t() * est.rotation();
+  const double c = std::clamp((cv::trace(D) - 1.0) / 2.0, -1.0, 1.0);
+  e.rotation_rad = std::acos(c);
+  return e;
+}
+
+SceneScore score_scene(const LocateResult& result, const sim::SimScene& truth,
+                       double match_radius_m) {
+  SceneScore s;
+  std::vector<const sim::SimObject*> parts;
+  for (const auto& o : truth.objects)
+    if (o.workpiece) parts.push_back(&o);
+  s.workpieces = static_cast<int>(parts.size());
+  std::vector<bool> taken(parts.size(), false);
+  for (const auto& in : result.instances) {
+    int best = -1;
+    double best_d = match_radius_m;
+    for (size_t i = 0; i < parts.size(); ++i) {
+      const double d = cv::norm(in.T_cam_obj.translation() - parts[i]->T_cam_obj.translation());
+      if (!taken[i] && d < best_d) {
+        best_d = d;
+        best = static_cast<int>(i);
+      }
+    }
+    if (best < 0) {
+      ++s.false_detections;
+      continue;
+    }
+    taken[static_cast<size_t>(best)] = true;
+    ++s.detected;
+    s.errors.push_back(pose_error(in.T_cam_obj, parts[static_cast<size_t>(best)]->T_cam_obj));
+  }
+  return s;
+}
+
+}  // namespace sg::target

@@ -1,0 +1,29 @@
+// Scoring locate against the simulator's ground truth: which detections are the workpieces,
+// how far off each pose is, which detections are false.
+#pragma once
+
+#include <vector>
+
+#include "sim/scene.hpp"
+#include "target/locator.hpp"
+
+namespace sg::target {
+
+struct PoseError {
+  double position_m = 0;    // |t_est - t_true|
+  double rotation_rad = 0;  // angle of R_true^T R_est
+};
+PoseError pose_error(const cv::Affine3d& estimate, const cv::Affine3d& truth);
+
+struct SceneScore {
+  int workpieces = 0;             // in the scene (ground truth)
+  int detected = 0;               // of them with a detection within `match_radius`
+  int false_detections = 0;       // detections near no workpiece
+  std::vector<PoseError> errors;  // one per detected workpiece (T_cam_obj, left camera frame)
+};
+
+// A detection counts for the nearest workpiece whose origin is within match_radius_m.
+SceneScore score_scene(const LocateResult& result, const sim::SimScene& truth,
+                       double match_radius_m = 0.03);
+
+}  // namespace sg::target

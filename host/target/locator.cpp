@@ -1,0 +1,219 @@
+#include "target/locator.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <future>
+#include <stdexcept>
+
+#include <opencv2/imgproc.hpp>
+
+#include "stereo/epipolar_filter.hpp"
+#include "stereo/rectifier.hpp"
+
+namespace sg::target {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+cv::Matx33d skew(const cv::Vec3d& v) {
+  return {0, -v[2], v[1], v[2], 0, -v[0], -v[1], v[0], 0};
+}
+
+cv::Vec3d sqrt_diag(const cv::Matx33d& S) {
+  return {std::sqrt(std::max(0.0, S(0, 0))), std::sqrt(std::max(0.0, S(1, 1))),
+          std::sqrt(std::max(0.0, S(2, 2)))};
+}
+
+}  // namespace
+
+struct Locator::Impl {
+  WorkpieceModel model;
+  calib::StereoCalibration calib;
+  cv::Affine3d T_base_cam;
+  LocateOptions opt;
+  RectifiedCamera cam;
+  RectifyMaps maps_left, maps_right;
+  stereo::Rectifier rectifier;
+  features::Extractor extractor;
+  stereo::RegionMatchOptions region;
+
+  Impl(WorkpieceModel m, const calib::StereoCalibration& c, const cv::Affine3d& T, LocateOptions o)
+      : model(std::move(m)),
+        calib(c),
+        T_base_cam(T),
+        opt(std::move(o)),
+        cam(RectifiedCamera::from(c)),
+        maps_left(RectifyMaps::from(c, false)),
+        maps_right(RectifyMaps::from(c, true)),
+        rectifier(c),
+        extractor(features::make_extractor(model.detector, model.descriptor, opt.extractor)) {
+    const stereo::EpipolarLimits lim =
+        stereo::limits_for_depth_range(cam.f, cam.baseline, opt.z_min, opt.z_max);
+    // An MSAC window holds the largest view of the face (at z_min) with some margin.
+    const double diag = std::hypot(model.face_width, model.face_height);
+    opt.recognise.window_px =
+        static_cast<int>(std::clamp(1.3 * cam.f * diag / opt.z_min, 96.0, 400.0));
+    region = opt.region;
+    region.min_disparity = std::max(1.0, lim.min_disparity);
+    region.max_disparity = lim.max_disparity;
+  }
+};
+
+Locator::Locator(WorkpieceModel model, const calib::StereoCalibration& calib,
+                 const cv::Affine3d& T_base_cam, LocateOptions options) {
+  if (model.keypoints.empty() || model.descriptors.rows != model.size() ||
+      model.object_points.size() != model.keypoints.size())
+    throw std::invalid_argument("locate: the workpiece model has no (or inconsistent) keypoints");
+  if (calib.K1.empty() || calib.K2.empty() || calib.image_size.area() == 0)
+    throw std::invalid_argument("locate: the calibration has no intrinsics or image size");
+  if (!(options.z_min > 0) || !(options.z_max > options.z_min))
+    throw std::invalid_argument("locate: depth range needs 0 < z_min < z_max");
+  impl_ = std::make_unique<Impl>(std::move(model), calib, T_base_cam, std::move(options));
+}
+
+Locator::~Locator() = default;
+Locator::Locator(Locator&&) noexcept = default;
+Locator& Locator::operator=(Locator&&) noexcept = default;
+const WorkpieceModel& Locator::model() const {
+  return impl_->model;
+}
+const LocateOptions& Locator::options() const {
+  return impl_->opt;
+}
+
+LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right) {
+  Impl& s = *impl_;
+  const LocateOptions& o = s.opt;
+  if (left.empty() || right.empty() || left.depth() != CV_8U || right.depth() != CV_8U)
+    throw std::invalid_argument("locate: empty or non 8-bit image");
+  if (left.size() != s.calib.image_size || right.size() != s.calib.image_size)
+    throw std::invalid_argument("locate: image size " + std::to_string(left.cols) + "x" +
+                                std::to_string(left.rows) + " differs from the calibration's " +
+                                std::to_string(s.calib.image_size.width) + "x" +
+                                std::to_string(s.calib.image_size.height));
+  LocateResult res;
+  StageTimings& tm = res.timings_ms;
+  const auto t_start = Clock::now();
+
+  // Right image: rectified and prepared for region matching, on a second thread if allowed.
+  double right_ms = 0;
+  auto prepare_right = [&]() {
+    const auto t0 = Clock::now();
+    cv::Mat r = rectify_grey(s.maps_right, right);
+    right_ms = ms_since(t0);
+    return r;
+  };
+  std::future<cv::Mat> right_future;
+  cv::Mat right_rect;
+  if (o.threads >= 2) right_future = std::async(std::launch::async, prepare_right);
+
+  auto t0 = Clock::now();
+  const cv::Mat left_rect = rectify_grey(s.maps_left, left);
+  tm.rectify = ms_since(t0);
+  t0 = Clock::now();
+  const features::Features f = s.extractor.extract(left_rect);
+  tm.features = ms_since(t0);
+  res.features = static_cast<int>(f.keypoints.size());
+  t0 = Clock::now();
+  const std::vector<cv::DMatch> matches =
+      match_to_model(s.model, f, s.extractor.norm(), o.recognise);
+  tm.match = ms_since(t0);
+  res.matches = static_cast<int>(matches.size());
+  t0 = Clock::now();
+  Reason why = Reason::none;
+  const std::vector<Detection> dets =
+      recognise(s.model, f, matches, left_rect.size(), o.recognise, &why);
+  tm.homography = ms_since(t0);
+
+  if (!dets.empty()) {
+    if (right_future.valid()) {
+      right_rect = right_future.get();
+    } else {
+      right_rect = prepare_right();
+      tm.rectify += right_ms;
+    }
+    t0 = Clock::now();
+    const stereo::RegionMatcher matcher(left_rect, right_rect, s.region);
+    tm.stereo += ms_since(t0);
+    for (const Detection& d : dets) {
+      t0 = Clock::now();
+      StereoCounts counts;
+      const std::vector<StereoObservation> st = stereo_in_region(matcher, f, d, &counts);
+      tm.stereo += ms_since(t0);
+      if (static_cast<int>(st.size()) < o.min_stereo_points) {
+        why = counts.out_of_range * 2 > counts.tried ? Reason::out_of_depth_range
+                                                     : Reason::too_few_inliers;
+        continue;
+      }
+      t0 = Clock::now();
+      const std::optional<cv::Point2f> centre = edge_centre(left_rect, d);
+      tm.centre += ms_since(t0);
+      t0 = Clock::now();
+      std::vector<cv::Point2f> lp;
+      std::vector<int> li;
+      for (const auto& m : d.inliers) {
+        lp.push_back(f.keypoints[static_cast<size_t>(m.queryIdx)].pt);
+        li.push_back(m.trainIdx);
+      }
+      const PoseEstimate pe = estimate_pose(s.model, d, st, lp, li, s.cam);
+      tm.pose += ms_since(t0);
+      if (!pe.ok) {
+        why = Reason::ambiguous;
+        continue;
+      }
+      const double z = pe.T_rect_obj.translation()[2];
+      if (z < o.z_min || z > o.z_max) {
+        why = Reason::out_of_depth_range;
+        continue;
+      }
+      const double size_px = std::sqrt(std::max(1.0, cv::contourArea(d.outline)));
+      const cv::Point2d fc = s.cam.project(pe.feature_centroid);
+      const double check = centre ? std::hypot(centre->x - fc.x, centre->y - fc.y) : 0.0;
+      if (pe.plane_rms_m > o.max_plane_rms || pe.reprojection_px > o.max_reprojection_px ||
+          check > o.max_centre_disagreement * size_px) {
+        why = Reason::ambiguous;
+        continue;
+      }
+      Instance in;
+      const cv::Affine3d T_cam_rect(s.cam.R1.t(), cv::Vec3d(0, 0, 0));
+      in.T_cam_obj = T_cam_rect * pe.T_rect_obj;
+      in.T_base_obj = s.T_base_cam * in.T_cam_obj;
+      in.T_base_grasp = in.T_base_obj * s.model.T_obj_grasp;
+      in.inliers = static_cast<int>(d.inliers.size());
+      in.stereo_points = pe.points;
+      in.reprojection_px = pe.reprojection_px;
+      in.plane_rms_m = pe.plane_rms_m;
+      cv::Matx33d Sw, Swv, Sv;
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+          Sw(i, j) = pe.covariance(i, j);
+          Swv(i, j) = pe.covariance(i, j + 3);
+          Sv(i, j) = pe.covariance(i + 3, j + 3);
+        }
+      // The origin moves by -[t]x w + v under the perturbation (w, v).
+      const cv::Matx33d A = -skew(pe.T_rect_obj.translation());
+      const cv::Matx33d St = A * Sw * A.t() + A * Swv + Swv.t() * A.t() + Sv;
+      in.sigma_position = sqrt_diag(s.cam.R1.t() * St * s.cam.R1);
+      in.sigma_rotation = sqrt_diag(s.cam.R1.t() * Sw * s.cam.R1);
+      const cv::Point2f c =
+          centre ? *centre : cv::Point2f(static_cast<float>(fc.x), static_cast<float>(fc.y));
+      in.centre_px = s.rectifier.unrectify_left_points({c})[0];
+      in.centre_check_px = check;
+      in.outline_px = s.rectifier.unrectify_left_points(d.outline);
+      res.instances.push_back(std::move(in));
+    }
+  }
+  if (right_future.valid()) right_future.get();
+  std::sort(res.instances.begin(), res.instances.end(),
+            [](const Instance& a, const Instance& b) { return a.inliers > b.inliers; });
+  res.found = !res.instances.empty();
+  res.reason = res.found ? Reason::none : (why == Reason::none ? Reason::no_match : why);
+  tm.total = ms_since(t_start);
+  return res;
+}
+
+}  // namespace sg::target

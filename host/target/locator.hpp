@@ -1,0 +1,86 @@
+// Locate a known workpiece in a calibrated stereo pair and give its grasp pose in the robot base.
+//
+//   sg::target::Locator loc(model, calib, hand_eye.T_base_cam);
+//   sg::target::LocateResult r = loc.locate(left_bgr, right_bgr);
+//   if (r.found) send(r.instances[0].T_base_grasp);   // else r.reason says why
+//
+// The stages are the functions of locate_stages.hpp; Locator holds what they reuse (remap
+// tables, extractor buffers) and times each one. One Locator per thread.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <opencv2/core/affine.hpp>
+
+#include <memory>
+#include <vector>
+
+#include "calib/stereo_calibration.hpp"
+#include "stereo/region_match.hpp"
+#include "target/locate_stages.hpp"
+#include "target/workpiece_model.hpp"
+
+namespace sg::target {
+
+struct LocateOptions {
+  double z_min = 0.4, z_max = 1.2;  // working depth range (m): disparity search + final check
+  RecogniseOptions recognise;
+  stereo::RegionMatchOptions region;  // its disparity range is set from z_min/z_max
+  features::ExtractorOptions extractor = locate_extractor_options();
+  int min_stereo_points = 6;              // fewer: too_few_inliers
+  double max_plane_rms = 0.004;           // m; a less planar face is rejected as ambiguous
+  double max_reprojection_px = 8.0;       // RMS; more: ambiguous
+  double max_centre_disagreement = 0.35;  // edge centre vs feature centroid, / sqrt(outline area)
+  int threads = 1;                        // 2: the right image is prepared on a second thread
+};
+
+struct Instance {
+  cv::Affine3d T_cam_obj;      // object in the left camera frame
+  cv::Affine3d T_base_obj;     // object in the robot base frame
+  cv::Affine3d T_base_grasp;   // grasp frame in the robot base frame
+  int inliers = 0;             // homography inliers
+  int stereo_points = 0;       // of them matched in the right image and used for the pose
+  double reprojection_px = 0;  // RMS left reprojection of the refined pose
+  double plane_rms_m = 0;      // flatness of the triangulated face points
+  cv::Vec3d sigma_position;    // 1-sigma of the object origin (m, left camera axes)
+  cv::Vec3d sigma_rotation;    // 1-sigma of the rotation (rad, about the left camera axes)
+  cv::Point2f centre_px;       // edge centre (seed 3.3), raw left image pixels
+  double centre_check_px = 0;  // distance edge centre - projected feature centroid (rectified px)
+  std::vector<cv::Point2f> outline_px;  // face corners, raw left image pixels
+};
+
+// Milliseconds per stage of the last locate() call.
+struct StageTimings {
+  double rectify = 0, features = 0, match = 0, homography = 0, stereo = 0, centre = 0, pose = 0;
+  double total = 0;
+};
+
+struct LocateResult {
+  bool found = false;
+  Reason reason = Reason::none;     // why nothing was found (Reason::none when found)
+  std::vector<Instance> instances;  // best first (most inliers)
+  StageTimings timings_ms;
+  int features = 0, matches = 0;  // left keypoints, ratio-test matches to the model
+};
+
+class Locator {
+ public:
+  // Throws std::invalid_argument for a model without keypoints or an unusable calibration.
+  Locator(WorkpieceModel model, const calib::StereoCalibration& calib,
+          const cv::Affine3d& T_base_cam = cv::Affine3d::Identity(), LocateOptions options = {});
+  ~Locator();
+  Locator(Locator&&) noexcept;
+  Locator& operator=(Locator&&) noexcept;
+
+  // Raw (distorted) 8-bit BGR or grey images of the calibration's size; throws
+  // std::invalid_argument otherwise. Finding nothing is a result (found = false), not an error.
+  LocateResult locate(const cv::Mat& left, const cv::Mat& right);
+
+  const WorkpieceModel& model() const;
+  const LocateOptions& options() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace sg::target

@@ -1,0 +1,165 @@
+// Stage 6 of locate: the 6-D pose of a recognised face from its stereo points.
+#include <opencv2/calib3d.hpp>
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+
+#include "target/locate_stages.hpp"
+
+namespace sg::target {
+namespace {
+
+cv::Vec3d triangulate(const RectifiedCamera& c, cv::Point2f l, double xr) {
+  const double d = l.x - xr;
+  const double z = c.f * c.baseline / d;
+  return {(l.x - c.cx) * z / c.f, (l.y - c.cy) * z / c.f, z};
+}
+
+// The point where the ray through pixel p meets the plane n.X = n.c.
+cv::Vec3d on_plane(const RectifiedCamera& c, cv::Point2d p, const cv::Vec3d& n,
+                   const cv::Vec3d& c0) {
+  const cv::Vec3d ray((p.x - c.cx) / c.f, (p.y - c.cy) / c.f, 1.0);
+  return ray * (n.dot(c0) / n.dot(ray));
+}
+
+struct Obs {
+  cv::Vec3d Q;           // model point (object frame)
+  cv::Point2d left;      // observed rectified left pixel
+  double disparity = 0;  // observed disparity, < 0 when there is none
+  double sigma_d = 0;
+};
+
+// Residuals (left u, v in px / sigma_px; disparity / sigma_d) of pose (R, t).
+void residuals(const std::vector<Obs>& obs, const RectifiedCamera& c, const cv::Matx33d& R,
+               const cv::Vec3d& t, double sigma_px, Eigen::VectorXd& r) {
+  int k = 0;
+  for (const auto& o : obs) {
+    const cv::Vec3d X = R * o.Q + t;
+    const cv::Point2d p = c.project(X);
+    r[k++] = (p.x - o.left.x) / sigma_px;
+    r[k++] = (p.y - o.left.y) / sigma_px;
+    if (o.disparity > 0) r[k++] = (c.f * c.baseline / X[2] - o.disparity) / o.sigma_d;
+  }
+}
+
+void perturb(const cv::Matx33d& R, const cv::Vec3d& t, const Eigen::Matrix<double, 6, 1>& d,
+             cv::Matx33d& R2, cv::Vec3d& t2) {
+  cv::Matx33d dR;
+  cv::Rodrigues(cv::Vec3d(d[0], d[1], d[2]), dR);
+  R2 = dR * R;
+  t2 = dR * t + cv::Vec3d(d[3], d[4], d[5]);
+}
+
+}  // namespace
+
+PoseEstimate estimate_pose(const WorkpieceModel& model, const Detection& det,
+                           const std::vector<StereoObservation>& stereo,
+                           const std::vector<cv::Point2f>& left_points,
+                           const std::vector<int>& left_model_index, const RectifiedCamera& cam) {
+  PoseEstimate pe;
+  if (stereo.size() < 4) return pe;
+  // Face normal: plane through the triangulated points (smallest principal axis).
+  std::vector<cv::Vec3d> P;
+  cv::Vec3d mean(0, 0, 0);
+  for (const auto& s : stereo) {
+    P.push_back(triangulate(cam, s.left, s.xr));
+    mean += P.back();
+  }
+  mean *= 1.0 / static_cast<double>(P.size());
+  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+  for (const auto& p : P) {
+    const Eigen::Vector3d d(p[0] - mean[0], p[1] - mean[1], p[2] - mean[2]);
+    C += d * d.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
+  if (es.eigenvalues()[1] <= 1e-12) return pe;  // collinear points: no plane
+  Eigen::Vector3d ne = es.eigenvectors().col(0);
+  cv::Vec3d n(ne[0], ne[1], ne[2]);
+  if (n.dot(mean) > 0) n = -n;  // the face looks at the camera
+  double sq = 0;
+  for (const auto& p : P) sq += std::pow((p - mean).dot(n), 2);
+  pe.plane_rms_m = std::sqrt(sq / static_cast<double>(P.size()));
+  pe.feature_centroid = mean;
+
+  // In-plane rotation from the homography: the face centre and a point along the face x axis,
+  // back-projected onto the plane.
+  auto img = [&](double xmm, double ymm) {
+    const cv::Vec3d h = det.H * cv::Vec3d(xmm, ymm, 1);
+    return cv::Point2d(h[0] / h[2], h[1] / h[2]);
+  };
+  const double step = 500.0 * model.face_width;  // half the face width, in mm
+  const cv::Vec3d A = on_plane(cam, img(0, 0), n, mean);
+  cv::Vec3d ax = on_plane(cam, img(step, 0), n, mean) - A;
+  ax -= n * ax.dot(n);
+  if (cv::norm(ax) < 1e-9) return pe;
+  ax = cv::normalize(ax);
+  const cv::Vec3d ay = n.cross(ax);
+  cv::Matx33d R(ax[0], ay[0], n[0], ax[1], ay[1], n[1], ax[2], ay[2], n[2]);
+  cv::Vec3d t = A - n * (model.thickness / 2);
+
+  // Refinement: every inlier's left reprojection and every stereo point's disparity.
+  std::vector<Obs> obs;
+  std::vector<int> stereo_of(model.object_points.size(), -1);
+  for (size_t i = 0; i < stereo.size(); ++i)
+    stereo_of[static_cast<size_t>(stereo[i].model_index)] = static_cast<int>(i);
+  for (size_t i = 0; i < left_points.size(); ++i) {
+    const int mi = left_model_index[i];
+    const cv::Point3f& q = model.object_points[static_cast<size_t>(mi)];
+    Obs o{cv::Vec3d(q.x, q.y, q.z), left_points[i], -1, 0};
+    const int s = stereo_of[static_cast<size_t>(mi)];
+    if (s >= 0 && cv::norm(stereo[static_cast<size_t>(s)].left - left_points[i]) < 0.5) {
+      o.disparity = left_points[i].x - stereo[static_cast<size_t>(s)].xr;
+      o.sigma_d = std::max(0.05, stereo[static_cast<size_t>(s)].disparity_sigma);
+    }
+    obs.push_back(o);
+  }
+  int m = 0;
+  for (const auto& o : obs) m += o.disparity > 0 ? 3 : 2;
+  const double sigma_px = 1.0;
+  Eigen::VectorXd r(m), r2(m), w = Eigen::VectorXd::Ones(m);
+  Eigen::MatrixXd J(m, 6);
+  for (int it = 0; it < 8; ++it) {
+    residuals(obs, cam, R, t, sigma_px, r);
+    // Huber weights (k = 2 sigma): a few wrong keypoint positions do not pull the pose.
+    for (int k = 0; k < m; ++k) w[k] = std::abs(r[k]) < 2.0 ? 1.0 : 2.0 / std::abs(r[k]);
+    for (int j = 0; j < 6; ++j) {
+      Eigen::Matrix<double, 6, 1> d = Eigen::Matrix<double, 6, 1>::Zero();
+      const double h = j < 3 ? 1e-6 : 1e-7;
+      d[j] = h;
+      cv::Matx33d Rp;
+      cv::Vec3d tp;
+      perturb(R, t, d, Rp, tp);
+      residuals(obs, cam, Rp, tp, sigma_px, r2);
+      J.col(j) = (r2 - r) / h;
+    }
+    const Eigen::MatrixXd JtW = J.transpose() * w.asDiagonal();
+    const Eigen::Matrix<double, 6, 6> N = JtW * J;
+    const Eigen::Matrix<double, 6, 1> delta = -N.ldlt().solve(JtW * r);
+    if (!delta.allFinite()) return pe;
+    perturb(R, t, delta, R, t);
+    if (delta.head<3>().norm() < 1e-9 && delta.tail<3>().norm() < 1e-9) break;
+  }
+  residuals(obs, cam, R, t, sigma_px, r);
+  double chi2 = 0, left_sq = 0;
+  int k = 0;
+  for (const auto& o : obs) {
+    left_sq += r[k] * r[k] + r[k + 1] * r[k + 1];
+    k += o.disparity > 0 ? 3 : 2;
+  }
+  for (int i = 0; i < m; ++i) chi2 += w[i] * r[i] * r[i];
+  const Eigen::MatrixXd JtW = J.transpose() * w.asDiagonal();
+  const Eigen::Matrix<double, 6, 6> N = JtW * J;
+  const double scale = std::max(1.0, chi2 / std::max(1, m - 6));
+  const Eigen::Matrix<double, 6, 6> cov = N.inverse() * scale;
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j) pe.covariance(i, j) = cov(i, j);
+  pe.reprojection_px = std::sqrt(left_sq / static_cast<double>(obs.size())) * sigma_px;
+  pe.T_rect_obj = cv::Affine3d(R, t);
+  pe.points = static_cast<int>(stereo.size());
+  pe.ok = cov.allFinite();
+  return pe;
+}
+
+}  // namespace sg::target

@@ -1,0 +1,105 @@
+// Stages 4-5 of locate: stereo matches inside the recognised region, the edge centre.
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+#include "target/locate_stages.hpp"
+
+namespace sg::target {
+namespace {
+
+// Least-squares disparity plane d = a x + b y + c (a plane in space is one in (x, y, d) for a
+// rectified pinhole pair), with one round of outlier rejection.
+bool fit_disparity_plane(const std::vector<stereo::RegionMatch>& m, cv::Vec3d& abc) {
+  std::vector<const stereo::RegionMatch*> use;
+  for (const auto& r : m)
+    if (r.ok()) use.push_back(&r);
+  for (int round = 0; round < 2; ++round) {
+    if (use.size() < 3) return false;
+    cv::Mat A(static_cast<int>(use.size()), 3, CV_64F), b(static_cast<int>(use.size()), 1, CV_64F);
+    for (int i = 0; i < A.rows; ++i) {
+      A.at<double>(i, 0) = use[static_cast<size_t>(i)]->left.x;
+      A.at<double>(i, 1) = use[static_cast<size_t>(i)]->left.y;
+      A.at<double>(i, 2) = 1;
+      b.at<double>(i) = use[static_cast<size_t>(i)]->disparity;
+    }
+    cv::Mat x;
+    if (!cv::solve(A, b, x, cv::DECOMP_SVD)) return false;
+    abc = {x.at<double>(0), x.at<double>(1), x.at<double>(2)};
+    std::vector<const stereo::RegionMatch*> keep;
+    for (const auto* r : use)
+      if (std::abs(abc[0] * r->left.x + abc[1] * r->left.y + abc[2] - r->disparity) < 1.5)
+        keep.push_back(r);
+    if (keep.size() == use.size()) return true;
+    use = std::move(keep);
+  }
+  return use.size() >= 3;
+}
+
+}  // namespace
+
+std::vector<StereoObservation> stereo_in_region(const stereo::RegionMatcher& matcher,
+                                                const features::Features& image,
+                                                const Detection& detection, StereoCounts* counts) {
+  const auto& in = detection.inliers;
+  std::vector<stereo::RegionMatch> res(in.size());
+  auto at = [&](size_t i) { return image.keypoints[static_cast<size_t>(in[i].queryIdx)].pt; };
+  std::vector<bool> done(in.size(), false);
+  // A spread sample searched over the whole disparity range (the epipolar limits of the depth
+  // range) fixes the disparity plane; the rest is searched around that plane.
+  const size_t sample = std::min<size_t>(in.size(), 16);
+  for (size_t k = 0; k < sample; ++k) {
+    const size_t i = k * in.size() / sample;
+    res[i] = matcher.match(at(i));
+    res[i].left = at(i);
+    done[i] = true;
+  }
+  cv::Vec3d abc;
+  const bool guided = fit_disparity_plane(res, abc);
+  for (size_t i = 0; i < in.size(); ++i) {
+    if (done[i]) continue;
+    const cv::Point2f p = at(i);
+    res[i] = guided ? matcher.match(p, abc[0] * p.x + abc[1] * p.y + abc[2]) : matcher.match(p);
+    res[i].left = p;
+  }
+  std::vector<StereoObservation> out;
+  StereoCounts c;
+  for (size_t i = 0; i < in.size(); ++i) {
+    ++c.tried;
+    if (res[i].status == stereo::RegionStatus::range_edge) ++c.out_of_range;
+    if (!res[i].ok()) continue;
+    // A guided match far from the plane is a repeated texture or an occlusion: drop it.
+    if (guided &&
+        std::abs(abc[0] * res[i].left.x + abc[1] * res[i].left.y + abc[2] - res[i].disparity) > 1.5)
+      continue;
+    ++c.matched;
+    out.push_back({in[i].trainIdx, res[i].left, res[i].xr, res[i].disparity_sigma});
+  }
+  if (counts) *counts = c;
+  return out;
+}
+
+std::optional<cv::Point2f> edge_centre(const cv::Mat& grey_left, const Detection& detection) {
+  const cv::Rect roi = detection.region;
+  if (roi.width < 8 || roi.height < 8) return std::nullopt;
+  cv::Mat g;
+  cv::normalize(grey_left(roi), g, 0, 255, cv::NORM_MINMAX);  // contrast enhancement
+  const cv::Mat k = cv::getStructuringElement(cv::MORPH_RECT, {3, 3});
+  cv::morphologyEx(g, g, cv::MORPH_OPEN, k);   // removes bright specks (noise)
+  cv::morphologyEx(g, g, cv::MORPH_CLOSE, k);  // removes dark specks
+  cv::Mat edges;
+  cv::Canny(g, edges, 60, 160);
+  cv::Mat mask = cv::Mat::zeros(roi.size(), CV_8U);
+  std::vector<cv::Point> poly;
+  for (const auto& p : detection.outline)
+    poly.emplace_back(cvRound(p.x) - roi.x, cvRound(p.y) - roi.y);
+  cv::fillConvexPoly(mask, poly, 255);
+  cv::bitwise_and(edges, mask, edges);
+  const cv::Moments mo = cv::moments(edges, true);
+  if (mo.m00 < 20) return std::nullopt;
+  return cv::Point2f(static_cast<float>(mo.m10 / mo.m00 + roi.x),
+                     static_cast<float>(mo.m01 / mo.m00 + roi.y));
+}
+
+}  // namespace sg::target

@@ -1,0 +1,84 @@
+// The workpiece model: what `locate` recognises and how it turns a detection into a grasp.
+//
+// A model is built from one or more fronto-parallel reference views of the workpiece's face, each
+// with a crop (or a mask whose bounding box is the face) and the face's metric size. It stores the
+// keypoints and descriptors of the face (SURF_FREAK by default, any detector/descriptor pair), the
+// metric position of every keypoint on the face, the face outline, and the grasp frame.
+//
+// Object frame: origin at the centre of the solid, z the face's outward normal (towards the
+// viewer of the reference view), x along the reference image's columns, y = z cross x (up in the
+// reference view). The face is the plane z = +thickness/2; thickness 0 puts the origin on the
+// face. For the simulator's boxes this is exactly the box frame with the top face as the face.
+//
+// Stored as YAML through cv::FileStorage:
+//   format ("stereograsp-workpiece-1"), name, detector, descriptor, face_width, face_height,
+//   thickness, T_obj_grasp (4x4), keypoints (Nx7: x y size angle response octave class_id in
+//   reference-image pixels of the view they came from), descriptors (N rows), object_points (Nx3,
+//   metres, object frame), views (count).
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <opencv2/core/affine.hpp>
+
+#include <string>
+#include <vector>
+
+#include "features/extractor.hpp"
+
+namespace sg::target {
+
+struct ReferenceView {
+  cv::Mat image;  // 8-bit grey or BGR, fronto-parallel view of the face
+  cv::Rect crop;  // the face inside the image; empty: the bounding box of `mask`, else all
+  cv::Mat mask;   // optional 8-bit mask (non-zero = face); keypoints outside it are dropped
+};
+
+// Extractor settings of models and locate: a lower SURF threshold than the features module's
+// default (15 instead of 40), as a workpiece covers only a small part of the image.
+features::ExtractorOptions locate_extractor_options();
+
+struct ModelSpec {
+  std::string name = "workpiece";
+  double face_width = 0;   // metres, along the crop's columns
+  double face_height = 0;  // metres, along the crop's rows
+  double thickness = 0;    // metres, extent of the solid behind the face
+  cv::Affine3d T_obj_grasp = cv::Affine3d::Identity();  // grasp frame in the object frame
+  features::Detector detector = features::Detector::surf;
+  features::Descriptor descriptor = features::Descriptor::freak;
+  features::ExtractorOptions extractor = locate_extractor_options();  // for the reference views
+  // Simulated views (affine view synthesis): each reference view is also warped as seen from
+  // every tilt (deg, away from the face normal) in `tilts_deg` x `tilt_directions` directions,
+  // so the model holds the face's keypoints as an oblique camera sees them.
+  std::vector<double> tilts_deg{35.0, 55.0};
+  int tilt_directions = 4;
+  std::vector<double> scales{1.0};  // each view (and its tilted copies) resampled by these
+};
+
+struct WorkpieceModel {
+  std::string name;
+  features::Detector detector = features::Detector::surf;
+  features::Descriptor descriptor = features::Descriptor::freak;
+  double face_width = 0, face_height = 0, thickness = 0;
+  cv::Affine3d T_obj_grasp = cv::Affine3d::Identity();
+  std::vector<cv::KeyPoint> keypoints;     // in the reference view they came from
+  cv::Mat descriptors;                     // one row per keypoint
+  std::vector<cv::Point3f> object_points;  // metric position of each keypoint (object frame)
+  int views = 0;
+
+  // The face's four corners in the object frame (x-, y+), (x+, y+), (x+, y-), (x-, y-): the
+  // top-left, top-right, bottom-right and bottom-left of the reference view.
+  std::vector<cv::Point3f> face_corners() const;
+  // Face coordinates (x, y) of every object point, the plane the homography is fitted to.
+  std::vector<cv::Point2f> face_points() const;
+  int size() const { return static_cast<int>(keypoints.size()); }
+};
+
+// Builds a model. Throws std::invalid_argument (one line naming the view and the problem) for a
+// non-positive size, an empty image or crop, or a model with fewer than 8 keypoints.
+WorkpieceModel build_model(const std::vector<ReferenceView>& views, const ModelSpec& spec);
+
+// YAML round trip. load_model throws std::runtime_error naming the file and the bad key.
+void save_model(const std::string& path, const WorkpieceModel& model);
+WorkpieceModel load_model(const std::string& path);
+
+}  // namespace sg::target
