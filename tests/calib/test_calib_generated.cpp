@@ -82,21 +82,26 @@ TEST(GeneratedCalib, FlagsAndDropsAMismatchedPair) {
 }
 
 TEST(GeneratedCalib, RejectsBadInputWithClearErrors) {
-  const auto& v = views();
-  std::vector<cv::Mat> fewer(v.right.begin(), v.right.end() - 1);
+  // Counts and sizes are checked before any detection, so plain images do.
+  const std::vector<cv::Mat> left(12, cv::Mat(480, 640, CV_8UC1, cv::Scalar(128)));
+  const std::vector<cv::Mat> fewer(11, cv::Mat(480, 640, CV_8UC1, cv::Scalar(128)));
   try {
-    calibrate_stereo(v.left, fewer, {}, {}, options());
+    calibrate_stereo(left, fewer, {}, {}, options());
     FAIL() << "unequal counts accepted";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("12 left images but 11 right images"), std::string::npos)
         << e.what();
   }
-  std::vector<cv::Mat> small = v.right;
-  small[2] = cv::Mat(240, 320, CV_8UC3, cv::Scalar(0, 0, 0));
-  EXPECT_THROW(calibrate_stereo(v.left, small, {}, {}, options()), std::runtime_error);
-  std::vector<cv::Mat> blank(12, cv::Mat(480, 640, CV_8UC1, cv::Scalar(128)));
+  std::vector<cv::Mat> small = left;
+  small[2] = cv::Mat(240, 320, CV_8UC1, cv::Scalar(0));
   try {
-    calibrate_stereo(blank, blank, {}, {}, options());
+    calibrate_stereo(left, small, {}, {"r1", "r2", "r3"}, options());
+    FAIL() << "different sizes accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("r3 is 320x240"), std::string::npos) << e.what();
+  }
+  try {
+    calibrate_stereo(left, left, {}, {}, options());
     FAIL() << "blank images accepted";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("not found in any of 12 views"), std::string::npos)
