@@ -1,0 +1,132 @@
+// `stereograsp run`: the vision daemon (host/daemon/cell_daemon.hpp) on a cell config.
+//   stereograsp run --config cell.yaml [--port DEV | --emulator] [--cycles N] [--log FILE]
+//                   [--seed N] [--json]
+// Status lines on stdout, the structured log (one JSON object per line) on stderr or --log.
+// Runs until SIGINT/SIGTERM, or until --cycles grasps are over. Exit status: 0 all grasps
+// succeeded (or stopped by a signal), 1 a grasp failed, 2 bad config, 3 the cell could not run
+// (missing camera).
+#include <nlohmann/json.hpp>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "command.hpp"
+#include "daemon/cell_config.hpp"
+#include "daemon/cell_daemon.hpp"
+#include "daemon/cell_setup.hpp"
+#include "daemon/emulator_process.hpp"
+
+namespace {
+
+std::atomic<bool> g_stop{false};  // set by SIGINT/SIGTERM
+void on_signal(int) {
+  g_stop = true;
+}
+
+struct RunArgs {
+  std::string config, port, log;
+  bool emulator = false, json = false;
+  int cycles = -1;
+  int seed = -1;
+};
+
+nlohmann::json report_json(const sg::daemon::RunReport& r) {
+  nlohmann::json g = nlohmann::json::array();
+  for (const auto& x : r.grasps) {
+    const cv::Vec3d p = x.T_base_obj.translation();
+    g.push_back({{"ok", x.ok},
+                 {"reason", x.reason},
+                 {"object_base", {p[0], p[1], p[2]}},
+                 {"stabilise_s", x.stabilise_s},
+                 {"sequence_s", x.sequence_s}});
+  }
+  return {{"succeeded", r.succeeded},
+          {"failed", r.failed},
+          {"grasps", g},
+          {"frames_captured", r.frames_captured},
+          {"frames_processed", r.frames_processed},
+          {"frames_dropped", r.frames_dropped},
+          {"seconds", r.seconds},
+          {"fps", r.processed_fps()},
+          {"camera_stalls", r.camera_stalls},
+          {"camera_reopens", r.camera_reopens},
+          {"link_losses", r.link_losses},
+          {"link_connects", r.link_connects},
+          {"metrics", r.metrics},
+          {"fatal", r.fatal}};
+}
+
+void run(const RunArgs& a) {
+  sg::daemon::CellConfig cfg;
+  try {
+    cfg = sg::daemon::load_cell_config(a.config);
+  } catch (const std::exception& e) {
+    throw sg::cli::Failure(e.what(), 2);
+  }
+  if (a.cycles >= 0) cfg.cell.cycles = a.cycles;
+  if (!a.log.empty()) cfg.daemon.log = a.log;
+  if (a.seed >= 0) cfg.camera.seed = a.seed;
+  std::unique_ptr<sg::daemon::EmulatorProcess> emu;
+  std::string port = a.port.empty() ? cfg.link.port : a.port;
+  if (a.emulator) {
+    try {
+      emu = std::make_unique<sg::daemon::EmulatorProcess>(
+          sg::daemon::sibling_executable("armfw-emu"));
+    } catch (const std::exception& e) {
+      throw sg::cli::Failure(e.what(), 3);
+    }
+    port = emu->port();
+  }
+  if (port.empty())
+    throw sg::cli::Failure(a.config + ": link.port is empty (give --port DEV or --emulator)", 2);
+  sg::daemon::CellDeps deps;
+  try {
+    deps = sg::daemon::load_cell(cfg, port);
+  } catch (const std::exception& e) {
+    throw sg::cli::Failure(e.what(), 2);
+  }
+  deps.status_line = !a.json;
+  std::unique_ptr<sg::daemon::JsonLog> log;
+  try {
+    log = std::make_unique<sg::daemon::JsonLog>(cfg.daemon.log);
+  } catch (const std::exception& e) {
+    throw sg::cli::Failure(e.what(), 2);
+  }
+  g_stop = false;
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  sg::daemon::CellDaemon daemon(cfg, std::move(deps), *log);
+  const sg::daemon::RunReport r = daemon.run(g_stop);
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  if (a.json) std::printf("%s\n", report_json(r).dump(2).c_str());
+  if (!r.fatal.empty()) throw sg::cli::Failure(r.fatal, 3);
+  if (r.failed > 0) {
+    const std::string why = r.grasps.empty() ? "" : r.grasps.back().reason;
+    throw sg::cli::Failure(std::to_string(r.failed) + " grasp(s) failed, last: " + why, 1);
+  }
+}
+
+void add_run(CLI::App& app) {
+  auto a = std::make_shared<RunArgs>();
+  auto* c = app.add_subcommand("run", "run the vision daemon on a cell config (cameras -> grasps)");
+  c->add_option("--config", a->config, "cell config YAML (see host/daemon/cell_config.hpp)")
+      ->required();
+  c->add_option("--port", a->port, "serial device of the arm controller (overrides link.port)");
+  c->add_flag("--emulator", a->emulator, "start armfw-emu (next to this program) and use it");
+  c->add_option("--cycles", a->cycles, "exit after this many grasps (overrides cell.cycles)")
+      ->check(CLI::Range(0, 1000000));
+  c->add_option("--log", a->log, "structured log file (overrides daemon.log; default stderr)");
+  c->add_option("--seed", a->seed, "scene seed of the sim camera (overrides camera.seed)")
+      ->check(CLI::Range(0, 1 << 30));
+  c->add_flag("--json", a->json, "print the run report as JSON instead of status lines");
+  c->callback([a] { run(*a); });
+}
+
+}  // namespace
+
+SG_CLI_COMMAND(run, add_run);

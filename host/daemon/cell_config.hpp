@@ -1,0 +1,65 @@
+// The cell configuration file (`stereograsp run --config cell.yaml`), OpenCV FileStorage YAML.
+// Paths are relative to the folder of the config file. SI units. Sections and defaults:
+//
+//   camera: { backend: sim, ... }        camera/camera_config.hpp; `sim` renders the demo cell
+//   arm_file: arms/desktop6.yaml         the arm's D-H file (reachability IK on the host)
+//   calibration: stereo_calibration.yaml calib/stereo_calibration.hpp
+//   handeye: handeye.yaml                target/hand_eye.hpp (T_base_cam)
+//   model: workpiece.yaml.gz             target/workpiece_model.hpp
+//   link:   { port: /dev/ttyAMA0, baud: 115200, reconnect_max_s: 5 }
+//   cell:   { stable_frames: 3, stable_position_m: 0.002, stable_rotation_deg: 1.0,
+//             lost_frames: 15, approach_m: 0.05, retreat_m: 0.04, speed: 1.0,
+//             grasp_timeout_s: 30, max_attempts: 3, cycles: 0 }      cycles 0 = run until stopped
+//   daemon: { queue_depth: 2, camera_timeout_s: 2.0, status_period_s: 1.0, log: "" }
+//   sim:    { max_frames: 0 }            sim camera: stop delivering after this many frames
+//
+// Put comments on lines of their own (FileStorage reads "x  # y" as the string "x  # y").
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "camera/camera_config.hpp"
+
+namespace sg::daemon {
+
+struct LinkConfig {
+  std::string port;  // serial device; empty: given on the command line (--port / --emulator)
+  int baud = 115200;
+  double reconnect_max_s = 5.0;  // reconnect backoff doubles from 0.2 s up to this
+};
+
+struct CellPolicy {
+  int stable_frames = 3;             // consecutive poses that must agree before a grasp
+  double stable_position_m = 0.002;  // largest spread of the object origin among them
+  double stable_rotation_deg = 1.0;  // largest rotation between any of them and the newest
+  int lost_frames = 15;              // frames without the part before locate falls back to search
+  double approach_m = 0.05, retreat_m = 0.04;
+  double speed = 1.0;             // speed scale sent with the grasp (0, 1]
+  double grasp_timeout_s = 30.0;  // the grasp sequence must finish within this
+  int max_attempts = 3;           // failed grasps of one part before it is reported and skipped
+  int cycles = 0;                 // grasps to complete before exiting (0 = run until stopped)
+};
+
+struct DaemonSettings {
+  int queue_depth = 2;            // frames between capture and processing (oldest dropped)
+  double camera_timeout_s = 2.0;  // no frame this long: the camera has stopped; reopen it
+  double status_period_s = 1.0;   // status line on stdout
+  std::string log;                // structured log file; empty = stderr
+};
+
+struct CellConfig {
+  std::filesystem::path file;  // where it was read from
+  camera::CameraConfig camera;
+  std::string arm_file, calibration, handeye, model;  // resolved paths
+  LinkConfig link;
+  CellPolicy cell;
+  DaemonSettings daemon;
+  long sim_max_frames = 0;
+};
+
+// Throws std::runtime_error with one line naming the file and the key ("cell.yaml: cell.speed
+// must be in (0, 1], got 2"). Referenced files must exist (checked here, read by their loaders).
+CellConfig load_cell_config(const std::filesystem::path& file);
+
+}  // namespace sg::daemon

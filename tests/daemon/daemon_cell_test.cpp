@@ -1,0 +1,160 @@
+// The daemon end to end over the real serial protocol: the sim camera, the locator, armfw-emu.
+// A grasp completes; a camera that stops is reported and reopened; a serial link that is cut
+// mid-grasp and restored on the same device path is reconnected and the part grasped.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "../link/emu_fixture.hpp"
+#include "daemon/cell_daemon.hpp"
+#include "daemon/demo_cell.hpp"
+#include "daemon/emulator_process.hpp"
+#include "test_data.hpp"
+
+namespace fs = std::filesystem;
+using namespace sg::daemon;
+using namespace std::chrono_literals;
+
+namespace {
+
+struct Cell {
+  DemoCell cell = demo_cell();
+  std::shared_ptr<const sg::sim::TextureSet> textures =
+      std::make_shared<const sg::sim::TextureSet>();
+  sg::sim::SimScene scene;
+  sg::target::WorkpieceModel model;
+  explicit Cell(uint64_t seed) {
+    scene = demo_scene(cell, *textures, seed);
+    model = demo_model(cell, textures);
+  }
+  cv::Affine3d T_base_part() const { return cell.T_base_cam * scene.objects[0].T_cam_obj; }
+
+  CellDeps deps(const std::string& port, long max_frames = 0) const {
+    CellDeps d;
+    d.arm = armfw::default_arm_config();
+    d.T_base_cam = cell.T_base_cam;
+    d.link_port = port;
+    d.status_line = false;
+    d.locator = std::make_unique<sg::target::Locator>(model, cell.rig, cell.T_base_cam);
+    d.open_camera = [this, max_frames]() {
+      return std::make_unique<SceneSource>(cell.rig, textures, scene, max_frames);
+    };
+    return d;
+  }
+};
+
+std::string read_file(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+bool wait_for_text(const fs::path& log, const std::string& text, std::chrono::seconds limit) {
+  const auto until = std::chrono::steady_clock::now() + limit;
+  while (std::chrono::steady_clock::now() < until) {
+    if (read_file(log).find(text) != std::string::npos) return true;
+    std::this_thread::sleep_for(50ms);
+  }
+  return false;
+}
+
+fs::path temp_file(const std::string& name) {
+  return fs::temp_directory_path() / ("sg-daemon-" + std::to_string(::getpid()) + "-" + name);
+}
+
+}  // namespace
+
+TEST(DaemonCell, SimCameraAndEmulatorCompleteAGraspOverTheLink) {
+  const Cell c(5);
+  EmulatorProcess emu(sg::test::bin_path("armfw-emu").string());
+  CellConfig cfg;
+  cfg.cell.cycles = 1;
+  JsonLog log(temp_file("grasp.jsonl").string());
+  std::atomic<bool> stop{false};
+  CellDaemon d(cfg, c.deps(emu.port()), log);
+  const RunReport r = d.run(stop);
+  ASSERT_TRUE(r.fatal.empty()) << r.fatal;
+  ASSERT_EQ(r.succeeded, 1) << (r.grasps.empty() ? "no grasp" : r.grasps.back().reason);
+  const GraspRecord& g = r.grasps.back();
+  // The part the daemon acted on is where the simulator put it.
+  EXPECT_LT(cv::norm(g.T_base_obj.translation() - c.T_base_part().translation()), 0.003);
+  // The arm ran the whole sequence and ended the retreat above the grasp point, gripper closed.
+  EXPECT_EQ(g.final_telemetry.phase, armlink_MotionPhase_PHASE_DONE);
+  EXPECT_TRUE(g.final_telemetry.gripper_closed);
+  const cv::Vec3d tcp(g.final_telemetry.tcp.position.x, g.final_telemetry.tcp.position.y,
+                      g.final_telemetry.tcp.position.z);
+  const cv::Vec3d above = g.T_base_tcp.translation() + cv::Vec3d(0, 0, cfg.cell.retreat_m);
+  EXPECT_LT(cv::norm(tcp - above), 2e-3);
+  std::vector<std::string> seen;
+  for (const auto& p : g.phases) seen.push_back(p.phase);
+  EXPECT_NE(std::find(seen.begin(), seen.end(), "APPROACH"), seen.end());
+  EXPECT_NE(std::find(seen.begin(), seen.end(), "GRIP"), seen.end());
+  EXPECT_GT(r.metrics["locate"]["n"].get<int>(), 2);
+  fs::remove(temp_file("grasp.jsonl"));
+}
+
+TEST(DaemonCell, CameraThatStopsIsReportedReopenedAndTheCellCarriesOn) {
+  const Cell c(8);
+  EmulatorProcess emu(sg::test::bin_path("armfw-emu").string());
+  CellConfig cfg;
+  cfg.cell.cycles = 2;
+  cfg.daemon.camera_timeout_s = 0.3;
+  const fs::path logf = temp_file("camera.jsonl");
+  fs::remove(logf);
+  JsonLog log(logf.string());
+  std::atomic<bool> stop{false};
+  CellDaemon d(cfg, c.deps(emu.port(), /*max_frames=*/4), log);  // hangs after 4 frames
+  const RunReport r = d.run(stop);
+  ASSERT_TRUE(r.fatal.empty()) << r.fatal;
+  EXPECT_EQ(r.succeeded, 2);
+  EXPECT_GE(r.camera_stalls, 1);
+  EXPECT_GE(r.camera_reopens, 1);
+  const std::string text = read_file(logf);
+  EXPECT_NE(text.find("\"event\":\"camera_stalled\""), std::string::npos) << text;
+  EXPECT_NE(text.find("\"event\":\"camera_reopened\""), std::string::npos) << text;
+  fs::remove(logf);
+}
+
+TEST(DaemonCell, SerialLinkCutMidGraspAndRestoredIsReconnected) {
+  const Cell c(11);
+  const fs::path link = temp_file("arm-link");
+  const fs::path logf = temp_file("link.jsonl");
+  fs::remove(link);
+  fs::remove(logf);
+  CellConfig cfg;
+  cfg.cell.cycles = 1;
+  cfg.link.reconnect_max_s = 0.5;
+  JsonLog log(logf.string());
+  std::atomic<bool> stop{false};
+  // The device is not there when the daemon starts: it keeps retrying.
+  CellDaemon d(cfg, c.deps(link.string()), log);
+  RunReport r;
+  std::thread daemon([&] { r = d.run(stop); });
+  ASSERT_TRUE(wait_for_text(logf, "\"event\":\"link_down\"", 60s));
+  auto emu = std::make_unique<EmulatorProcess>(sg::test::bin_path("armfw-emu").string());
+  fs::create_symlink(emu->port(), link);
+  // Cut the line while the arm runs the grasp sequence.
+  const bool sent = wait_for_text(logf, "\"event\":\"grasp_sent\"", 120s);
+  emu.reset();
+  ASSERT_TRUE(wait_for_text(logf, "\"event\":\"link_lost\"", 30s)) << read_file(logf);
+  // A new controller on the same device path.
+  emu = std::make_unique<EmulatorProcess>(sg::test::bin_path("armfw-emu").string());
+  fs::remove(link);
+  fs::create_symlink(emu->port(), link);
+  const bool finished = wait_for_text(logf, "\"event\":\"stop\"", 180s);
+  if (!finished) stop = true;
+  daemon.join();
+  EXPECT_TRUE(sent);
+  ASSERT_TRUE(finished) << read_file(logf);
+  EXPECT_EQ(r.succeeded, 1) << read_file(logf);
+  EXPECT_GE(r.link_losses, 1);
+  EXPECT_GE(r.link_connects, 2);
+  fs::remove(link);
+  fs::remove(logf);
+}
