@@ -1,0 +1,171 @@
+// `stereograsp locate`: the workpiece's 6-D pose and grasp in one stereo pair.
+//
+//   stereograsp locate --calib stereo.yaml --handeye handeye.yaml --model part.yaml LEFT RIGHT
+//       [--z-min 0.4m --z-max 1.2m] [--threads 2] --json
+//
+// JSON (best instance at top level, every instance in "instances"): found, position_cam (m),
+// quaternion_cam (w x y z), position_base, quaternion_base, grasp_base {position, quaternion},
+// inliers, stereo_points, reprojection_px, sigma_position_m, sigma_rotation_deg, centre_px,
+// timings_ms {rectify, features, match, homography, stereo, centre, pose, total}. Nothing found:
+// found false with reason no_match | too_few_inliers | ambiguous | out_of_depth_range, exit 0.
+#include <opencv2/imgcodecs.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "calib/stereo_calibration.hpp"
+#include "command.hpp"
+#include "target/hand_eye.hpp"
+#include "target/locator.hpp"
+
+namespace {
+
+struct LocateArgs {
+  std::string calib, handeye, model, left, right, z_min = "0.4m", z_max = "1.2m";
+  int threads = 1;
+  bool json = false;
+};
+
+double metres(const std::string& s, const char* what) {
+  double v = 0;
+  char unit[8] = {0};
+  if (std::sscanf(s.c_str(), "%lf%7s", &v, unit) >= 1) {
+    const std::string u(unit);
+    if (u == "m") return v;
+    if (u == "mm") return v / 1000.0;
+  }
+  throw sg::cli::Failure(
+      std::string("--") + what + " '" + s + "': give a length with a unit (m, mm)", 2);
+}
+
+nlohmann::json vec(const cv::Vec3d& v) {
+  return {v[0], v[1], v[2]};
+}
+
+nlohmann::json quat(const cv::Matx33d& R) {  // (w, x, y, z), w >= 0
+  const double tr = R(0, 0) + R(1, 1) + R(2, 2);
+  double w, x, y, z;
+  if (tr > 0) {
+    const double s = std::sqrt(tr + 1.0) * 2;
+    w = 0.25 * s, x = (R(2, 1) - R(1, 2)) / s, y = (R(0, 2) - R(2, 0)) / s,
+    z = (R(1, 0) - R(0, 1)) / s;
+  } else if (R(0, 0) > R(1, 1) && R(0, 0) > R(2, 2)) {
+    const double s = std::sqrt(1.0 + R(0, 0) - R(1, 1) - R(2, 2)) * 2;
+    w = (R(2, 1) - R(1, 2)) / s, x = 0.25 * s, y = (R(0, 1) + R(1, 0)) / s,
+    z = (R(0, 2) + R(2, 0)) / s;
+  } else if (R(1, 1) > R(2, 2)) {
+    const double s = std::sqrt(1.0 + R(1, 1) - R(0, 0) - R(2, 2)) * 2;
+    w = (R(0, 2) - R(2, 0)) / s, x = (R(0, 1) + R(1, 0)) / s, y = 0.25 * s,
+    z = (R(1, 2) + R(2, 1)) / s;
+  } else {
+    const double s = std::sqrt(1.0 + R(2, 2) - R(0, 0) - R(1, 1)) * 2;
+    w = (R(1, 0) - R(0, 1)) / s, x = (R(0, 2) + R(2, 0)) / s, y = (R(1, 2) + R(2, 1)) / s,
+    z = 0.25 * s;
+  }
+  const double n = std::sqrt(w * w + x * x + y * y + z * z), sg = w < 0 ? -1.0 : 1.0;
+  return {sg * w / n, sg * x / n, sg * y / n, sg * z / n};
+}
+
+nlohmann::json instance_json(const sg::target::Instance& in) {
+  return {{"position_cam", vec(in.T_cam_obj.translation())},
+          {"quaternion_cam", quat(in.T_cam_obj.rotation())},
+          {"position_base", vec(in.T_base_obj.translation())},
+          {"quaternion_base", quat(in.T_base_obj.rotation())},
+          {"grasp_base",
+           {{"position", vec(in.T_base_grasp.translation())},
+            {"quaternion", quat(in.T_base_grasp.rotation())}}},
+          {"inliers", in.inliers},
+          {"stereo_points", in.stereo_points},
+          {"reprojection_px", in.reprojection_px},
+          {"sigma_position_m", vec(in.sigma_position)},
+          {"sigma_rotation_deg", vec(in.sigma_rotation * (180.0 / CV_PI))},
+          {"centre_px", {in.centre_px.x, in.centre_px.y}}};
+}
+
+void run(const LocateArgs& a) {
+  sg::calib::StereoCalibration calib;
+  sg::target::HandEye he;
+  sg::target::WorkpieceModel model;
+  try {
+    calib = sg::calib::load_stereo_calibration(a.calib);
+  } catch (const std::exception& e) {
+    throw sg::cli::Failure(e.what(), 2);
+  }
+  try {
+    he = sg::target::load_hand_eye(a.handeye);
+  } catch (const std::exception& e) {
+    throw sg::cli::Failure(e.what(), 2);
+  }
+  try {
+    model = sg::target::load_model(a.model);
+  } catch (const std::exception& e) {
+    throw sg::cli::Failure(e.what(), 2);
+  }
+  const cv::Mat left = cv::imread(a.left, cv::IMREAD_COLOR),
+                right = cv::imread(a.right, cv::IMREAD_COLOR);
+  if (left.empty()) throw sg::cli::Failure("cannot read image " + a.left, 2);
+  if (right.empty()) throw sg::cli::Failure("cannot read image " + a.right, 2);
+  sg::target::LocateOptions opt;
+  opt.z_min = metres(a.z_min, "z-min");
+  opt.z_max = metres(a.z_max, "z-max");
+  opt.threads = a.threads;
+  sg::target::LocateResult r;
+  try {
+    sg::target::Locator loc(std::move(model), calib, he.T_base_cam, opt);
+    r = loc.locate(left, right);
+  } catch (const std::invalid_argument& e) {
+    throw sg::cli::Failure(e.what(), 2);
+  }
+  const auto& t = r.timings_ms;
+  nlohmann::json j{{"found", r.found}};
+  if (r.found) {
+    j.update(instance_json(r.instances.front()));
+  } else {
+    j["reason"] = sg::target::to_string(r.reason);
+  }
+  j["instances"] = nlohmann::json::array();
+  for (const auto& in : r.instances) j["instances"].push_back(instance_json(in));
+  j["features"] = r.features;
+  j["matches"] = r.matches;
+  j["timings_ms"] = {{"rectify", t.rectify}, {"features", t.features},
+                     {"match", t.match},     {"homography", t.homography},
+                     {"stereo", t.stereo},   {"centre", t.centre},
+                     {"pose", t.pose},       {"total", t.total}};
+  if (a.json) {
+    std::cout << j.dump(2) << "\n";
+    return;
+  }
+  if (!r.found) {
+    std::cout << "not found: " << sg::target::to_string(r.reason) << " (" << t.total << " ms)\n";
+    return;
+  }
+  for (const auto& in : r.instances) {
+    const cv::Vec3d p = in.T_base_grasp.translation();
+    std::printf("instance: base grasp (%.4f, %.4f, %.4f) m, %d inliers, %.2f px\n", p[0], p[1],
+                p[2], in.inliers, in.reprojection_px);
+  }
+  std::printf("total %.2f ms\n", t.total);
+}
+
+void add_locate(CLI::App& app) {
+  auto args = std::make_shared<LocateArgs>();
+  auto* c = app.add_subcommand("locate", "the workpiece's 6-D pose and grasp in a stereo pair");
+  c->add_option("--calib", args->calib, "stereo calibration YAML")->required();
+  c->add_option("--handeye", args->handeye, "hand-eye YAML (T_base_cam)")->required();
+  c->add_option("--model", args->model, "workpiece model YAML")->required();
+  c->add_option("left", args->left, "left image")->required();
+  c->add_option("right", args->right, "right image")->required();
+  c->add_option("--z-min", args->z_min, "nearest working depth (e.g. 0.4m)");
+  c->add_option("--z-max", args->z_max, "farthest working depth (e.g. 1.2m)");
+  c->add_option("--threads", args->threads, "1, or 2 (right image on a second thread)");
+  c->add_flag("--json", args->json, "JSON output");
+  c->callback([args] { run(*args); });
+}
+
+}  // namespace
+
+SG_CLI_COMMAND(locate, add_locate);

@@ -1,0 +1,168 @@
+// `stereograsp model create`: a workpiece model from reference views of its face.
+//
+//   stereograsp model create --out part.yaml --width 90mm --height 60mm [--thickness 35mm]
+//       [--crop x,y,w,h | --mask MASK.png] [--detector surf --descriptor freak]
+//       [--grasp-xyz 0,0,0 (m)] [--grasp-rpy 180,0,0 (deg)] REF.png [REF2.png ...] [--json]
+//   stereograsp model create --sim-part [--texture baboon] --out part.yaml   (simulator's part)
+//
+// Sizes take a unit (m, mm). JSON: {"out", "keypoints", "views", "detector", "descriptor"}.
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "command.hpp"
+#include "target/sim_reference.hpp"
+#include "target/workpiece_model.hpp"
+
+namespace {
+
+struct ModelArgs {
+  std::vector<std::string> images;
+  std::string out, mask, crop, width, height, thickness = "0m", detector = "surf",
+                                              descriptor = "freak", texture = "baboon";
+  std::string grasp_xyz = "0,0,0", grasp_rpy = "0,0,0";
+  bool sim_part = false, json = false;
+};
+
+double length_m(const std::string& s, const char* what) {
+  double v = 0;
+  char unit[8] = {0};
+  if (std::sscanf(s.c_str(), "%lf%7s", &v, unit) >= 1) {
+    const std::string u(unit);
+    if (u == "m") return v;
+    if (u == "mm") return v / 1000.0;
+  }
+  throw sg::cli::Failure(
+      std::string("--") + what + " '" + s + "': give a length with a unit (e.g. 90mm, 0.09m)", 2);
+}
+
+std::vector<double> numbers(const std::string& s, size_t n, const char* what) {
+  std::vector<double> v;
+  std::stringstream ss(s);
+  for (std::string t; std::getline(ss, t, ',');) {
+    try {
+      v.push_back(std::stod(t));
+    } catch (const std::exception&) {
+      v.clear();
+      break;
+    }
+  }
+  if (v.size() != n)
+    throw sg::cli::Failure(std::string("--") + what + " '" + s + "': need " + std::to_string(n) +
+                               " comma-separated numbers",
+                           2);
+  return v;
+}
+
+void run(const ModelArgs& a) {
+  if (a.out.empty()) throw sg::cli::Failure("--out FILE is required", 2);
+  const auto det = sg::features::parse_detector(a.detector);
+  const auto des = sg::features::parse_descriptor(a.descriptor);
+  if (!det) throw sg::cli::Failure("unknown --detector '" + a.detector + "'", 2);
+  if (!des) throw sg::cli::Failure("unknown --descriptor '" + a.descriptor + "'", 2);
+  const std::vector<double> xyz = numbers(a.grasp_xyz, 3, "grasp-xyz");
+  const std::vector<double> rpy = numbers(a.grasp_rpy, 3, "grasp-rpy");
+  const double d2r = CV_PI / 180.0;
+  cv::Matx33d Rx, Ry, Rz;
+  cv::Rodrigues(cv::Vec3d(rpy[0] * d2r, 0, 0), Rx);
+  cv::Rodrigues(cv::Vec3d(0, rpy[1] * d2r, 0), Ry);
+  cv::Rodrigues(cv::Vec3d(0, 0, rpy[2] * d2r), Rz);
+  const cv::Affine3d grasp(Rz * Ry * Rx, cv::Vec3d(xyz[0], xyz[1], xyz[2]));
+  sg::target::WorkpieceModel model;
+  try {
+    if (a.sim_part) {
+      auto tex = std::make_shared<const sg::sim::TextureSet>();
+      sg::sim::WorkpieceSpec part;
+      if (!tex->has(a.texture)) throw sg::cli::Failure("no texture '" + a.texture + "'", 2);
+      part.texture = a.texture;
+      sg::target::ModelSpec spec = sg::target::sim_model_spec(part, grasp);
+      spec.detector = *det;
+      spec.descriptor = *des;
+      model = sg::target::build_sim_model(tex, part, spec);
+    } else {
+      if (a.images.empty())
+        throw sg::cli::Failure("give at least one reference image (or --sim-part)", 2);
+      if (a.width.empty() || a.height.empty())
+        throw sg::cli::Failure("--width and --height (face size with a unit) are required", 2);
+      sg::target::ModelSpec spec;
+      spec.face_width = length_m(a.width, "width");
+      spec.face_height = length_m(a.height, "height");
+      spec.thickness = length_m(a.thickness, "thickness");
+      spec.detector = *det;
+      spec.descriptor = *des;
+      spec.T_obj_grasp = grasp;
+      std::vector<sg::target::ReferenceView> views;
+      cv::Mat mask;
+      if (!a.mask.empty()) {
+        mask = cv::imread(a.mask, cv::IMREAD_GRAYSCALE);
+        if (mask.empty()) throw sg::cli::Failure("cannot read mask " + a.mask, 2);
+      }
+      for (const auto& p : a.images) {
+        sg::target::ReferenceView v;
+        v.image = cv::imread(p, cv::IMREAD_COLOR);
+        if (v.image.empty()) throw sg::cli::Failure("cannot read image " + p, 2);
+        if (!a.crop.empty()) {
+          const auto c = numbers(a.crop, 4, "crop");
+          v.crop = cv::Rect(static_cast<int>(c[0]), static_cast<int>(c[1]), static_cast<int>(c[2]),
+                            static_cast<int>(c[3]));
+        }
+        v.mask = mask;
+        views.push_back(v);
+      }
+      model = sg::target::build_model(views, spec);
+    }
+    sg::target::save_model(a.out, model);
+  } catch (const sg::cli::Failure&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw sg::cli::Failure(e.what(), 2);
+  }
+  if (a.json) {
+    nlohmann::json j{{"out", a.out},
+                     {"keypoints", model.size()},
+                     {"views", model.views},
+                     {"detector", sg::features::to_string(model.detector)},
+                     {"descriptor", sg::features::to_string(model.descriptor)},
+                     {"face_width", model.face_width},
+                     {"face_height", model.face_height},
+                     {"thickness", model.thickness}};
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << "model " << a.out << ": " << model.size() << " keypoints ("
+              << sg::features::to_string(model.detector) << "+"
+              << sg::features::to_string(model.descriptor) << ")\n";
+  }
+}
+
+void add_model(CLI::App& app) {
+  auto* m = app.add_subcommand("model", "workpiece models");
+  m->require_subcommand(1);
+  auto args = std::make_shared<ModelArgs>();
+  auto* c = m->add_subcommand("create", "build a workpiece model from reference views of its face");
+  c->add_option("images", args->images, "fronto-parallel reference images of the face");
+  c->add_option("--out", args->out, "model YAML to write")->required();
+  c->add_option("--width", args->width, "face width along the image columns (e.g. 90mm)");
+  c->add_option("--height", args->height, "face height along the image rows (e.g. 60mm)");
+  c->add_option("--thickness", args->thickness,
+                "extent behind the face (object origin at its middle)");
+  c->add_option("--crop", args->crop, "x,y,w,h of the face in every image (px)");
+  c->add_option("--mask", args->mask, "8-bit mask image (non-zero = face)");
+  c->add_option("--detector", args->detector, "surf, sift, orb, brisk, akaze");
+  c->add_option("--descriptor", args->descriptor, "freak, surf, sift, orb, brisk, akaze");
+  c->add_option("--grasp-xyz", args->grasp_xyz, "grasp origin in the object frame (m)");
+  c->add_option("--grasp-rpy", args->grasp_rpy, "grasp roll,pitch,yaw in the object frame (deg)");
+  c->add_flag("--sim-part", args->sim_part, "the simulator's default workpiece (no image needed)");
+  c->add_option("--texture", args->texture, "texture of the simulated part");
+  c->add_flag("--json", args->json, "JSON output");
+  c->callback([args] { run(*args); });
+}
+
+}  // namespace
+
+SG_CLI_COMMAND(model, add_model);

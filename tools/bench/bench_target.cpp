@@ -1,0 +1,91 @@
+// bench_target: Locator::locate on one generated stereo pair (640x480, workpiece at ~0.5 m),
+// per method (surf_freak, orb_orb, sift_sift) and thread count (1, 2). Counters: mean ms per
+// stage (rectify, features, match, homography, stereo, centre, pose) and found (0/1).
+#include <benchmark/benchmark.h>
+
+#include <opencv2/core.hpp>
+
+#include <map>
+#include <memory>
+
+#include "sim/default_rig.hpp"
+#include "sim/renderer.hpp"
+#include "sim/scene_generator.hpp"
+#include "target/locator.hpp"
+#include "target/sim_reference.hpp"
+
+namespace {
+
+struct Scene {
+  sg::calib::StereoCalibration rig = sg::sim::default_rig();
+  std::shared_ptr<const sg::sim::TextureSet> tex = std::make_shared<const sg::sim::TextureSet>();
+  sg::sim::WorkpieceSpec part;
+  sg::sim::RenderedPair pair;
+  Scene() {
+    sg::sim::SceneOptions so;
+    so.min_distance = 0.45;
+    so.max_distance = 0.55;
+    pair = sg::sim::StereoRenderer(rig, tex).render(sg::sim::generate_scene(rig, *tex, so, 7001), 0,
+                                                    2);
+  }
+};
+
+const Scene& scene() {
+  static const Scene s;
+  return s;
+}
+
+void locate(benchmark::State& state, sg::features::Detector det, sg::features::Descriptor des) {
+  const Scene& s = scene();
+  const int threads = static_cast<int>(state.range(0));
+  cv::setNumThreads(threads);
+  sg::target::ModelSpec spec = sg::target::sim_model_spec(s.part);
+  spec.detector = det;
+  spec.descriptor = des;
+  sg::target::LocateOptions opt;
+  opt.threads = threads;
+  sg::target::Locator loc(sg::target::build_sim_model(s.tex, s.part, spec), s.rig,
+                          cv::Affine3d::Identity(), opt);
+  sg::target::StageTimings sum;
+  int found = 0;
+  for (auto _ : state) {
+    const auto r = loc.locate(s.pair.left, s.pair.right);
+    benchmark::DoNotOptimize(r.found);
+    const auto& t = r.timings_ms;
+    sum.rectify += t.rectify;
+    sum.features += t.features;
+    sum.match += t.match;
+    sum.homography += t.homography;
+    sum.stereo += t.stereo;
+    sum.centre += t.centre;
+    sum.pose += t.pose;
+    found = r.found ? 1 : 0;
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["rectify_ms"] = sum.rectify / n;
+  state.counters["features_ms"] = sum.features / n;
+  state.counters["match_ms"] = sum.match / n;
+  state.counters["homography_ms"] = sum.homography / n;
+  state.counters["stereo_ms"] = sum.stereo / n;
+  state.counters["centre_ms"] = sum.centre / n;
+  state.counters["pose_ms"] = sum.pose / n;
+  state.counters["found"] = found;
+}
+
+void BM_Locate_SurfFreak(benchmark::State& s) {
+  locate(s, sg::features::Detector::surf, sg::features::Descriptor::freak);
+}
+void BM_Locate_Orb(benchmark::State& s) {
+  locate(s, sg::features::Detector::orb, sg::features::Descriptor::orb);
+}
+void BM_Locate_Sift(benchmark::State& s) {
+  locate(s, sg::features::Detector::sift, sg::features::Descriptor::sift);
+}
+
+BENCHMARK(BM_Locate_SurfFreak)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Locate_Orb)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Locate_Sift)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();
