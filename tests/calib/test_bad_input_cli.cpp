@@ -19,8 +19,15 @@ struct Result {
   std::string err;
 };
 
+// Each test has its own folder and error file: ctest runs them in parallel.
+fs::path test_dir() {
+  return fs::temp_directory_path() /
+         (std::string("sg_calib_cli_") +
+          ::testing::UnitTest::GetInstance()->current_test_info()->name());
+}
+
 Result run(const std::string& args) {
-  const fs::path err = fs::temp_directory_path() / "sg_calib_cli_err.txt";
+  const fs::path err = test_dir().string() + "_stderr.txt";
   const std::string cmd =
       sg::test::bin_path("stereograsp").string() + " " + args + " >/dev/null 2>" + err.string();
   const int rc = std::system(cmd.c_str());
@@ -33,12 +40,15 @@ Result run(const std::string& args) {
 class CalibrateCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / "sg_calib_cli";
+    dir_ = test_dir();
     fs::remove_all(dir_);
     fs::create_directories(dir_ / "l");
     fs::create_directories(dir_ / "r");
   }
-  void TearDown() override { fs::remove_all(dir_); }
+  void TearDown() override {
+    fs::remove_all(dir_);
+    fs::remove(dir_.string() + "_stderr.txt");
+  }
   void image(const std::string& rel, int w, int h) {
     cv::Mat m(h, w, CV_8UC1);
     cv::randu(m, 0, 255);
