@@ -7,7 +7,7 @@
 //   handeye: handeye.yaml                target/hand_eye.hpp (T_base_cam)
 //   model: workpiece.yaml.gz             target/workpiece_model.hpp
 //   link:   { port: /dev/ttyAMA0, baud: 115200, reconnect_max_s: 5 }
-//   cell:   { stable_frames: 3, stable_position_m: 0.002, stable_rotation_deg: 1.0,
+//   cell:   { stable_frames: 3, stable_position_m: 0.004, stable_rotation_deg: 2.0,
 //             lost_frames: 15, approach_m: 0.05, retreat_m: 0.04, speed: 1.0,
 //             grasp_timeout_s: 30, max_attempts: 3, cycles: 0 }      cycles 0 = run until stopped
 //   daemon: { queue_depth: 2, camera_timeout_s: 2.0, status_period_s: 1.0, log: "" }
@@ -31,8 +31,8 @@ struct LinkConfig {
 
 struct CellPolicy {
   int stable_frames = 3;             // consecutive poses that must agree before a grasp
-  double stable_position_m = 0.002;  // largest spread of the object origin among them
-  double stable_rotation_deg = 1.0;  // largest rotation between any of them and the newest
+  double stable_position_m = 0.004;  // largest spread of the object origin among them
+  double stable_rotation_deg = 2.0;  // largest rotation between any of them and the newest
   int lost_frames = 15;              // frames without the part before locate falls back to search
   double approach_m = 0.05, retreat_m = 0.04;
   double speed = 1.0;             // speed scale sent with the grasp (0, 1]

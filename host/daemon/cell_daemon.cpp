@@ -68,7 +68,7 @@ struct CellDaemon::Impl {
   RunReport report;
   GraspRecord current;
   Clock::time_point first_seen;
-  int lost = 0, attempts = 0, cycles = 0, misses = 0;
+  int lost = 0, attempts = 0, cycles = 0, misses = 0, unstable = 0;
   bool waiting_logged = false;
   cv::Mat calib_K, calib_D;  // left camera, for drawing
 
@@ -188,7 +188,15 @@ struct CellDaemon::Impl {
       }
       lost = 0;
       const target::Instance& in = r.instances[0];
-      if (!stability.add(in.T_cam_obj)) return;
+      if (!stability.add(in.T_cam_obj)) {
+        if (++unstable % (10 * cfg.cell.stable_frames) == 0)
+          log.warn("pose_unstable", {{"frames", unstable},
+                                     {"agreeing", stability.count()},
+                                     {"tolerance_m", cfg.cell.stable_position_m},
+                                     {"tolerance_deg", cfg.cell.stable_rotation_deg}});
+        return;
+      }
+      unstable = 0;
       current = GraspRecord{};
       current.T_cam_obj = stability.mean();
       current.T_base_obj = deps.T_base_cam * current.T_cam_obj;

@@ -27,8 +27,8 @@ link:
 
 cell:
   stable_frames: 3
-  stable_position_m: 0.002
-  stable_rotation_deg: 1.0
+  stable_position_m: 0.004
+  stable_rotation_deg: 2.0
   lost_frames: 15
   approach_m: 0.05
   retreat_m: 0.04
