@@ -160,3 +160,28 @@ TEST(DaemonCell, SerialLinkCutMidGraspAndRestoredIsReconnected) {
   fs::remove(link);
   fs::remove(logf);
 }
+
+TEST(DaemonCell, DemoEndsWithTheGraspLineAndItsExitStatusAgrees) {
+  const fs::path out = temp_file("demo");
+  fs::remove_all(out);
+  std::string text;
+  const int st = sg::test::run_cli("demo --seed 2 --out " + out.string() + " 2>/dev/null", &text);
+  ASSERT_FALSE(text.empty());
+  std::string last = text.substr(0, text.size() - 1);
+  last = last.substr(last.rfind('\n') + 1);
+  if (last == "grasp: succeeded") {
+    EXPECT_EQ(st, 0) << text;
+  } else {
+    EXPECT_EQ(last.rfind("grasp: failed (", 0), 0u) << text;
+    EXPECT_EQ(last.back(), ')') << text;
+    EXPECT_NE(st, 0) << text;
+  }
+  // The measured pose is printed next to the truth, with the errors, and the image is written.
+  EXPECT_NE(text.find("   measured ("), std::string::npos) << text;
+  EXPECT_NE(text.find("   truth    ("), std::string::npos) << text;
+  EXPECT_NE(text.find("position error"), std::string::npos) << text;
+  EXPECT_NE(text.find("orientation error"), std::string::npos) << text;
+  EXPECT_TRUE(fs::is_regular_file(out / "annotated.png"));
+  EXPECT_NE(read_file(out / "demo-log.jsonl").find("\"event\":\"grasp_sent\""), std::string::npos);
+  fs::remove_all(out);
+}
