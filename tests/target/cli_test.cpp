@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -44,7 +45,9 @@ CliResult run(const std::string& args, bool with_stderr = true) {
 class LocateCli : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new std::filesystem::path(std::filesystem::temp_directory_path() / "sg_target_cli");
+    // One folder per process: ctest runs each test in its own process, possibly in parallel.
+    dir_ = new std::filesystem::path(std::filesystem::temp_directory_path() /
+                                     ("sg_target_cli_" + std::to_string(getpid())));
     std::filesystem::create_directories(*dir_);
     const auto rig = sg::sim::default_rig();
     sg::calib::save_stereo_calibration(path("calib.yaml"), rig);

@@ -1,5 +1,6 @@
 // Workpiece model: metric keypoint positions, YAML round trip, and clear errors for bad files.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <opencv2/imgproc.hpp>
 
@@ -14,7 +15,9 @@
 namespace {
 
 std::string tmp(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("sg_target_" + name)).string();
+  return (std::filesystem::temp_directory_path() /
+          ("sg_target_" + std::to_string(getpid()) + "_" + name))
+      .string();
 }
 
 sg::target::WorkpieceModel sim_model() {
