@@ -5,6 +5,7 @@
 
 #include "core/config_wire.hpp"
 #include "core/kinematics/classify.hpp"
+#include "core/servo_map.hpp"
 
 namespace armfw {
 namespace {
@@ -15,11 +16,15 @@ bool finite_all(const float* v, int n) {
   return true;
 }
 
-float clampf(float v, float lo, float hi) { return v < lo ? lo : (v > hi ? hi : v); }
+float clampf(float v, float lo, float hi) {
+  return v < lo ? lo : (v > hi ? hi : v);
+}
 
 }  // namespace
 
-Arm::Arm() { configure(default_arm_config()); }
+Arm::Arm() {
+  configure(default_arm_config());
+}
 
 void Arm::configure(const ArmConfig& cfg) {
   cfg_ = cfg;
@@ -35,7 +40,8 @@ void Arm::configure(const ArmConfig& cfg) {
 
 void Arm::on_connect() {
   if (state_ == armlink_ArmState_STATE_DISCONNECTED ||
-      (state_ == armlink_ArmState_STATE_STOPPED && fault_ == armlink_FaultCode_FAULT_HOST_TIMEOUT)) {
+      (state_ == armlink_ArmState_STATE_STOPPED &&
+       fault_ == armlink_FaultCode_FAULT_HOST_TIMEOUT)) {
     state_ = armlink_ArmState_STATE_IDLE;
   }
   if (fault_ == armlink_FaultCode_FAULT_HOST_TIMEOUT) fault_ = armlink_FaultCode_FAULT_NONE;
@@ -62,13 +68,15 @@ void Arm::start_grasp(uint32_t seq, const armlink_MoveToPose& m, armlink_Reply* 
     const float n2 = w.orientation.w * w.orientation.w + w.orientation.x * w.orientation.x +
                      w.orientation.y * w.orientation.y + w.orientation.z * w.orientation.z;
     if (!std::isfinite(n2) || std::fabs(n2 - 1.0f) > 1e-3f) return false;
-    out->R = to_matrix(Quat<float>{w.orientation.w, w.orientation.x, w.orientation.y, w.orientation.z});
+    out->R =
+        to_matrix(Quat<float>{w.orientation.w, w.orientation.x, w.orientation.y, w.orientation.z});
     out->p = {w.position.x, w.position.y, w.position.z};
     return true;
   };
   GraspRequest<float> req;
   if (!to_pose(m.target, &req.target) || (m.has_place && !to_pose(m.place, &req.place))) {
-    nack(reply, seq, armlink_NackReason_NACK_BAD_QUATERNION, "quaternion not unit length (w,x,y,z)");
+    nack(reply, seq, armlink_NackReason_NACK_BAD_QUATERNION,
+         "quaternion not unit length (w,x,y,z)");
     return;
   }
   req.approach = m.approach;
@@ -82,9 +90,17 @@ void Arm::start_grasp(uint32_t seq, const armlink_MoveToPose& m, armlink_Reply* 
   }
   const GraspRefusal r = grasp_.start(model_, cfg_, q_, req);
   if (r != GraspRefusal::kNone) {
-    static const char* why[] = {"", "malformed", "", "outside the joint limits", "out of reach",
-                                "orientation unreachable", "every IK branch outside the limits",
-                                "", "", "", "straight line crosses a singularity or leaves the workspace"};
+    static const char* why[] = {"",
+                                "malformed",
+                                "",
+                                "outside the joint limits",
+                                "out of reach",
+                                "orientation unreachable",
+                                "every IK branch outside the limits",
+                                "",
+                                "",
+                                "",
+                                "straight line crosses a singularity or leaves the workspace"};
     const int k = int(r);
     nack(reply, seq, armlink_NackReason(k), k < 11 ? why[k] : "refused");
     return;
@@ -116,7 +132,8 @@ bool Arm::start_joint_move(const float* target, float speed_scale, armlink_Motio
   }
   if (!(speed_scale > 0.0f) || speed_scale > 1.0f) speed_scale = 1.0f;
   JointLimits<float> lim[kMaxJoints];
-  for (int i = 0; i < n; ++i) lim[i] = {cfg_.joints[i].v_max, cfg_.joints[i].a_max, cfg_.joints[i].j_max};
+  for (int i = 0; i < n; ++i)
+    lim[i] = {cfg_.joints[i].v_max, cfg_.joints[i].a_max, cfg_.joints[i].j_max};
   if (!traj_.plan(n, q_, v_, a_, target, lim, speed_scale)) {
     nack(reply, seq, armlink_NackReason_NACK_MALFORMED, "trajectory could not be planned");
     return false;
@@ -141,7 +158,8 @@ void Arm::execute(uint32_t seq, const armlink_Command& cmd, uint32_t now_ms, arm
   (void)now_ms;
   *reply = armlink_Reply_init_zero;
   last_seq_ = seq;
-  const bool blocked = state_ == armlink_ArmState_STATE_ESTOP || state_ == armlink_ArmState_STATE_FAULT;
+  const bool blocked =
+      state_ == armlink_ArmState_STATE_ESTOP || state_ == armlink_ArmState_STATE_FAULT;
   const bool motion = cmd.which_body == armlink_Command_move_joints_tag ||
                       cmd.which_body == armlink_Command_move_to_pose_tag ||
                       cmd.which_body == armlink_Command_home_tag ||
@@ -160,7 +178,8 @@ void Arm::execute(uint32_t seq, const armlink_Command& cmd, uint32_t now_ms, arm
       const armlink_MoveJoints& m = cmd.body.move_joints;
       if (m.q_count != cfg_.joint_count) {
         char d[48];
-        std::snprintf(d, sizeof d, "need %d joint values, got %d", cfg_.joint_count, int(m.q_count));
+        std::snprintf(d, sizeof d, "need %d joint values, got %d", cfg_.joint_count,
+                      int(m.q_count));
         nack(reply, seq, armlink_NackReason_NACK_MALFORMED, d);
         return;
       }
@@ -245,7 +264,8 @@ bool Arm::tick(float dt, uint32_t now_ms) {
 
   // Supervisor: the host watchdog. A silent host means nobody watches the arm: stop it.
   if (state_ != armlink_ArmState_STATE_DISCONNECTED && state_ != armlink_ArmState_STATE_ESTOP &&
-      cfg_.heartbeat_timeout_ms > 0 && uint32_t(now_ms - last_host_ms_) > cfg_.heartbeat_timeout_ms &&
+      cfg_.heartbeat_timeout_ms > 0 &&
+      uint32_t(now_ms - last_host_ms_) > cfg_.heartbeat_timeout_ms &&
       fault_ != armlink_FaultCode_FAULT_HOST_TIMEOUT) {
     fault_ = armlink_FaultCode_FAULT_HOST_TIMEOUT;
     begin_stop();
@@ -323,12 +343,7 @@ bool Arm::tick(float dt, uint32_t now_ms) {
 }
 
 void Arm::servo_pulses(float out[kServoChannels]) const {
-  for (int i = 0; i < cfg_.joint_count; ++i) {
-    const JointConfig& j = cfg_.joints[i];
-    const float us = j.servo_center_us + j.direction * j.servo_us_per_rad * (q_[i] - j.servo_zero);
-    out[i] = clampf(us, j.servo_min_us, j.servo_max_us);
-  }
-  out[kMaxJoints] = gripper_closed_ ? cfg_.gripper_closed_us : cfg_.gripper_open_us;
+  map_servos(cfg_, q_, gripper_closed_, out);
 }
 
 void Arm::set_measured(const float q[kMaxJoints]) {
@@ -358,7 +373,8 @@ void Arm::telemetry(uint32_t now_ms, armlink_Telemetry* t) const {
   t->tcp.position = {tcp.p.x, tcp.p.y, tcp.p.z};
   t->tcp.has_orientation = true;
   t->tcp.orientation = {tq.w, tq.x, tq.y, tq.z};
-  t->motion_remaining_s = state_ == armlink_ArmState_STATE_MOVING ? traj_.duration() - traj_t_ : 0.0f;
+  t->motion_remaining_s =
+      state_ == armlink_ArmState_STATE_MOVING ? traj_.duration() - traj_t_ : 0.0f;
 }
 
 }  // namespace armfw

@@ -74,9 +74,9 @@ class Arm {
   uint32_t last_host_ms_ = 0;
   uint32_t last_seq_ = 0;
 
-  float q_[kMaxJoints] = {};    // commanded position
-  float v_[kMaxJoints] = {};    // commanded velocity
-  float a_[kMaxJoints] = {};    // commanded acceleration
+  float q_[kMaxJoints] = {};  // commanded position
+  float v_[kMaxJoints] = {};  // commanded velocity
+  float a_[kMaxJoints] = {};  // commanded acceleration
   float q_meas_[kMaxJoints] = {};
   bool have_measured_ = false;
 

@@ -18,7 +18,9 @@ ConfigError fail(const char* reason, const char* field, int index = -1) {
   return e;
 }
 
-bool finite(float v) { return std::isfinite(v); }
+bool finite(float v) {
+  return std::isfinite(v);
+}
 
 bool unit_quat(const float q[4]) {
   const float n = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
@@ -31,9 +33,21 @@ ConfigError validate(const ArmConfig& cfg) {
   if (cfg.joint_count != kMaxJoints) return fail("joint count must be 6", "joints");
   for (int i = 0; i < cfg.joint_count; ++i) {
     const JointConfig& j = cfg.joints[i];
-    const float all[] = {j.dh.a, j.dh.alpha, j.dh.d, j.dh.theta_offset, j.q_min, j.q_max,
-                         j.v_max, j.a_max, j.j_max, j.home, j.servo_zero, j.servo_center_us,
-                         j.servo_us_per_rad, j.servo_min_us, j.servo_max_us};
+    const float all[] = {j.dh.a,
+                         j.dh.alpha,
+                         j.dh.d,
+                         j.dh.theta_offset,
+                         j.q_min,
+                         j.q_max,
+                         j.v_max,
+                         j.a_max,
+                         j.j_max,
+                         j.home,
+                         j.servo_zero,
+                         j.servo_center_us,
+                         j.servo_us_per_rad,
+                         j.servo_min_us,
+                         j.servo_max_us};
     for (float v : all)
       if (!finite(v)) return fail("not a finite number", "value", i);
     if (!(j.q_min < j.q_max)) return fail("q_min must be below q_max", "q_min", i);
@@ -42,18 +56,21 @@ ConfigError validate(const ArmConfig& cfg) {
     if (!(j.v_max > 0)) return fail("must be > 0", "v_max", i);
     if (!(j.a_max > 0)) return fail("must be > 0", "a_max", i);
     if (!(j.j_max > 0)) return fail("must be > 0", "j_max", i);
-    if (j.direction != 1.0f && j.direction != -1.0f) return fail("must be +1 or -1", "direction", i);
+    if (j.direction != 1.0f && j.direction != -1.0f)
+      return fail("must be +1 or -1", "direction", i);
     if (!(j.servo_us_per_rad > 0)) return fail("must be > 0", "servo_us_per_rad", i);
     if (!(j.servo_min_us >= 200 && j.servo_min_us < j.servo_max_us && j.servo_max_us <= 3000))
       return fail("need 200 <= min < max <= 3000 us", "servo_min_us", i);
   }
   if (!unit_quat(cfg.base.q)) return fail("quaternion not unit length", "base");
   if (!unit_quat(cfg.tool.q)) return fail("quaternion not unit length", "tool");
-  if (cfg.servo_rate_hz < 50 || cfg.servo_rate_hz > 333) return fail("must be 50..333 Hz", "servo_rate_hz");
+  if (cfg.servo_rate_hz < 50 || cfg.servo_rate_hz > 333)
+    return fail("must be 50..333 Hz", "servo_rate_hz");
   if (cfg.heartbeat_timeout_ms < 50 || cfg.heartbeat_timeout_ms > 10000)
     return fail("must be 50..10000 ms", "heartbeat_timeout_ms");
   if (cfg.telemetry_period_ms > 10000) return fail("must be <= 10000 ms", "telemetry_period_ms");
-  if (!(cfg.gripper_time_s >= 0 && cfg.gripper_time_s <= 10)) return fail("must be 0..10 s", "gripper_time_s");
+  if (!(cfg.gripper_time_s >= 0 && cfg.gripper_time_s <= 10))
+    return fail("must be 0..10 s", "gripper_time_s");
   return {};
 }
 
@@ -65,9 +82,9 @@ ArmConfig default_arm_config() {
   ArmConfig c;
   std::snprintf(c.arm_model, sizeof c.arm_model, "%s", "sg-desktop6");
   constexpr float kPi = 3.14159265358979f;
-  const DhRow dh[kMaxJoints] = {{0.0f, kPi / 2, 0.10f, 0.0f},  {0.15f, 0.0f, 0.0f, kPi / 2},
-                                {0.02f, kPi / 2, 0.0f, 0.0f},  {0.0f, -kPi / 2, 0.15f, 0.0f},
-                                {0.0f, kPi / 2, 0.0f, 0.0f},   {0.0f, 0.0f, 0.05f, 0.0f}};
+  const DhRow dh[kMaxJoints] = {{0.0f, kPi / 2, 0.10f, 0.0f}, {0.15f, 0.0f, 0.0f, kPi / 2},
+                                {0.02f, kPi / 2, 0.0f, 0.0f}, {0.0f, -kPi / 2, 0.15f, 0.0f},
+                                {0.0f, kPi / 2, 0.0f, 0.0f},  {0.0f, 0.0f, 0.05f, 0.0f}};
   for (int i = 0; i < kMaxJoints; ++i) {
     JointConfig& j = c.joints[i];
     j.dh = dh[i];

@@ -29,7 +29,7 @@ struct JointConfig {
   float home = 0.0f;                  // rad
   float servo_zero = 0.0f;            // rad
   float servo_center_us = 1500.0f;
-  float servo_us_per_rad = 636.62f;   // 2000 us over pi rad
+  float servo_us_per_rad = 636.62f;  // 2000 us over pi rad
   float servo_min_us = 500.0f;
   float servo_max_us = 2500.0f;
 };

@@ -98,7 +98,8 @@ ConfigError config_from_wire(const armlink_ArmConfig& in, ArmConfig* out) {
   c.gripper_time_s = in.gripper_time_s;
   c.servo_rate_hz = uint16_t(in.servo_rate_hz > 65535 ? 65535 : in.servo_rate_hz);
   c.telemetry_period_ms = uint16_t(in.telemetry_period_ms > 65535 ? 65535 : in.telemetry_period_ms);
-  c.heartbeat_timeout_ms = uint16_t(in.heartbeat_timeout_ms > 65535 ? 65535 : in.heartbeat_timeout_ms);
+  c.heartbeat_timeout_ms =
+      uint16_t(in.heartbeat_timeout_ms > 65535 ? 65535 : in.heartbeat_timeout_ms);
   const ConfigError e = validate(c);
   if (e.ok) *out = c;
   return e;

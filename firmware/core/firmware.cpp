@@ -17,7 +17,9 @@ void Firmware::boot(const ArmConfig* stored, uint32_t last_fault) {
   protocol_.send_ready(arm_, last_fault);
 }
 
-void Firmware::on_rx(const uint8_t* data, size_t n) { protocol_.on_rx(data, n, arm_, uptime_ms_); }
+void Firmware::on_rx(const uint8_t* data, size_t n) {
+  protocol_.on_rx(data, n, arm_, uptime_ms_);
+}
 
 void Firmware::tick() {
   ++uptime_ms_;
@@ -27,8 +29,8 @@ void Firmware::tick() {
 
   const ArmConfig& cfg = arm_.config();
   // Servo outputs at the servo frame rate, sampled from the 1 kHz interpolation.
-  const uint32_t servo_period = cfg.servo_rate_hz ? 1000u / cfg.servo_rate_hz : 20u;
-  if (uptime_ms_ % (servo_period ? servo_period : 1) == 0) {
+  if (servo_clock_.rate() != cfg.servo_rate_hz) servo_clock_.set_rate(cfg.servo_rate_hz);
+  if (servo_clock_.tick()) {
     float pulses[kServoChannels];
     arm_.servo_pulses(pulses);
     hal_.set_servo_pulses(pulses);

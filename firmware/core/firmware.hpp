@@ -16,6 +16,7 @@
 #include "core/arm_config.hpp"
 #include "core/hal.hpp"
 #include "core/protocol.hpp"
+#include "core/servo_map.hpp"
 
 namespace armfw {
 
@@ -40,6 +41,7 @@ class Firmware {
   Hal& hal_;
   Arm arm_;
   Protocol protocol_;
+  ServoClock servo_clock_;
   uint32_t uptime_ms_ = 0;
 };
 

@@ -125,13 +125,15 @@ void Protocol::handle(const armlink_Packet& p, Arm& arm, uint32_t now_ms) {
 // its own header, CRC and version. Applied but not stored is reported as NACK_FLASH.
 void Protocol::persist(const armlink_ArmConfig& cfg, uint32_t seq) {
   pb_ostream_t os = pb_ostream_from_buffer(config_blob_, sizeof config_blob_);
-  if (pb_encode(&os, armlink_ArmConfig_fields, &cfg) && hal_.persist_config(config_blob_, os.bytes_written))
+  if (pb_encode(&os, armlink_ArmConfig_fields, &cfg) &&
+      hal_.persist_config(config_blob_, os.bytes_written))
     return;
   reply_ = armlink_Reply_init_zero;
   reply_.which_body = armlink_Reply_nack_tag;
   reply_.body.nack.seq = seq;
   reply_.body.nack.reason = armlink_NackReason_NACK_FLASH;
-  std::snprintf(reply_.body.nack.detail, sizeof reply_.body.nack.detail, "applied, but not written to flash");
+  std::snprintf(reply_.body.nack.detail, sizeof reply_.body.nack.detail,
+                "applied, but not written to flash");
 }
 
 void Protocol::send_telemetry(const Arm& arm, uint32_t now_ms) {

@@ -19,7 +19,9 @@
 namespace {
 
 volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
+void on_signal(int) {
+  g_stop = 1;
+}
 
 int64_t now_ns();
 
@@ -53,7 +55,8 @@ int64_t now_ns() {
 }
 
 const char* state_name(armlink_ArmState s) {
-  static const char* names[] = {"DISCONNECTED", "IDLE", "MOVING", "STOPPING", "STOPPED", "FAULT", "ESTOP"};
+  static const char* names[] = {"DISCONNECTED", "IDLE",  "MOVING", "STOPPING",
+                                "STOPPED",      "FAULT", "ESTOP"};
   return (s >= 0 && s <= 6) ? names[s] : "?";
 }
 
@@ -67,14 +70,18 @@ int main(int argc, char** argv) {
   double run_for = 0;
   int baud = 0;
   app.add_option("--port", port, "serial device to use instead of a new pseudo-terminal");
-  app.add_option("--speed", speed, "emulated time per real time (1 = real time)")->check(CLI::Range(0.1, 100.0));
-  app.add_option("--baud", baud, "pace the line like a UART at this baud rate (0 = as fast as the pty)")
+  app.add_option("--speed", speed, "emulated time per real time (1 = real time)")
+      ->check(CLI::Range(0.1, 100.0));
+  app.add_option("--baud", baud,
+                 "pace the line like a UART at this baud rate (0 = as fast as the pty)")
       ->check(CLI::Range(0, 4000000));
   app.add_flag("--log", log, "log state changes to stderr");
-  app.add_option("--run-for", run_for, "exit after this many emulated seconds (0 = run until signalled)");
+  app.add_option("--run-for", run_for,
+                 "exit after this many emulated seconds (0 = run until signalled)");
   CLI11_PARSE(app, argc, argv);
 
-  auto serial = port.empty() ? armfw::emu::SerialEnd::open_pty() : armfw::emu::SerialEnd::open_device(port);
+  auto serial =
+      port.empty() ? armfw::emu::SerialEnd::open_pty() : armfw::emu::SerialEnd::open_device(port);
   if (!serial.ok()) {
     std::fprintf(stderr, "armfw-emu: %s\n", serial.error().c_str());
     return 1;

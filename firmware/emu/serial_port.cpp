@@ -61,7 +61,10 @@ SerialEnd SerialEnd::open_device(const std::string& path) {
 }
 
 SerialEnd::SerialEnd(SerialEnd&& o) noexcept
-    : fd_(o.fd_), keep_open_fd_(o.keep_open_fd_), path_(std::move(o.path_)), error_(std::move(o.error_)) {
+    : fd_(o.fd_),
+      keep_open_fd_(o.keep_open_fd_),
+      path_(std::move(o.path_)),
+      error_(std::move(o.error_)) {
   o.fd_ = o.keep_open_fd_ = -1;
 }
 

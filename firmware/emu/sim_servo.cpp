@@ -2,13 +2,14 @@
 
 #include <cmath>
 
+#include "core/servo_map.hpp"
+
 namespace armfw::emu {
 
 void SimServos::command(const float pulse_us[kServoChannels]) {
   for (int i = 0; i < cfg_.joint_count; ++i) {
     if (pulse_us[i] <= 0) continue;
-    const JointConfig& j = cfg_.joints[i];
-    target_[i] = j.servo_zero + (pulse_us[i] - j.servo_center_us) / (j.direction * j.servo_us_per_rad);
+    target_[i] = pulse_to_joint(cfg_.joints[i], pulse_us[i]);
     if (!started_) q_[i] = lagged_[i] = target_[i];  // powered up in place
   }
   started_ = true;

@@ -55,7 +55,8 @@ float parse_angle(const std::string& s, size_t index) {
   }
   if (used != num.size() || !std::isfinite(v))
     throw Failure("joint value " + std::to_string(index + 1) + " '" + s +
-                  "' is not a number (radians, or with a unit: 30deg)", 2);
+                      "' is not a number (radians, or with a unit: 30deg)",
+                  2);
   return float(unit == "deg" ? v * M_PI / 180.0 : v);
 }
 
@@ -90,10 +91,16 @@ json config_json(const armfw::ArmConfig& c) {
   j["arm_model"] = c.arm_model;
   for (int i = 0; i < c.joint_count; ++i) {
     const armfw::JointConfig& q = c.joints[i];
-    j["joints"].push_back({{"a", q.dh.a}, {"alpha", q.dh.alpha}, {"d", q.dh.d},
-                           {"theta_offset", q.dh.theta_offset}, {"q_min", q.q_min},
-                           {"q_max", q.q_max}, {"v_max", q.v_max}, {"a_max", q.a_max},
-                           {"j_max", q.j_max}, {"home", q.home}});
+    j["joints"].push_back({{"a", q.dh.a},
+                           {"alpha", q.dh.alpha},
+                           {"d", q.dh.d},
+                           {"theta_offset", q.dh.theta_offset},
+                           {"q_min", q.q_min},
+                           {"q_max", q.q_max},
+                           {"v_max", q.v_max},
+                           {"a_max", q.a_max},
+                           {"j_max", q.j_max},
+                           {"home", q.home}});
   }
   j["servo_rate_hz"] = c.servo_rate_hz;
   j["telemetry_period_ms"] = c.telemetry_period_ms;
@@ -119,15 +126,18 @@ void run(const std::string& action, const ArmOptions& o) {
   try {
     arm = std::make_unique<sg::link::ArmClient>(o.port, sg::link::ClientOptions{.baud = o.baud});
     const sg::link::HelloInfo hi = arm->connect();
-    out["controller"] = {{"firmware", hi.firmware_build}, {"arm_model", hi.arm_model},
-                         {"joints", hi.joint_count}, {"protocol", hi.protocol_version},
+    out["controller"] = {{"firmware", hi.firmware_build},
+                         {"arm_model", hi.arm_model},
+                         {"joints", hi.joint_count},
+                         {"protocol", hi.protocol_version},
                          {"last_fault", sg::link::fault_name(armlink_FaultCode(hi.last_fault))}};
     if (!o.json)
       std::printf("connected: %s, arm %s, %u joints, protocol %u\n", hi.firmware_build.c_str(),
                   hi.arm_model.c_str(), hi.joint_count, hi.protocol_version);
 
     if (o.wait && !o.json)
-      arm->on_telemetry([](const armlink_Telemetry& t) { std::printf("  %s\n", telemetry_line(t).c_str()); });
+      arm->on_telemetry(
+          [](const armlink_Telemetry& t) { std::printf("  %s\n", telemetry_line(t).c_str()); });
 
     sg::link::Result r;
     bool motion = false;
@@ -147,7 +157,8 @@ void run(const std::string& action, const ArmOptions& o) {
       armfw::Pose3 p;
       for (int i = 0; i < 3; ++i) p.p[i] = float(o.pose[i]);
       for (int i = 0; i < 4; ++i) p.q[i] = float(o.pose[3 + i]);
-      r = arm->move_to_pose(p, float(o.approach), float(o.retreat), !o.no_grip, std::nullopt, float(o.speed));
+      r = arm->move_to_pose(p, float(o.approach), float(o.retreat), !o.no_grip, std::nullopt,
+                            float(o.speed));
       motion = true;
     } else if (action == "grip") {
       r = arm->grip(o.grip_action == "close");
@@ -178,12 +189,16 @@ void run(const std::string& action, const ArmOptions& o) {
     }
     if (motion && o.wait) {
       auto t = arm->wait_idle(std::chrono::milliseconds(int64_t(o.timeout_s * 1000)));
-      if (!t) throw Failure(action + ": motion did not finish within " + std::to_string(o.timeout_s) + " s", 4);
+      if (!t)
+        throw Failure(
+            action + ": motion did not finish within " + std::to_string(o.timeout_s) + " s", 4);
       out["final"] = telemetry_json(*t);
     }
     const sg::link::LinkStats s = arm->stats();
-    out["link"] = {{"frames_tx", s.frames_tx}, {"frames_rx", s.frames_rx},
-                   {"retransmits", s.retransmits}, {"rx_errors", s.rx_errors}};
+    out["link"] = {{"frames_tx", s.frames_tx},
+                   {"frames_rx", s.frames_rx},
+                   {"retransmits", s.retransmits},
+                   {"rx_errors", s.rx_errors}};
   } catch (const sg::link::LinkError& e) {
     throw Failure(e.what(), 5);
   }
@@ -197,7 +212,9 @@ void run(const std::string& action, const ArmOptions& o) {
 void add_arm(CLI::App& app) {
   auto o = std::make_shared<ArmOptions>();
   CLI::App* arm = app.add_subcommand("arm", "Talk to the arm controller (firmware or armfw-emu)");
-  arm->add_option("--port", o->port, "serial device of the controller (e.g. /dev/ttyAMA0, or the pty armfw-emu printed)")
+  arm->add_option(
+         "--port", o->port,
+         "serial device of the controller (e.g. /dev/ttyAMA0, or the pty armfw-emu printed)")
       ->required();
   arm->add_option("--baud", o->baud, "baud rate")->check(CLI::Range(1200, 4000000));
   arm->add_flag("--json", o->json, "print the result as JSON");
@@ -214,7 +231,8 @@ void add_arm(CLI::App& app) {
   home->add_option("--timeout", o->timeout_s, "seconds to wait with --wait");
   auto* mj = add("move-joints", "joint move: Q1..Q6 in radians (or with a unit: 30deg)");
   mj->add_option("q", o->joints, "joint targets")->required()->expected(1, 6);
-  mj->add_option("--speed", o->speed, "fraction of the configured joint limits (0, 1]")->check(CLI::Range(0.01, 1.0));
+  mj->add_option("--speed", o->speed, "fraction of the configured joint limits (0, 1]")
+      ->check(CLI::Range(0.01, 1.0));
   mj->add_flag("--wait", o->wait, "wait for the motion to finish, printing live telemetry");
   mj->add_option("--timeout", o->timeout_s, "seconds to wait with --wait");
   auto* mp = add("move-pose", "grasp at a TCP pose in the base frame: X Y Z (m) QW QX QY QZ");
@@ -222,17 +240,22 @@ void add_arm(CLI::App& app) {
   mp->add_option("--approach", o->approach, "pre-grasp distance along the tool's -z, m");
   mp->add_option("--retreat", o->retreat, "retreat distance along the tool's -z, m");
   mp->add_flag("--no-grip", o->no_grip, "do not close the gripper at the target");
-  mp->add_option("--speed", o->speed, "fraction of the configured limits (0, 1]")->check(CLI::Range(0.01, 1.0));
+  mp->add_option("--speed", o->speed, "fraction of the configured limits (0, 1]")
+      ->check(CLI::Range(0.01, 1.0));
   mp->add_flag("--wait", o->wait, "wait for the sequence to finish, printing live telemetry");
   mp->add_option("--timeout", o->timeout_s, "seconds to wait with --wait");
   auto* grip = add("grip", "open or close the gripper");
-  grip->add_option("action", o->grip_action, "open|close")->required()->check(CLI::IsMember({"open", "close"}));
+  grip->add_option("action", o->grip_action, "open|close")
+      ->required()
+      ->check(CLI::IsMember({"open", "close"}));
   auto* stop = add("stop", "controlled stop (decelerate to rest)");
   stop->add_flag("--wait", o->wait, "wait until the arm is at rest");
   add("estop", "emergency stop: hold every output immediately (clear with reset)");
   add("reset", "leave ESTOP/FAULT once the cause is gone");
   auto* cfg = add("config", "get or set the controller's configuration");
-  cfg->add_option("action", o->config_action, "get|set")->required()->check(CLI::IsMember({"get", "set"}));
+  cfg->add_option("action", o->config_action, "get|set")
+      ->required()
+      ->check(CLI::IsMember({"get", "set"}));
   cfg->add_option("file", o->config_file, "arm YAML file (for set)");
   cfg->add_flag("--persist", o->persist, "also write it to the controller's flash");
   cfg->callback([o] {

@@ -33,10 +33,10 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   } catch (const sg::cli::Failure& f) {
-    std::fprintf(stderr, "stereograsp %s: %s\n", app.get_subcommands().empty()
-                                                     ? ""
-                                                     : app.get_subcommands().front()->get_name().c_str(),
-                 f.what());
+    std::fprintf(
+        stderr, "stereograsp %s: %s\n",
+        app.get_subcommands().empty() ? "" : app.get_subcommands().front()->get_name().c_str(),
+        f.what());
     return f.status();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "stereograsp: %s\n", e.what());

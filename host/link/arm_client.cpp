@@ -10,32 +10,47 @@ namespace sg::link {
 
 const char* nack_name(armlink_NackReason r) {
   switch (r) {
-    case armlink_NackReason_NACK_NONE: return "none";
-    case armlink_NackReason_NACK_MALFORMED: return "malformed";
-    case armlink_NackReason_NACK_BAD_STATE: return "bad_state";
-    case armlink_NackReason_NACK_OUT_OF_LIMITS: return "out_of_limits";
-    case armlink_NackReason_NACK_UNREACHABLE: return "unreachable";
-    case armlink_NackReason_NACK_ORIENTATION: return "orientation_unreachable";
-    case armlink_NackReason_NACK_ALL_BRANCHES_LIMITED: return "all_branches_out_of_limits";
-    case armlink_NackReason_NACK_BAD_QUATERNION: return "bad_quaternion";
-    case armlink_NackReason_NACK_BAD_CONFIG: return "bad_config";
-    case armlink_NackReason_NACK_UNSUPPORTED_ARM: return "unsupported_arm";
-    case armlink_NackReason_NACK_SINGULAR_PATH: return "singular_path";
-    case armlink_NackReason_NACK_BUSY: return "busy";
-    case armlink_NackReason_NACK_FLASH: return "flash_write_failed";
-    case armlink_NackReason_NACK_NOT_CONNECTED: return "not_connected";
+    case armlink_NackReason_NACK_NONE:
+      return "none";
+    case armlink_NackReason_NACK_MALFORMED:
+      return "malformed";
+    case armlink_NackReason_NACK_BAD_STATE:
+      return "bad_state";
+    case armlink_NackReason_NACK_OUT_OF_LIMITS:
+      return "out_of_limits";
+    case armlink_NackReason_NACK_UNREACHABLE:
+      return "unreachable";
+    case armlink_NackReason_NACK_ORIENTATION:
+      return "orientation_unreachable";
+    case armlink_NackReason_NACK_ALL_BRANCHES_LIMITED:
+      return "all_branches_out_of_limits";
+    case armlink_NackReason_NACK_BAD_QUATERNION:
+      return "bad_quaternion";
+    case armlink_NackReason_NACK_BAD_CONFIG:
+      return "bad_config";
+    case armlink_NackReason_NACK_UNSUPPORTED_ARM:
+      return "unsupported_arm";
+    case armlink_NackReason_NACK_SINGULAR_PATH:
+      return "singular_path";
+    case armlink_NackReason_NACK_BUSY:
+      return "busy";
+    case armlink_NackReason_NACK_FLASH:
+      return "flash_write_failed";
+    case armlink_NackReason_NACK_NOT_CONNECTED:
+      return "not_connected";
   }
   return "unknown";
 }
 
 const char* state_name(armlink_ArmState s) {
-  static const char* n[] = {"disconnected", "idle", "moving", "stopping", "stopped", "fault", "estop"};
+  static const char* n[] = {"disconnected", "idle",  "moving", "stopping",
+                            "stopped",      "fault", "estop"};
   return (s >= 0 && s <= 6) ? n[s] : "unknown";
 }
 
 const char* phase_name(armlink_MotionPhase p) {
-  static const char* n[] = {"none",  "joint_move", "to_pregrasp", "approach", "grip",
-                            "retreat", "to_place", "release",     "homing",   "done"};
+  static const char* n[] = {"none",    "joint_move", "to_pregrasp", "approach", "grip",
+                            "retreat", "to_place",   "release",     "homing",   "done"};
   return (p >= 0 && p <= 9) ? n[p] : "unknown";
 }
 
@@ -67,9 +82,9 @@ ArmClient::~ArmClient() {
 }
 
 uint32_t ArmClient::now_ms() const {
-  return uint32_t(std::chrono::duration_cast<std::chrono::milliseconds>(
-                      std::chrono::steady_clock::now() - t0_)
-                      .count());
+  return uint32_t(
+      std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - t0_)
+          .count());
 }
 
 void ArmClient::send_frame(const uint8_t* f, size_t n) {
@@ -138,8 +153,8 @@ void ArmClient::handle_payload(const uint8_t* payload, size_t len) {
   if (!armlink::packet_from_payload(payload, len, &p)) return;
   // Unsolicited telemetry goes to the callback first, so that whoever waits on it (wait_idle)
   // wakes only after the callback has seen the same frame.
-  if (p.which_body == armlink_Packet_reply_tag && p.body.reply.which_body == armlink_Reply_telemetry_tag &&
-      p.ack == 0) {
+  if (p.which_body == armlink_Packet_reply_tag &&
+      p.body.reply.which_body == armlink_Reply_telemetry_tag && p.ack == 0) {
     std::function<void(const armlink_Telemetry&)> cb;
     {
       std::lock_guard<std::mutex> lk(mu_);
@@ -162,7 +177,8 @@ void ArmClient::handle_payload(const uint8_t* payload, size_t len) {
             failed_ = true;
           }
         } else if (h.session_id == session_id_) {
-          hello_ = HelloInfo{h.protocol_version, h.firmware_build, h.arm_model, h.joint_count, h.last_fault};
+          hello_ = HelloInfo{h.protocol_version, h.firmware_build, h.arm_model, h.joint_count,
+                             h.last_fault};
         }
         if (h.protocol_version != armlink_ProtocolVersion_PROTOCOL_VERSION_CURRENT) {
           failure_ = "controller on " + port_ + " speaks protocol version " +
@@ -210,7 +226,8 @@ HelloInfo ArmClient::connect() {
   std::random_device rd;
   uint32_t sid = 0;
   while (sid == 0) sid = rd();
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(opt_.handshake_timeout_ms);
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::milliseconds(opt_.handshake_timeout_ms);
   {
     std::lock_guard<std::mutex> lk(mu_);
     session_id_ = sid;
@@ -232,7 +249,8 @@ HelloInfo ArmClient::connect() {
     lk.unlock();
     send_frame(f, n);  // Hello is idempotent: resend until answered
     lk.lock();
-    if (cv_.wait_for(lk, std::chrono::milliseconds(200), [&] { return hello_.has_value() || failed_.load(); }))
+    if (cv_.wait_for(lk, std::chrono::milliseconds(200),
+                     [&] { return hello_.has_value() || failed_.load(); }))
       continue;
     if (std::chrono::steady_clock::now() > deadline)
       throw LinkError("serial port " + port_ + ": no answer from the controller within " +
@@ -272,14 +290,15 @@ Result ArmClient::command(const armlink_Command& cmd) {
   }
   if (failed_) throw LinkError(failure_);
   given_up_.erase(seq);
-  throw LinkError("serial port " + port_ + ": command " + std::to_string(seq) + " unanswered after " +
-                  std::to_string(opt_.max_tries) + " tries");
+  throw LinkError("serial port " + port_ + ": command " + std::to_string(seq) +
+                  " unanswered after " + std::to_string(opt_.max_tries) + " tries");
 }
 
 Result ArmClient::move_joints(const std::vector<float>& q, float speed_scale) {
   armlink_Command c = armlink_Command_init_zero;
   c.which_body = armlink_Command_move_joints_tag;
-  if (q.size() > 6) throw LinkError("move_joints: at most 6 joint values, got " + std::to_string(q.size()));
+  if (q.size() > 6)
+    throw LinkError("move_joints: at most 6 joint values, got " + std::to_string(q.size()));
   c.body.move_joints.q_count = pb_size_t(q.size());
   for (size_t i = 0; i < q.size(); ++i) c.body.move_joints.q[i] = q[i];
   c.body.move_joints.speed_scale = speed_scale;

@@ -36,12 +36,12 @@ namespace sg::link {
 
 struct ClientOptions {
   int baud = 115200;
-  unsigned ack_timeout_ms = 120;       // retransmit a command after this long without an answer
-  unsigned max_tries = 12;             // then give up with LinkError
-  unsigned heartbeat_ms = 100;         // host -> MCU liveness
-  unsigned mcu_silence_ms = 1500;      // no frame from the MCU this long: link lost
+  unsigned ack_timeout_ms = 120;   // retransmit a command after this long without an answer
+  unsigned max_tries = 12;         // then give up with LinkError
+  unsigned heartbeat_ms = 100;     // host -> MCU liveness
+  unsigned mcu_silence_ms = 1500;  // no frame from the MCU this long: link lost
   unsigned handshake_timeout_ms = 3000;
-  uint32_t watchdog_ms = 0;            // ask the MCU for this host watchdog (0 = its configured one)
+  uint32_t watchdog_ms = 0;  // ask the MCU for this host watchdog (0 = its configured one)
 };
 
 struct HelloInfo {
@@ -53,12 +53,12 @@ struct HelloInfo {
 };
 
 struct Result {
-  bool ok = false;                  // Ack (or the data reply of Get*)
+  bool ok = false;  // Ack (or the data reply of Get*)
   armlink_NackReason reason = armlink_NackReason_NACK_NONE;
   std::string detail;
   armlink_Reply reply = armlink_Reply_init_zero;
   uint32_t seq = 0;
-  std::string error_text() const;   // "NACK out_of_limits: q2=3.000 outside [...]"
+  std::string error_text() const;  // "NACK out_of_limits: q2=3.000 outside [...]"
 };
 
 struct LinkStats {
@@ -85,7 +85,8 @@ class ArmClient {
 
   Result move_joints(const std::vector<float>& q, float speed_scale = 1.0f);
   Result move_to_pose(const armfw::Pose3& target, float approach, float retreat, bool grip,
-                      const std::optional<armfw::Pose3>& place = std::nullopt, float speed_scale = 1.0f);
+                      const std::optional<armfw::Pose3>& place = std::nullopt,
+                      float speed_scale = 1.0f);
   Result grip(bool close);
   Result home();
   Result stop();
@@ -131,7 +132,7 @@ class ArmClient {
   mutable std::mutex mu_;
   std::condition_variable cv_;
   armlink::HostWindow window_;
-  std::map<uint32_t, Result> done_;         // answers waiting for their caller
+  std::map<uint32_t, Result> done_;  // answers waiting for their caller
   std::map<uint32_t, bool> given_up_;
   std::optional<HelloInfo> hello_;
   uint32_t session_id_ = 0;

@@ -30,11 +30,13 @@ namespace sg::link {
 }
 
 SerialTransport::SerialTransport(const std::string& path, int baud) : path_(path) {
-  struct stat st{};
+  struct stat st {};
   if (::stat(path.c_str(), &st) != 0)
-    throw LinkError("serial port " + path + ": no such device (is the controller plugged in / the emulator running?)");
+    throw LinkError("serial port " + path +
+                    ": no such device (is the controller plugged in / the emulator running?)");
   if (::access(path.c_str(), R_OK | W_OK) != 0)
-    throw LinkError("serial port " + path + ": permission denied (add yourself to the 'dialout' group)");
+    throw LinkError("serial port " + path +
+                    ": permission denied (add yourself to the 'dialout' group)");
   // Unix98 pseudo-terminal slaves have majors 136..143.
   const bool pty = S_ISCHR(st.st_mode) && major(st.st_rdev) >= 136 && major(st.st_rdev) <= 143;
   if (pty) {
@@ -47,7 +49,8 @@ SerialTransport::SerialTransport(const std::string& path, int baud) : path_(path
     const std::string msg = "cannot open";
     sp_free_port(port_);
     port_ = nullptr;
-    throw LinkError("serial port " + path + ": " + msg + ": " + std::strerror(errno) + " (" + std::to_string(r) + ")");
+    throw LinkError("serial port " + path + ": " + msg + ": " + std::strerror(errno) + " (" +
+                    std::to_string(r) + ")");
   }
   sp_port_config* cfg = nullptr;
   sp_new_config(&cfg);
@@ -71,8 +74,12 @@ void SerialTransport::open_termios(int baud) {
     throw LinkError("serial port " + path_ + ": not a terminal: " + std::strerror(errno));
   }
   cfmakeraw(&t);
-  const speed_t sp = baud >= 1000000 ? B1000000 : baud >= 460800 ? B460800 : baud >= 230400 ? B230400
-                   : baud >= 115200 ? B115200 : baud >= 57600 ? B57600 : B9600;
+  const speed_t sp = baud >= 1000000  ? B1000000
+                     : baud >= 460800 ? B460800
+                     : baud >= 230400 ? B230400
+                     : baud >= 115200 ? B115200
+                     : baud >= 57600  ? B57600
+                                      : B9600;
   cfsetispeed(&t, sp);
   cfsetospeed(&t, sp);
   tcsetattr(fd_, TCSANOW, &t);
@@ -90,7 +97,8 @@ size_t SerialTransport::read(uint8_t* buf, size_t cap, unsigned timeout_ms) {
   if (fd_ >= 0) {
     pollfd p{fd_, POLLIN, 0};
     const int r = ::poll(&p, 1, int(timeout_ms));
-    if (r < 0 && errno != EINTR) throw LinkError("serial port " + path_ + ": " + std::strerror(errno));
+    if (r < 0 && errno != EINTR)
+      throw LinkError("serial port " + path_ + ": " + std::strerror(errno));
     if (r <= 0) return 0;
     if (p.revents & (POLLHUP | POLLERR | POLLNVAL))
       throw LinkError("serial port " + path_ + ": device disappeared (the other end hung up)");
@@ -103,8 +111,9 @@ size_t SerialTransport::read(uint8_t* buf, size_t cap, unsigned timeout_ms) {
   if (n < 0) fail("read failed (device disappeared?)", n);
   if (n == 0) {
     // A vanished USB adapter or a closed pty reads as EOF forever: check the device is there.
-    struct stat st{};
-    if (::stat(path_.c_str(), &st) != 0) throw LinkError("serial port " + path_ + ": device disappeared");
+    struct stat st {};
+    if (::stat(path_.c_str(), &st) != 0)
+      throw LinkError("serial port " + path_ + ": device disappeared");
   }
   return size_t(n);
 }
@@ -121,7 +130,8 @@ void SerialTransport::write(const uint8_t* data, size_t n, unsigned timeout_ms) 
       if (w < 0 && errno != EAGAIN && errno != EINTR)
         throw LinkError("serial port " + path_ + ": write failed: " + std::strerror(errno));
       pollfd p{fd_, POLLOUT, 0};
-      if (::poll(&p, 1, int(timeout_ms)) <= 0) throw LinkError("serial port " + path_ + ": write timed out");
+      if (::poll(&p, 1, int(timeout_ms)) <= 0)
+        throw LinkError("serial port " + path_ + ": write timed out");
     }
     return;
   }

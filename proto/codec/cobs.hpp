@@ -7,7 +7,9 @@
 namespace armlink {
 
 // Worst-case encoded size of n input bytes (without the 0x00 delimiter).
-constexpr size_t cobs_max_encoded(size_t n) { return n + n / 254 + 1; }
+constexpr size_t cobs_max_encoded(size_t n) {
+  return n + n / 254 + 1;
+}
 
 // Encodes src into dst (no delimiter written). Returns the encoded length, 0 if cap is short.
 size_t cobs_encode(const uint8_t* src, size_t len, uint8_t* dst, size_t cap);

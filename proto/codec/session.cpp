@@ -29,7 +29,9 @@ const armlink_Reply* McuSession::cached(uint32_t seq) const {
   return (e.seq == seq && seq != 0) ? &e.reply : nullptr;
 }
 
-bool HostWindow::full() const { return outstanding() >= kWindow; }
+bool HostWindow::full() const {
+  return outstanding() >= kWindow;
+}
 
 int HostWindow::outstanding() const {
   int n = 0;
@@ -83,4 +85,3 @@ void HostWindow::reset(uint32_t first_seq) {
 }
 
 }  // namespace armlink
-

@@ -19,7 +19,9 @@ inline std::filesystem::path data_dir() {
   return SG_DEFAULT_DATA_DIR;
 }
 
-inline std::filesystem::path data_path(const std::string& rel) { return data_dir() / rel; }
+inline std::filesystem::path data_path(const std::string& rel) {
+  return data_dir() / rel;
+}
 
 inline std::filesystem::path bin_path(const std::string& exe) {
   if (const char* e = std::getenv("SG_BIN_DIR"); e && *e) return std::filesystem::path(e) / exe;
@@ -32,9 +34,9 @@ inline std::filesystem::path source_path(const std::string& rel) {
 
 }  // namespace sg::test
 
-#define SG_REQUIRE_DATA(rel)                                                              \
-  do {                                                                                    \
-    if (!std::filesystem::exists(::sg::test::data_path(rel)))                             \
-      GTEST_SKIP() << "SKIPPED: real data not found at " << ::sg::test::data_path(rel)   \
-                   << " (set SG_DATA_DIR to the shared data folder)";                     \
+#define SG_REQUIRE_DATA(rel)                                                           \
+  do {                                                                                 \
+    if (!std::filesystem::exists(::sg::test::data_path(rel)))                          \
+      GTEST_SKIP() << "SKIPPED: real data not found at " << ::sg::test::data_path(rel) \
+                   << " (set SG_DATA_DIR to the shared data folder)";                  \
   } while (0)

@@ -27,7 +27,9 @@
 namespace {
 
 std::atomic<bool> g_stop{false};
-void on_signal(int) { g_stop = true; }
+void on_signal(int) {
+  g_stop = true;
+}
 
 int open_raw(const std::string& path) {
   const int fd = open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK);
@@ -54,7 +56,8 @@ using Clock = std::chrono::steady_clock;
 // One direction: gathers frames from `in`, decides their fate, queues them for `out`.
 class Direction {
  public:
-  Direction(int in, int out, const Faults& f, uint32_t seed) : in_(in), out_(out), f_(f), rng_(seed) {}
+  Direction(int in, int out, const Faults& f, uint32_t seed)
+      : in_(in), out_(out), f_(f), rng_(seed) {}
 
   void pump() {
     uint8_t buf[512];
@@ -114,8 +117,10 @@ class Direction {
       size_t done = 0;
       for (int spins = 0; done < f.size() && spins < 50; ++spins) {
         const ssize_t w = write(out_, f.data() + done, f.size() - done);
-        if (w > 0) done += size_t(w);
-        else usleep(200);
+        if (w > 0)
+          done += size_t(w);
+        else
+          usleep(200);
       }
       q_.pop_front();
     }
@@ -136,7 +141,8 @@ int main(int argc, char** argv) {
   std::string target;
   Faults f;
   uint32_t seed = 1;
-  app.add_option("--target", target, "controller's serial device (e.g. the pty of armfw-emu)")->required();
+  app.add_option("--target", target, "controller's serial device (e.g. the pty of armfw-emu)")
+      ->required();
   app.add_option("--ber", f.ber, "probability of a bit flip per byte");
   app.add_option("--loss", f.loss, "probability of losing a frame");
   app.add_option("--dup", f.dup, "probability of duplicating a frame");
@@ -171,13 +177,14 @@ int main(int argc, char** argv) {
   }
   const Stats& a = to_dev.stats();
   const Stats& b = to_host.stats();
-  std::fprintf(stderr,
-               "sg-fault-relay: host->dev frames %llu dropped %llu dup %llu delayed %llu bits %llu; "
-               "dev->host frames %llu dropped %llu dup %llu delayed %llu bits %llu\n",
-               (unsigned long long)a.frames, (unsigned long long)a.dropped, (unsigned long long)a.duplicated,
-               (unsigned long long)a.delayed, (unsigned long long)a.flipped_bits, (unsigned long long)b.frames,
-               (unsigned long long)b.dropped, (unsigned long long)b.duplicated, (unsigned long long)b.delayed,
-               (unsigned long long)b.flipped_bits);
+  std::fprintf(
+      stderr,
+      "sg-fault-relay: host->dev frames %llu dropped %llu dup %llu delayed %llu bits %llu; "
+      "dev->host frames %llu dropped %llu dup %llu delayed %llu bits %llu\n",
+      (unsigned long long)a.frames, (unsigned long long)a.dropped, (unsigned long long)a.duplicated,
+      (unsigned long long)a.delayed, (unsigned long long)a.flipped_bits,
+      (unsigned long long)b.frames, (unsigned long long)b.dropped, (unsigned long long)b.duplicated,
+      (unsigned long long)b.delayed, (unsigned long long)b.flipped_bits);
   close(keep);
   return 0;
 }

@@ -9,16 +9,15 @@
 #include <thread>
 #include <vector>
 
+#include "arm/arm_yaml.hpp"
 #include "codec/frame.hpp"
 #include "codec/packet.hpp"
-#include "arm/arm_yaml.hpp"
 #include "emu_fixture.hpp"
 
 namespace {
 
 using namespace std::chrono_literals;
 using sg::link::ArmClient;
-
 
 // Polls status until joint j has moved past `beyond` (emulated time runs slower on a loaded
 // machine, so tests wait for positions, not for wall-clock time).
@@ -128,7 +127,8 @@ TEST(LinkEmu, OutOfRangeJointTargetIsRefusedAndNothingMoves) {
 }
 
 // Reads telemetry without ever sending: watches the arm after the host is gone.
-std::vector<std::pair<double, armlink_Telemetry>> watch(const std::string& port, std::chrono::milliseconds how_long) {
+std::vector<std::pair<double, armlink_Telemetry>> watch(const std::string& port,
+                                                        std::chrono::milliseconds how_long) {
   sg::link::SerialTransport line(port, 115200);
   armlink::Deframer d;
   std::vector<std::pair<double, armlink_Telemetry>> out;
@@ -139,9 +139,11 @@ std::vector<std::pair<double, armlink_Telemetry>> watch(const std::string& port,
     for (size_t i = 0; i < n; ++i) {
       if (!d.push(buf[i])) continue;
       armlink_Packet p;
-      if (armlink::packet_from_payload(d.payload(), d.size(), &p) && p.which_body == armlink_Packet_reply_tag &&
+      if (armlink::packet_from_payload(d.payload(), d.size(), &p) &&
+          p.which_body == armlink_Packet_reply_tag &&
           p.body.reply.which_body == armlink_Reply_telemetry_tag) {
-        const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double t =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         out.emplace_back(t, p.body.reply.body.telemetry);
       }
     }
@@ -152,15 +154,17 @@ std::vector<std::pair<double, armlink_Telemetry>> watch(const std::string& port,
 TEST(LinkEmu, HostKilledMidMoveArmStopsWithinWatchdogTime) {
   sg::test::EmuRig rig;
   // A real host process, killed without a word in the middle of a slow move.
-  sg::test::ChildProcess host({sg::test::bin_path("stereograsp").string(), "arm", "--port", rig.host_port,
-                               "move-joints", "2.0", "0", "0", "0", "0", "0", "--speed", "0.2", "--wait"});
+  sg::test::ChildProcess host({sg::test::bin_path("stereograsp").string(), "arm", "--port",
+                               rig.host_port, "move-joints", "2.0", "0", "0", "0", "0", "0",
+                               "--speed", "0.2", "--wait"});
   ASSERT_NE(host.read_line(5s).find("connected"), std::string::npos);
   std::this_thread::sleep_for(500ms);
   host.signal(SIGKILL);
   host.wait();
   const auto seen = watch(rig.host_port, 2500ms);
   ASSERT_FALSE(seen.empty());
-  EXPECT_EQ(seen.front().second.state, armlink_ArmState_STATE_MOVING) << "was still moving when the host died";
+  EXPECT_EQ(seen.front().second.state, armlink_ArmState_STATE_MOVING)
+      << "was still moving when the host died";
   double stopped_at = -1;
   for (const auto& [t, tel] : seen) {
     if (tel.state == armlink_ArmState_STATE_STOPPED) {
@@ -176,7 +180,8 @@ TEST(LinkEmu, HostKilledMidMoveArmStopsWithinWatchdogTime) {
 }
 
 TEST(LinkEmu, FaultyLineEveryCommandExecutedExactlyOnce) {
-  sg::test::EmuRig rig({"--ber", "1e-3", "--loss", "0.01", "--dup", "0.01", "--delay", "0.02", "--seed", "5"}, true);
+  sg::test::EmuRig rig(
+      {"--ber", "1e-3", "--loss", "0.01", "--dup", "0.01", "--delay", "0.02", "--seed", "5"}, true);
   ArmClient arm(rig.host_port);
   arm.connect();
   std::mt19937 rng(11);
@@ -185,10 +190,18 @@ TEST(LinkEmu, FaultyLineEveryCommandExecutedExactlyOnce) {
   for (int i = 0; i < 300; ++i) {
     sg::link::Result r;
     switch (i % 4) {
-      case 0: r = arm.move_joints({q(rng), q(rng), q(rng), q(rng), q(rng), q(rng)}); break;
-      case 1: r = arm.grip(i % 8 == 1); break;
-      case 2: r.ok = arm.status().has_value(); break;
-      default: r.ok = arm.get_config().has_value(); break;
+      case 0:
+        r = arm.move_joints({q(rng), q(rng), q(rng), q(rng), q(rng), q(rng)});
+        break;
+      case 1:
+        r = arm.grip(i % 8 == 1);
+        break;
+      case 2:
+        r.ok = arm.status().has_value();
+        break;
+      default:
+        r.ok = arm.get_config().has_value();
+        break;
     }
     EXPECT_TRUE(r.ok) << "command " << i << ": " << r.error_text();
     answered += r.ok;
@@ -197,13 +210,16 @@ TEST(LinkEmu, FaultyLineEveryCommandExecutedExactlyOnce) {
   const auto st = arm.status();
   ASSERT_TRUE(st);
   EXPECT_EQ(st->executed, arm.commands_sent());
-  EXPECT_EQ(st->command_digest, arm.command_digest()) << "some command was executed twice or corrupted";
+  EXPECT_EQ(st->command_digest, arm.command_digest())
+      << "some command was executed twice or corrupted";
   const auto s = arm.stats();
   EXPECT_GT(s.retransmits, 0u) << "the relay injected no loss?";
   EXPECT_GT(s.rx_errors + st->rx_errors, 0u) << "the relay injected no corruption?";
-  std::printf("faulty line: %llu retransmits, host rx errors %llu, mcu rx errors %u, duplicate replies %llu\n",
-              (unsigned long long)s.retransmits, (unsigned long long)s.rx_errors, st->rx_errors,
-              (unsigned long long)s.duplicate_replies);
+  std::printf(
+      "faulty line: %llu retransmits, host rx errors %llu, mcu rx errors %u, duplicate replies "
+      "%llu\n",
+      (unsigned long long)s.retransmits, (unsigned long long)s.rx_errors, st->rx_errors,
+      (unsigned long long)s.duplicate_replies);
 }
 
 TEST(LinkCli, BadInputGivesClearErrorsAndExecutesNothing) {
@@ -219,9 +235,12 @@ TEST(LinkCli, BadInputGivesClearErrorsAndExecutesNothing) {
   EXPECT_NE(sg::test::run_cli("arm --port " + rig.host_port + " config set " + bad, &out), 0);
   EXPECT_NE(out.find("garbage.yaml"), std::string::npos) << out;
 
-  EXPECT_NE(sg::test::run_cli("arm --port " + rig.host_port + " --json move-joints 0 4.0 0 0 0 0", &out), 0);
+  EXPECT_NE(
+      sg::test::run_cli("arm --port " + rig.host_port + " --json move-joints 0 4.0 0 0 0 0", &out),
+      0);
   EXPECT_NE(out.find("out_of_limits"), std::string::npos) << out;
-  EXPECT_NE(sg::test::run_cli("arm --port " + rig.host_port + " move-joints 0 abc 0 0 0 0", &out), 0);
+  EXPECT_NE(sg::test::run_cli("arm --port " + rig.host_port + " move-joints 0 abc 0 0 0 0", &out),
+            0);
   EXPECT_NE(out.find("abc"), std::string::npos) << out;
 
   // Nothing of the above moved the arm.
@@ -261,9 +280,10 @@ TEST(LinkEmu, GraspSequenceReportsEveryPhase) {
   EXPECT_NEAR(fin->tcp.position.y, 0.0, 1e-3);
   EXPECT_NEAR(fin->tcp.position.z, 0.09, 1e-3);
   std::lock_guard<std::mutex> lk(mu);
-  const std::vector<armlink_MotionPhase> want{armlink_MotionPhase_PHASE_TO_PREGRASP, armlink_MotionPhase_PHASE_APPROACH,
-                                              armlink_MotionPhase_PHASE_GRIP, armlink_MotionPhase_PHASE_RETREAT,
-                                              armlink_MotionPhase_PHASE_DONE};
+  const std::vector<armlink_MotionPhase> want{
+      armlink_MotionPhase_PHASE_TO_PREGRASP, armlink_MotionPhase_PHASE_APPROACH,
+      armlink_MotionPhase_PHASE_GRIP, armlink_MotionPhase_PHASE_RETREAT,
+      armlink_MotionPhase_PHASE_DONE};
   size_t k = 0;
   for (auto p : phases)
     if (k < want.size() && p == want[k]) ++k;
@@ -293,7 +313,8 @@ TEST(LinkEmu, UnreachablePoseIsRefusedWithAReason) {
 }
 
 TEST(ArmFiles, FirmwareDefaultIsTheShippedDesktopArm) {
-  const armfw::ArmConfig file = sg::arm::load_arm_yaml(sg::test::source_path("firmware/arms/desktop6.yaml"));
+  const armfw::ArmConfig file =
+      sg::arm::load_arm_yaml(sg::test::source_path("firmware/arms/desktop6.yaml"));
   const armfw::ArmConfig def = armfw::default_arm_config();
   EXPECT_STREQ(file.arm_model, def.arm_model);
   for (int i = 0; i < 6; ++i) {
@@ -321,7 +342,8 @@ TEST(LinkEmu, ConfigurationSetGetAndRefusals) {
   sg::test::EmuRig rig;
   ArmClient arm(rig.host_port);
   arm.connect();
-  armfw::ArmConfig cfg = sg::arm::load_arm_yaml(sg::test::source_path("firmware/arms/puma560.yaml"));
+  armfw::ArmConfig cfg =
+      sg::arm::load_arm_yaml(sg::test::source_path("firmware/arms/puma560.yaml"));
   const auto ok = arm.set_config(cfg, true);
   ASSERT_TRUE(ok.ok) << ok.error_text();
   const auto got = arm.get_config();

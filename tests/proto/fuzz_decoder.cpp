@@ -66,7 +66,8 @@ TEST(Fuzz, FrameAndMessageDecoders) {
   sg::test::PacketGen gen(99);
   std::mt19937& rng = gen.rng();
   armlink::Deframer d;
-  const auto t_end = std::chrono::steady_clock::now() + std::chrono::duration<double>(budget_s() / 2);
+  const auto t_end =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(budget_s() / 2);
   uint64_t inputs = 0, decoded = 0;
   uint8_t frame[armlink::kMaxFrame];
   while (std::chrono::steady_clock::now() < t_end) {
@@ -110,7 +111,8 @@ TEST(Fuzz, FirmwareInputPath) {
   size_t n = armlink::packet_to_frame(hello, frame, sizeof frame);
   fw.on_rx(frame, n);
 
-  const auto t_end = std::chrono::steady_clock::now() + std::chrono::duration<double>(budget_s() / 2);
+  const auto t_end =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(budget_s() / 2);
   uint32_t seq = 1;
   uint64_t inputs = 0;
   while (std::chrono::steady_clock::now() < t_end) {

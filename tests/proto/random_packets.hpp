@@ -13,7 +13,9 @@ class PacketGen {
   explicit PacketGen(uint32_t seed) : rng_(seed) {}
 
   float f() { return std::uniform_real_distribution<float>(-10.f, 10.f)(rng_); }
-  uint32_t u(uint32_t hi = 0xFFFFFFFFu) { return std::uniform_int_distribution<uint32_t>(0, hi)(rng_); }
+  uint32_t u(uint32_t hi = 0xFFFFFFFFu) {
+    return std::uniform_int_distribution<uint32_t>(0, hi)(rng_);
+  }
   bool b() { return u(1) == 1; }
   void str(char* s, size_t cap) {
     const size_t n = u(uint32_t(cap - 1));
@@ -90,9 +92,15 @@ class PacketGen {
         c->which_body = armlink_Command_grip_tag;
         c->body.grip.close = b();
         break;
-      case 3: c->which_body = armlink_Command_home_tag; break;
-      case 4: c->which_body = armlink_Command_stop_tag; break;
-      case 5: c->which_body = armlink_Command_estop_tag; break;
+      case 3:
+        c->which_body = armlink_Command_home_tag;
+        break;
+      case 4:
+        c->which_body = armlink_Command_stop_tag;
+        break;
+      case 5:
+        c->which_body = armlink_Command_estop_tag;
+        break;
       case 6: {
         c->which_body = armlink_Command_set_config_tag;
         c->body.set_config.has_config = true;
@@ -100,9 +108,15 @@ class PacketGen {
         c->body.set_config.persist = b();
         break;
       }
-      case 7: c->which_body = armlink_Command_get_config_tag; break;
-      case 8: c->which_body = armlink_Command_get_status_tag; break;
-      default: c->which_body = armlink_Command_reset_tag; break;
+      case 7:
+        c->which_body = armlink_Command_get_config_tag;
+        break;
+      case 8:
+        c->which_body = armlink_Command_get_status_tag;
+        break;
+      default:
+        c->which_body = armlink_Command_reset_tag;
+        break;
     }
   }
 
@@ -114,9 +128,10 @@ class PacketGen {
       auto& j = c->joints[i];
       j.has_dh = true;
       j.dh = {f(), f(), f(), f()};
-      float* vals[] = {&j.q_min, &j.q_max, &j.v_max, &j.a_max, &j.j_max, &j.direction, &j.home,
-                       &j.servo_zero, &j.servo_center_us, &j.servo_us_per_rad, &j.servo_min_us,
-                       &j.servo_max_us};
+      float* vals[] = {
+          &j.q_min,        &j.q_max,       &j.v_max,      &j.a_max,           &j.j_max,
+          &j.direction,    &j.home,        &j.servo_zero, &j.servo_center_us, &j.servo_us_per_rad,
+          &j.servo_min_us, &j.servo_max_us};
       for (float* v : vals) *v = f();
     }
     c->has_base = true;

@@ -78,7 +78,8 @@ TEST(HostWindow, RetransmitsOldestFirstAndGivesUp) {
 TEST(HostWindow, Bounded) {
   armlink::HostWindow w;
   const uint8_t f[] = {0};
-  for (uint32_t i = 1; i <= uint32_t(armlink::HostWindow::kWindow); ++i) ASSERT_TRUE(w.add(i, f, 1, 0));
+  for (uint32_t i = 1; i <= uint32_t(armlink::HostWindow::kWindow); ++i)
+    ASSERT_TRUE(w.add(i, f, 1, 0));
   EXPECT_TRUE(w.full());
   EXPECT_FALSE(w.add(99, f, 1, 0));
 }

@@ -84,7 +84,8 @@ struct Rig {
     }
     emu = std::make_unique<sg::test::ChildProcess>(a);
     const std::string port = emu->read_line();
-    arm = std::make_unique<sg::link::ArmClient>(port, sg::link::ClientOptions{.baud = baud > 0 ? baud : 115200});
+    arm = std::make_unique<sg::link::ArmClient>(
+        port, sg::link::ClientOptions{.baud = baud > 0 ? baud : 115200});
     arm->connect();
   }
 };
@@ -101,8 +102,18 @@ void BM_RoundTrip(benchmark::State& st, bool status) {
   st.SetItemsProcessed(st.iterations());
   st.counters["retransmits"] = double(rig.arm->stats().retransmits);
 }
-BENCHMARK_CAPTURE(BM_RoundTrip, status, true)->Arg(115200)->Arg(1000000)->Arg(0)->UseRealTime()->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_RoundTrip, ack, false)->Arg(115200)->Arg(1000000)->Arg(0)->UseRealTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_RoundTrip, status, true)
+    ->Arg(115200)
+    ->Arg(1000000)
+    ->Arg(0)
+    ->UseRealTime()
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_RoundTrip, ack, false)
+    ->Arg(115200)
+    ->Arg(1000000)
+    ->Arg(0)
+    ->UseRealTime()
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
