@@ -4,13 +4,15 @@
 #include <cstring>
 
 namespace armfw {
-namespace {
+
 void pose_to_wire(const Pose3& p, armlink_Pose* w) {
   w->has_position = true;
   w->position = {p.p[0], p.p[1], p.p[2]};
   w->has_orientation = true;
   w->orientation = {p.q[0], p.q[1], p.q[2], p.q[3]};
 }
+
+namespace {
 Pose3 pose_from_wire(bool has, const armlink_Pose& w) {
   Pose3 p;
   if (!has) return p;

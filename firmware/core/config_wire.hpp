@@ -7,6 +7,9 @@
 
 namespace armfw {
 
+// A pose (m, quaternion w x y z) in its wire form, both fields present.
+void pose_to_wire(const Pose3& p, armlink_Pose* w);
+
 void config_to_wire(const ArmConfig& in, armlink_ArmConfig* out);
 
 // Copies the wire form into *out and validates it; *out is untouched when the result is not ok.

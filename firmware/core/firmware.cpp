@@ -36,7 +36,8 @@ void Firmware::tick() {
     hal_.set_servo_pulses(pulses);
   }
   if (arm_.state() == armlink_ArmState_STATE_DISCONNECTED) {
-    if (uptime_ms_ - protocol_.last_tx_ms() >= 1000) protocol_.send_ready(arm_, arm_.boot_fault());
+    if (uptime_ms_ - protocol_.last_tx_ms() >= 1000)
+      protocol_.send_ready(arm_, arm_.boot_fault(), uptime_ms_);
     return;
   }
   const uint32_t tp = cfg.telemetry_period_ms;

@@ -25,19 +25,23 @@ void Protocol::send_reply(uint32_t ack, const armlink_Reply& r, uint32_t now_ms)
   send(tx_packet_, now_ms);
 }
 
-void Protocol::send_ready(const Arm& arm, uint32_t last_fault) {
-  boot_fault_ = last_fault;
+void Protocol::send_hello_reply(const Arm& arm, uint32_t session_id, uint32_t now_ms) {
   tx_packet_ = armlink_Packet_init_zero;
   tx_packet_.which_body = armlink_Packet_hello_reply_tag;
   armlink_HelloReply& h = tx_packet_.body.hello_reply;
   h.protocol_version = armlink_ProtocolVersion_PROTOCOL_VERSION_CURRENT;
-  h.session_id = 0;
+  h.session_id = session_id;
   std::snprintf(h.firmware_build, sizeof h.firmware_build, "armfw %s", ARMFW_BUILD_ID);
   std::snprintf(h.arm_model, sizeof h.arm_model, "%s", arm.config().arm_model);
   h.joint_count = arm.config().joint_count;
-  h.last_fault = last_fault;
+  h.last_fault = boot_fault_;
   h.max_payload = armlink::kMaxPayload;
-  send(tx_packet_, 0);
+  send(tx_packet_, now_ms);
+}
+
+void Protocol::send_ready(const Arm& arm, uint32_t last_fault, uint32_t now_ms) {
+  boot_fault_ = last_fault;
+  send_hello_reply(arm, 0, now_ms);
 }
 
 void Protocol::on_rx(const uint8_t* data, size_t n, Arm& arm, uint32_t now_ms) {
@@ -57,23 +61,13 @@ void Protocol::handle(const armlink_Packet& p, Arm& arm, uint32_t now_ms) {
       const armlink_Hello& hello = p.body.hello;
       if (hello.protocol_version != armlink_ProtocolVersion_PROTOCOL_VERSION_CURRENT) {
         // Answer with our version so the host can report the mismatch; open no session.
-        send_ready(arm, boot_fault_);
+        send_ready(arm, boot_fault_, now_ms);
         return;
       }
       if (session_.on_hello(hello.session_id)) executed_ = digest_ = 0;
       arm.feed_watchdog(now_ms);
       arm.on_connect();
-      tx_packet_ = armlink_Packet_init_zero;
-      tx_packet_.which_body = armlink_Packet_hello_reply_tag;
-      armlink_HelloReply& h = tx_packet_.body.hello_reply;
-      h.protocol_version = armlink_ProtocolVersion_PROTOCOL_VERSION_CURRENT;
-      h.session_id = hello.session_id;
-      std::snprintf(h.firmware_build, sizeof h.firmware_build, "armfw %s", ARMFW_BUILD_ID);
-      std::snprintf(h.arm_model, sizeof h.arm_model, "%s", arm.config().arm_model);
-      h.joint_count = arm.config().joint_count;
-      h.last_fault = boot_fault_;
-      h.max_payload = armlink::kMaxPayload;
-      send(tx_packet_, now_ms);
+      send_hello_reply(arm, hello.session_id, now_ms);
       return;
     }
     case armlink_Packet_heartbeat_tag:

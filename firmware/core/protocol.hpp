@@ -19,7 +19,7 @@ class Protocol {
   explicit Protocol(Hal& hal) : hal_(hal) {}
 
   // Unsolicited HelloReply with session_id 0: "I have just reset, you may talk now".
-  void send_ready(const Arm& arm, uint32_t last_fault);
+  void send_ready(const Arm& arm, uint32_t last_fault, uint32_t now_ms = 0);
 
   // Bytes from the serial port; complete frames are executed against `arm` at once.
   void on_rx(const uint8_t* data, size_t n, Arm& arm, uint32_t now_ms);
@@ -36,6 +36,7 @@ class Protocol {
   void handle(const armlink_Packet& p, Arm& arm, uint32_t now_ms);
   void send(armlink_Packet& p, uint32_t now_ms);
   void send_reply(uint32_t ack, const armlink_Reply& r, uint32_t now_ms);
+  void send_hello_reply(const Arm& arm, uint32_t session_id, uint32_t now_ms);
   void persist(const armlink_ArmConfig& cfg, uint32_t seq);
 
   Hal& hal_;

@@ -305,26 +305,19 @@ Result ArmClient::move_joints(const std::vector<float>& q, float speed_scale) {
   return command(c);
 }
 
-static void pose_to_wire(const armfw::Pose3& in, armlink_Pose* w) {
-  w->has_position = true;
-  w->position = {in.p[0], in.p[1], in.p[2]};
-  w->has_orientation = true;
-  w->orientation = {in.q[0], in.q[1], in.q[2], in.q[3]};
-}
-
 Result ArmClient::move_to_pose(const armfw::Pose3& target, float approach, float retreat, bool grip,
                                const std::optional<armfw::Pose3>& place, float speed_scale) {
   armlink_Command c = armlink_Command_init_zero;
   c.which_body = armlink_Command_move_to_pose_tag;
   armlink_MoveToPose& m = c.body.move_to_pose;
   m.has_target = true;
-  pose_to_wire(target, &m.target);
+  armfw::pose_to_wire(target, &m.target);
   m.approach = approach;
   m.retreat = retreat;
   m.grip = grip;
   if (place) {
     m.has_place = true;
-    pose_to_wire(*place, &m.place);
+    armfw::pose_to_wire(*place, &m.place);
   }
   m.speed_scale = speed_scale;
   return command(c);

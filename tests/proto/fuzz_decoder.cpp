@@ -137,3 +137,25 @@ TEST(Fuzz, FirmwareInputPath) {
 }
 
 }  // namespace
+
+namespace {
+// While no host is connected the READY banner repeats once a second, not once a tick.
+TEST(Firmware, ReadyBannerOncePerSecondWhileDisconnected) {
+  class CountingHal final : public armfw::Hal {
+   public:
+    size_t serial_write(const uint8_t* d, size_t n) override {
+      for (size_t i = 0; i < n; ++i)
+        if (deframer.push(d[i])) ++frames;
+      return n;
+    }
+    void set_servo_pulses(const float*) override {}
+    armlink::Deframer deframer;
+    int frames = 0;
+  } hal;
+  static armfw::Firmware fw(hal);
+  fw.boot(nullptr, 0);
+  for (int i = 0; i < 5000; ++i) fw.tick();
+  EXPECT_GE(hal.frames, 5);
+  EXPECT_LE(hal.frames, 7);
+}
+}  // namespace
