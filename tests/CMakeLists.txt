@@ -12,7 +12,8 @@ target_compile_definitions(sg_test_common INTERFACE
   SG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(sg_test_common INTERFACE GTest::gtest GTest::gtest_main GTest::gmock)
 
-# sg_add_gtest(name SOURCES a.cpp ... LIBS lib ... LABELS unit ...)
+# sg_add_gtest(name SOURCES a.cpp ... LIBS lib ... LABELS label)   (one label: gtest_discover_tests
+# splits a list given as a property value)
 function(sg_add_gtest name)
   cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
