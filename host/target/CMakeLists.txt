@@ -6,6 +6,7 @@ sg_host_library(sg_target
   recognise.cpp
   stereo_region.cpp
   pose.cpp
+  align.cpp
   locator.cpp
   sim_reference.cpp
   evaluation.cpp)

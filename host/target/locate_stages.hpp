@@ -2,11 +2,14 @@
 //
 //   rectify_grey     raw pair -> rectified 8-bit grey pair
 //   match_to_model   left features -> model (k-NN, Lowe's ratio test)
-//   recognise        MSAC homographies face -> image, one per instance, with the region it bounds
+//   recognise        Hough voting (centre, scale, rotation) then a homography face -> image per
+//                    candidate, one per instance, with the region it bounds
 //   stereo_in_region inlier keypoints -> right image: epipolar limits + ZNCC region matching
 //   edge_centre      Canny, an open and a close, the mean of the edge points inside the region
 //   estimate_pose    plane fit (face normal) + homography (in-plane rotation), refined by a
 //                    stereo PnP (left and right reprojection of the model's metric points)
+//   align_face       ECC alignment of the model's face image, left and right: verification
+//   refine_pose_dense  the pose that fits both aligned homographies
 //
 // Everything is in the RECTIFIED left camera frame (pinhole, no distortion) until Locator turns
 // it into the left camera frame and the robot base frame.
@@ -45,16 +48,20 @@ struct RectifyMaps {
 cv::Mat rectify_grey(const RectifyMaps& maps, const cv::Mat& image);
 
 struct RecogniseOptions {
-  float ratio = 0.8f;           // Lowe's ratio test ...
-  int knn = 6;                  // ... against the nearest of these k neighbours that lies
-  double same_point_m = 0.003;  // farther than this from the best one on the face
-  double ransac_px = 3.0;       // MSAC inlier threshold (px)
-  int min_matches = 10;         // fewer ratio-test matches: no_match
-  int min_inliers = 8;          // fewer homography inliers: too_few_inliers
-  int max_instances = 4;        // instances searched for in one image
-  double min_side_px = 12;      // smallest projected face side accepted
-  double max_anisotropy = 4;    // longest / shortest projected side ratio accepted
-  int window_px = 200;          // MSAC runs in windows of this side, half overlapping
+  float ratio = 0.8f;            // Lowe's ratio test ...
+  int knn = 6;                   // ... against the nearest of these k neighbours that lies
+  double same_point_m = 0.003;   // farther than this from the best one on the face
+  double ransac_px = 3.0;        // MSAC inlier threshold (px)
+  int min_matches = 10;          // fewer ratio-test matches: no_match
+  int min_inliers = 8;           // fewer homography inliers: too_few_inliers
+  int max_instances = 4;         // instances searched for in one image
+  double min_side_px = 12;       // smallest projected face side accepted
+  double max_anisotropy = 4;     // longest / shortest projected side ratio accepted
+  int min_votes = 4;             // Hough bin votes (distinct image keypoints) for a candidate
+  int max_clusters = 12;         // candidates tried, most votes first
+  double hough_position = 0.25;  // centre bin, as a fraction of the face diagonal
+  double hough_log_scale = 1.0;  // scale bin (octaves)
+  double hough_angle_deg = 30;   // rotation bin
 };
 
 // Image keypoint (queryIdx) -> model keypoint (trainIdx) matches passing the ratio test.
@@ -72,8 +79,10 @@ struct Detection {
   double transfer_rms_px = 0;          // homography transfer error over the inliers
 };
 
-// MSAC homographies, one per instance: after each accepted instance, the matches inside its
-// outline are removed and the rest searched again. When none is accepted, `why` says why.
+// Instances by a generalised Hough transform: each match predicts the face's centre, scale and
+// rotation from its keypoint frame; each well-voted bin gives a homography (RANSAC on its votes,
+// then re-scored and refined on every match). The matches inside an accepted instance's outline
+// are used up. When none is accepted, `why` says why.
 std::vector<Detection> recognise(const WorkpieceModel& model, const features::Features& image,
                                  const std::vector<cv::DMatch>& matches, cv::Size image_size,
                                  const RecogniseOptions& options, Reason* why);
@@ -103,6 +112,31 @@ std::vector<StereoObservation> stereo_in_region(const stereo::RegionMatcher& mat
 // mean of the edge points inside the outline. nullopt when fewer than 20 edge points remain.
 std::optional<cv::Point2f> edge_centre(const cv::Mat& grey_left, const Detection& detection);
 
+// Dense alignment of the model's face image (WorkpieceModel::face_image) with a rectified image.
+struct AlignOptions {
+  double margin = 0.06;          // fraction of the face left out at each side (its edges)
+  int roi_margin_px = 10;        // image margin around the predicted outline
+  int max_iterations = 40;       // ECC iterations
+  double epsilon = 1e-5;         // ECC stops when the correlation gains less
+  int blur = 3;                  // ECC's Gaussian pre-filter (px, odd)
+  double min_correlation = 0.7;  // less: not the workpiece (or not aligned)
+  double max_shift_px = 12;      // a corner moving farther from its start: rejected
+};
+struct FaceAlignment {
+  bool ok = false;
+  cv::Matx33d H = cv::Matx33d::eye();  // face (mm) -> image pixels, refined
+  double correlation = 0;              // ECC correlation coefficient (-1..1)
+};
+// Refines H_init (face mm -> pixels of `grey`, rectified 8-bit) by ECC over the face's inside.
+// ok = false (H = H_init) without a face image, when ECC does not converge, or by the options.
+FaceAlignment align_face(const WorkpieceModel& model, const cv::Mat& grey,
+                         const cv::Matx33d& H_init, const AlignOptions& options = {});
+
+// The face's homography in the right rectified image predicted from the left one and the
+// disparity plane through the stereo observations (a mean disparity when fewer than 3).
+cv::Matx33d right_homography(const cv::Matx33d& H_left,
+                             const std::vector<StereoObservation>& stereo);
+
 struct PoseEstimate {
   bool ok = false;
   cv::Affine3d T_rect_obj;     // object pose in the rectified left frame
@@ -118,5 +152,12 @@ PoseEstimate estimate_pose(const WorkpieceModel& model, const Detection& detecti
                            const std::vector<StereoObservation>& stereo,
                            const std::vector<cv::Point2f>& left_points,
                            const std::vector<int>& left_model_index, const RectifiedCamera& cam);
+
+// The pose that maps a grid over the face through both aligned homographies (left pixels and
+// disparities), Gauss-Newton from `initial`. Keeps initial's covariance; ok = false when the
+// step fails or the two homographies disagree with any rigid pose by more than `max_rms_px`.
+PoseEstimate refine_pose_dense(const WorkpieceModel& model, const cv::Matx33d& H_left,
+                               const cv::Matx33d& H_right, const RectifiedCamera& cam,
+                               const PoseEstimate& initial, double max_rms_px = 0.5);
 
 }  // namespace sg::target

@@ -53,10 +53,6 @@ struct Locator::Impl {
         extractor(features::make_extractor(model.detector, model.descriptor, opt.extractor)) {
     const stereo::EpipolarLimits lim =
         stereo::limits_for_depth_range(cam.f, cam.baseline, opt.z_min, opt.z_max);
-    // An MSAC window holds the largest view of the face (at z_min) with some margin.
-    const double diag = std::hypot(model.face_width, model.face_height);
-    opt.recognise.window_px =
-        static_cast<int>(std::clamp(1.3 * cam.f * diag / opt.z_min, 96.0, 400.0));
     region = opt.region;
     region.min_disparity = std::max(1.0, lim.min_disparity);
     region.max_disparity = lim.max_disparity;
@@ -139,15 +135,36 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right) {
     t0 = Clock::now();
     const stereo::RegionMatcher matcher(left_rect, right_rect, s.region);
     tm.stereo += ms_since(t0);
-    for (const Detection& d : dets) {
+    for (const Detection& det : dets) {
       t0 = Clock::now();
       StereoCounts counts;
-      const std::vector<StereoObservation> st = stereo_in_region(matcher, f, d, &counts);
+      const std::vector<StereoObservation> st = stereo_in_region(matcher, f, det, &counts);
       tm.stereo += ms_since(t0);
       if (static_cast<int>(st.size()) < o.min_stereo_points) {
         why = counts.out_of_range * 2 > counts.tried ? Reason::out_of_depth_range
                                                      : Reason::too_few_inliers;
         continue;
+      }
+      // Dense alignment of the face in the left image: verifies the detection (a wrong
+      // homography does not correlate) and makes its outline exact for the edge centre.
+      const bool dense = !s.model.face_image.empty();
+      Detection d = det;
+      FaceAlignment left_al;
+      if (dense) {
+        t0 = Clock::now();
+        left_al = align_face(s.model, left_rect, det.H, o.align);
+        tm.align += ms_since(t0);
+        if (!left_al.ok) {
+          why = Reason::ambiguous;
+          continue;
+        }
+        d.H = left_al.H;
+        d.outline.clear();
+        for (const auto& q : s.model.face_corners()) {
+          const cv::Vec3d h = d.H * cv::Vec3d(1000.0 * q.x, 1000.0 * q.y, 1);
+          d.outline.emplace_back(static_cast<float>(h[0] / h[2]), static_cast<float>(h[1] / h[2]));
+        }
+        d.region = cv::boundingRect(d.outline) & cv::Rect(0, 0, left_rect.cols, left_rect.rows);
       }
       t0 = Clock::now();
       const std::optional<cv::Point2f> centre = edge_centre(left_rect, d);
@@ -159,11 +176,37 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right) {
         lp.push_back(f.keypoints[static_cast<size_t>(m.queryIdx)].pt);
         li.push_back(m.trainIdx);
       }
-      const PoseEstimate pe = estimate_pose(s.model, d, st, lp, li, s.cam);
+      PoseEstimate pe = estimate_pose(s.model, d, st, lp, li, s.cam);
       tm.pose += ms_since(t0);
       if (!pe.ok) {
         why = Reason::ambiguous;
         continue;
+      }
+      if (dense) {
+        t0 = Clock::now();
+        const FaceAlignment right_al =
+            align_face(s.model, right_rect, right_homography(d.H, st), o.align);
+        tm.align += ms_since(t0);
+        if (!right_al.ok) {
+          why = Reason::ambiguous;
+          continue;
+        }
+        t0 = Clock::now();
+        const PoseEstimate dp = refine_pose_dense(s.model, d.H, right_al.H, s.cam, pe);
+        tm.pose += ms_since(t0);
+        if (!dp.ok) {
+          why = Reason::ambiguous;
+          continue;
+        }
+        pe.T_rect_obj = dp.T_rect_obj;
+        // The inlier keypoints' left reprojection under the final pose.
+        double sq = 0;
+        for (size_t i = 0; i < lp.size(); ++i) {
+          const cv::Point3f& q = s.model.object_points[static_cast<size_t>(li[i])];
+          const cv::Point2d p = s.cam.project(pe.T_rect_obj * cv::Vec3d(q.x, q.y, q.z));
+          sq += std::pow(p.x - lp[i].x, 2) + std::pow(p.y - lp[i].y, 2);
+        }
+        pe.reprojection_px = std::sqrt(sq / static_cast<double>(std::max<size_t>(1, lp.size())));
       }
       const double z = pe.T_rect_obj.translation()[2];
       if (z < o.z_min || z > o.z_max) {
@@ -186,6 +229,7 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right) {
       in.inliers = static_cast<int>(d.inliers.size());
       in.stereo_points = pe.points;
       in.reprojection_px = pe.reprojection_px;
+      in.correlation = left_al.correlation;
       in.plane_rms_m = pe.plane_rms_m;
       cv::Matx33d Sw, Swv, Sv;
       for (int i = 0; i < 3; ++i)

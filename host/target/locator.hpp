@@ -25,6 +25,7 @@ struct LocateOptions {
   double z_min = 0.4, z_max = 1.2;  // working depth range (m): disparity search + final check
   RecogniseOptions recognise;
   stereo::RegionMatchOptions region;  // its disparity range is set from z_min/z_max
+  AlignOptions align;                 // dense alignment (models with a face image)
   features::ExtractorOptions extractor = locate_extractor_options();
   int min_stereo_points = 6;              // fewer: too_few_inliers
   double max_plane_rms = 0.004;           // m; a less planar face is rejected as ambiguous
@@ -39,7 +40,8 @@ struct Instance {
   cv::Affine3d T_base_grasp;   // grasp frame in the robot base frame
   int inliers = 0;             // homography inliers
   int stereo_points = 0;       // of them matched in the right image and used for the pose
-  double reprojection_px = 0;  // RMS left reprojection of the refined pose
+  double reprojection_px = 0;  // RMS left reprojection of the inlier keypoints, final pose
+  double correlation = 0;      // ECC correlation of the aligned face, left image (0: no face image)
   double plane_rms_m = 0;      // flatness of the triangulated face points
   cv::Vec3d sigma_position;    // 1-sigma of the object origin (m, left camera axes)
   cv::Vec3d sigma_rotation;    // 1-sigma of the rotation (rad, about the left camera axes)
@@ -50,7 +52,8 @@ struct Instance {
 
 // Milliseconds per stage of the last locate() call.
 struct StageTimings {
-  double rectify = 0, features = 0, match = 0, homography = 0, stereo = 0, centre = 0, pose = 0;
+  double rectify = 0, features = 0, match = 0, homography = 0, stereo = 0, centre = 0, pose = 0,
+         align = 0;
   double total = 0;
 };
 

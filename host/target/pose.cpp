@@ -52,6 +52,37 @@ void perturb(const cv::Matx33d& R, const cv::Vec3d& t, const Eigen::Matrix<doubl
   t2 = dR * t + cv::Vec3d(d[3], d[4], d[5]);
 }
 
+// Gauss-Newton with Huber weights (k = 2 sigma) on the residuals of `obs`; leaves the last
+// residuals, weights and Jacobian in r, w, J. False when a step is not finite.
+bool gauss_newton(const std::vector<Obs>& obs, const RectifiedCamera& cam, double sigma_px,
+                  cv::Matx33d& R, cv::Vec3d& t, Eigen::VectorXd& r, Eigen::VectorXd& w,
+                  Eigen::MatrixXd& J) {
+  const Eigen::Index m = r.size();
+  Eigen::VectorXd r2(m);
+  for (int it = 0; it < 10; ++it) {
+    residuals(obs, cam, R, t, sigma_px, r);
+    // Huber weights: a few wrong positions do not pull the pose.
+    for (Eigen::Index k = 0; k < m; ++k) w[k] = std::abs(r[k]) < 2.0 ? 1.0 : 2.0 / std::abs(r[k]);
+    for (int j = 0; j < 6; ++j) {
+      Eigen::Matrix<double, 6, 1> d = Eigen::Matrix<double, 6, 1>::Zero();
+      const double h = j < 3 ? 1e-6 : 1e-7;
+      d[j] = h;
+      cv::Matx33d Rp;
+      cv::Vec3d tp;
+      perturb(R, t, d, Rp, tp);
+      residuals(obs, cam, Rp, tp, sigma_px, r2);
+      J.col(j) = (r2 - r) / h;
+    }
+    const Eigen::MatrixXd JtW = J.transpose() * w.asDiagonal();
+    const Eigen::Matrix<double, 6, 6> N = JtW * J;
+    const Eigen::Matrix<double, 6, 1> delta = -N.ldlt().solve(JtW * r);
+    if (!delta.allFinite()) return false;
+    perturb(R, t, delta, R, t);
+    if (delta.head<3>().norm() < 1e-10 && delta.tail<3>().norm() < 1e-10) break;
+  }
+  return true;
+}
+
 }  // namespace
 
 PoseEstimate estimate_pose(const WorkpieceModel& model, const Detection& det,
@@ -115,32 +146,12 @@ PoseEstimate estimate_pose(const WorkpieceModel& model, const Detection& det,
     }
     obs.push_back(o);
   }
+  const double sigma_px = 1.0;
   int m = 0;
   for (const auto& o : obs) m += o.disparity > 0 ? 3 : 2;
-  const double sigma_px = 1.0;
-  Eigen::VectorXd r(m), r2(m), w = Eigen::VectorXd::Ones(m);
+  Eigen::VectorXd r(m), w(m);
   Eigen::MatrixXd J(m, 6);
-  for (int it = 0; it < 8; ++it) {
-    residuals(obs, cam, R, t, sigma_px, r);
-    // Huber weights (k = 2 sigma): a few wrong keypoint positions do not pull the pose.
-    for (int k = 0; k < m; ++k) w[k] = std::abs(r[k]) < 2.0 ? 1.0 : 2.0 / std::abs(r[k]);
-    for (int j = 0; j < 6; ++j) {
-      Eigen::Matrix<double, 6, 1> d = Eigen::Matrix<double, 6, 1>::Zero();
-      const double h = j < 3 ? 1e-6 : 1e-7;
-      d[j] = h;
-      cv::Matx33d Rp;
-      cv::Vec3d tp;
-      perturb(R, t, d, Rp, tp);
-      residuals(obs, cam, Rp, tp, sigma_px, r2);
-      J.col(j) = (r2 - r) / h;
-    }
-    const Eigen::MatrixXd JtW = J.transpose() * w.asDiagonal();
-    const Eigen::Matrix<double, 6, 6> N = JtW * J;
-    const Eigen::Matrix<double, 6, 1> delta = -N.ldlt().solve(JtW * r);
-    if (!delta.allFinite()) return pe;
-    perturb(R, t, delta, R, t);
-    if (delta.head<3>().norm() < 1e-9 && delta.tail<3>().norm() < 1e-9) break;
-  }
+  if (!gauss_newton(obs, cam, sigma_px, R, t, r, w, J)) return pe;
   residuals(obs, cam, R, t, sigma_px, r);
   double chi2 = 0, left_sq = 0;
   int k = 0;
@@ -159,6 +170,39 @@ PoseEstimate estimate_pose(const WorkpieceModel& model, const Detection& det,
   pe.T_rect_obj = cv::Affine3d(R, t);
   pe.points = static_cast<int>(stereo.size());
   pe.ok = cov.allFinite();
+  return pe;
+}
+
+PoseEstimate refine_pose_dense(const WorkpieceModel& model, const cv::Matx33d& H_left,
+                               const cv::Matx33d& H_right, const RectifiedCamera& cam,
+                               const PoseEstimate& initial, double max_rms_px) {
+  PoseEstimate pe = initial;
+  pe.ok = false;
+  if (!initial.ok) return pe;
+  // A 9 x 7 grid over the face (mm), seen through both homographies.
+  const double w = 1000.0 * model.face_width, h = 1000.0 * model.face_height;
+  const float z = static_cast<float>(model.thickness / 2);
+  std::vector<Obs> obs;
+  for (int j = 0; j < 7; ++j)
+    for (int i = 0; i < 9; ++i) {
+      const double x = (i / 8.0 - 0.5) * 0.9 * w, y = (j / 6.0 - 0.5) * 0.9 * h;
+      const cv::Vec3d l = H_left * cv::Vec3d(x, y, 1), r = H_right * cv::Vec3d(x, y, 1);
+      const cv::Point2d pl(l[0] / l[2], l[1] / l[2]);
+      const double d = pl.x - r[0] / r[2];
+      if (!(d > 0)) return pe;
+      obs.push_back({cv::Vec3d(x / 1000.0, y / 1000.0, z), pl, d, 1.0});
+    }
+  cv::Matx33d R = initial.T_rect_obj.rotation();
+  cv::Vec3d t = initial.T_rect_obj.translation();
+  const Eigen::Index m = static_cast<Eigen::Index>(obs.size() * 3);
+  Eigen::VectorXd r(m), wt(m);
+  Eigen::MatrixXd J(m, 6);
+  // Unit weights: left pixels and disparities come from fits of the same precision.
+  if (!gauss_newton(obs, cam, 1.0, R, t, r, wt, J)) return pe;
+  residuals(obs, cam, R, t, 1.0, r);
+  const double rms = std::sqrt(r.squaredNorm() / static_cast<double>(m));
+  pe.T_rect_obj = cv::Affine3d(R, t);
+  pe.ok = std::isfinite(rms) && rms <= max_rms_px;
   return pe;
 }
 

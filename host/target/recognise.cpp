@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <unordered_map>
 
 #include <opencv2/features2d.hpp>
 
@@ -107,44 +109,115 @@ bool plausible(const std::vector<cv::Point2f>& q, const RecogniseOptions& o) {
   return smin >= o.min_side_px && smax <= o.max_anisotropy * smin;
 }
 
-// MSAC inside overlapping windows of the image (a workpiece covers one of them, the outliers
-// spread over all), the best window's homography then re-scored and refined on every match.
-features::ModelFit fit_local(const std::vector<cv::Point2f>& p1, const std::vector<cv::Point2f>& p2,
-                             cv::Size image, const RecogniseOptions& o) {
-  features::RobustOptions ro;
-  ro.threshold_px = o.ransac_px;
-  ro.max_iterations = 500;
-  const int win = std::max(32, o.window_px), step = win / 2;
-  features::ModelFit best;
-  for (int y0 = 0; y0 == 0 || y0 + step < image.height; y0 += step)
-    for (int x0 = 0; x0 == 0 || x0 + step < image.width; x0 += step) {
-      const cv::Rect2f w(static_cast<float>(x0), static_cast<float>(y0), static_cast<float>(win),
-                         static_cast<float>(win));
-      std::vector<cv::Point2f> a, b;
-      for (size_t i = 0; i < p2.size(); ++i)
-        if (w.contains(p2[i])) {
-          a.push_back(p1[i]);
-          b.push_back(p2[i]);
-        }
-      if (static_cast<int>(a.size()) < o.min_inliers) continue;
-      // OpenCV's classic RANSAC here: its USAC/MSAC (features::fit_model) returns no model on
-      // these small, clean sets (seen with 18 true pairs on a simulated part).
-      std::vector<uchar> mask;
-      const cv::Mat h =
-          cv::findHomography(a, b, cv::RANSAC, o.ransac_px, mask, ro.max_iterations, ro.confidence);
-      const int n = h.empty() ? 0 : cv::countNonZero(mask);
-      if (n > best.inliers) {
-        best.ok = true;
-        best.inliers = n;
-        h.convertTo(cv::Mat(3, 3, CV_64F, best.H.val), CV_64F);
-      }
+// One match's prediction of the face in the image: centre (px), log2 scale (px per face mm) and
+// rotation (rad), from the model keypoint's frame (centre offset, size in mm) and the image
+// keypoint's position, size and angle.
+struct Vote {
+  double x, y, log_scale, angle;
+};
+
+Vote predict(const WorkpieceModel& model, const cv::KeyPoint& img, int model_index) {
+  const cv::KeyPoint& mk = model.keypoints[static_cast<size_t>(model_index)];
+  const cv::Point2f v = model.centre_offsets[static_cast<size_t>(model_index)];
+  const double a = img.angle * CV_PI / 180.0, ca = std::cos(a), sa = std::sin(a);
+  const double s = img.size;
+  Vote out;
+  out.x = img.pt.x + s * (ca * v.x - sa * v.y);
+  out.y = img.pt.y + s * (sa * v.x + ca * v.y);
+  out.log_scale =
+      std::log2(img.size / std::max(1e-3f, model.size_mm[static_cast<size_t>(model_index)]));
+  out.angle = (img.angle - mk.angle) * CV_PI / 180.0;
+  return out;
+}
+
+// Generalised Hough transform (Lowe 2004, sec. 7.3): every match votes for the two nearest bins
+// in each of centre x, centre y, log scale and rotation; bins with enough votes are candidate
+// instances, best first. Returns the match indices of each candidate.
+std::vector<std::vector<int>> hough_clusters(const WorkpieceModel& model,
+                                             const features::Features& image,
+                                             const std::vector<cv::DMatch>& matches,
+                                             const RecogniseOptions& o) {
+  const double diag_mm = 1000.0 * std::hypot(model.face_width, model.face_height);
+  const double angle_bin = o.hough_angle_deg * CV_PI / 180.0;
+  std::unordered_map<uint64_t, std::vector<int>> bins;
+  bins.reserve(matches.size() * 16);
+  for (size_t i = 0; i < matches.size(); ++i) {
+    const Vote v = predict(model, image.keypoints[static_cast<size_t>(matches[i].queryIdx)],
+                           matches[i].trainIdx);
+    const double fs = v.log_scale / o.hough_log_scale;
+    const int s0 = static_cast<int>(std::floor(fs));
+    const int s1 = fs - s0 < 0.5 ? s0 - 1 : s0 + 1;
+    for (int sb : {s0, s1}) {
+      // Position bins sized for the face at this scale bin's centre.
+      const double px = o.hough_position * diag_mm * std::exp2((sb + 0.5) * o.hough_log_scale);
+      const double fx = v.x / px, fy = v.y / px;
+      const double fa = std::remainder(v.angle, 2 * CV_PI) / angle_bin;
+      const int x0 = static_cast<int>(std::floor(fx)), y0 = static_cast<int>(std::floor(fy));
+      const int a0 = static_cast<int>(std::floor(fa));
+      const int x1 = fx - x0 < 0.5 ? x0 - 1 : x0 + 1, y1 = fy - y0 < 0.5 ? y0 - 1 : y0 + 1;
+      const int a1 = fa - a0 < 0.5 ? a0 - 1 : a0 + 1;
+      const int na = static_cast<int>(std::lround(2 * CV_PI / angle_bin));
+      for (int xb : {x0, x1})
+        for (int yb : {y0, y1})
+          for (int ab : {a0, a1}) {
+            const int aw = ((ab % na) + na) % na;
+            const uint64_t key = (static_cast<uint64_t>(static_cast<uint16_t>(xb)) << 48) |
+                                 (static_cast<uint64_t>(static_cast<uint16_t>(yb)) << 32) |
+                                 (static_cast<uint64_t>(static_cast<uint16_t>(sb)) << 16) |
+                                 static_cast<uint64_t>(static_cast<uint16_t>(aw));
+            bins[key].push_back(static_cast<int>(i));
+          }
     }
-  if (!best.ok) return best;
-  // Re-score on all matches and refine by least squares on the inliers (twice).
-  features::ModelFit out = best;
-  for (int round = 0; round < 2; ++round) {
+  }
+  std::vector<std::vector<int>> out;
+  for (auto& [key, members] : bins) {
+    (void)key;
+    // A model face point seen in several views votes once.
+    std::vector<int> uniq;
+    for (int i : members) {
+      bool dup = false;
+      for (int j : uniq)
+        dup = dup ||
+              matches[static_cast<size_t>(j)].queryIdx == matches[static_cast<size_t>(i)].queryIdx;
+      if (!dup) uniq.push_back(i);
+    }
+    if (static_cast<int>(uniq.size()) >= o.min_votes) out.push_back(std::move(uniq));
+  }
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) {
+    return a.size() != b.size() ? a.size() > b.size() : a < b;
+  });
+  return out;
+}
+
+// A homography from a cluster's matches (RANSAC when there are enough, else all of them), then
+// re-scored on every match and refined by least squares on the inliers, twice.
+features::ModelFit fit_cluster(const std::vector<cv::Point2f>& p1,
+                               const std::vector<cv::Point2f>& p2, const std::vector<int>& cluster,
+                               const RecogniseOptions& o) {
+  features::ModelFit out;
+  std::vector<cv::Point2f> a, b;
+  for (int i : cluster) {
+    a.push_back(p1[static_cast<size_t>(i)]);
+    b.push_back(p2[static_cast<size_t>(i)]);
+  }
+  if (a.size() < 4) return out;
+  cv::Mat h;
+  if (a.size() >= 6) {
+    h = cv::findHomography(a, b, cv::RANSAC, o.ransac_px, cv::noArray(), 200, 0.995);
+  } else {
+    // Four or five votes: a similarity is all they can be trusted for.
+    const cv::Mat s = cv::estimateAffinePartial2D(a, b, cv::noArray(), cv::LMEDS);
+    if (!s.empty()) {
+      h = cv::Mat::eye(3, 3, CV_64F);
+      s.copyTo(h.rowRange(0, 2));
+    }
+  }
+  if (h.empty()) return out;
+  h.convertTo(cv::Mat(3, 3, CV_64F, out.H.val), CV_64F);
+  for (int round = 0; round < 3; ++round) {
     const std::vector<double> e = features::transfer_errors(p1, p2, out.H);
-    std::vector<cv::Point2f> a, b;
+    a.clear();
+    b.clear();
     out.inlier.assign(p1.size(), 0);
     for (size_t i = 0; i < p1.size(); ++i)
       if (e[i] < o.ransac_px) {
@@ -154,7 +227,7 @@ features::ModelFit fit_local(const std::vector<cv::Point2f>& p1, const std::vect
       }
     out.inliers = static_cast<int>(a.size());
     cv::Matx33d H;
-    if (round == 0 && a.size() >= 4 &&
+    if (round < 2 && a.size() >= 6 &&
         features::fit_least_squares(a, b, features::Model::homography, H))
       out.H = H;
   }
@@ -169,58 +242,72 @@ std::vector<Detection> recognise(const WorkpieceModel& model, const features::Fe
                                  const RecogniseOptions& options, Reason* why) {
   std::vector<Detection> out;
   Reason reason = Reason::none;
-  std::vector<cv::DMatch> remaining = matches;
+  if (static_cast<int>(matches.size()) < options.min_matches) {
+    if (why) *why = Reason::no_match;
+    return out;
+  }
+  if (model.centre_offsets.size() != model.keypoints.size() ||
+      model.size_mm.size() != model.keypoints.size())
+    throw std::invalid_argument("locate: the workpiece model has no keypoint frames");
   std::vector<cv::Point2f> corners_mm;
   for (const auto& c : model.face_corners()) corners_mm.emplace_back(c.x * 1000.f, c.y * 1000.f);
+  std::vector<cv::Point2f> p1, p2;
+  for (const auto& m : matches) {
+    const cv::Point3f& q = model.object_points[static_cast<size_t>(m.trainIdx)];
+    p1.emplace_back(q.x * 1000.f, q.y * 1000.f);
+    p2.push_back(image.keypoints[static_cast<size_t>(m.queryIdx)].pt);
+  }
   const cv::Rect frame(0, 0, image_size.width, image_size.height);
-  for (int attempt = 0; attempt < 2 * options.max_instances; ++attempt) {
-    if (static_cast<int>(out.size()) >= options.max_instances) break;
-    if (static_cast<int>(remaining.size()) < options.min_matches) {
-      if (attempt == 0) reason = Reason::no_match;
+  std::vector<char> used(matches.size(), 0);
+  const std::vector<std::vector<int>> clusters = hough_clusters(model, image, matches, options);
+  if (clusters.empty()) reason = Reason::too_few_inliers;
+  int tried = 0;
+  for (const auto& cluster_all : clusters) {
+    if (static_cast<int>(out.size()) >= options.max_instances || tried >= options.max_clusters)
       break;
-    }
-    std::vector<cv::Point2f> p1, p2;
-    for (const auto& m : remaining) {
-      const cv::Point3f& q = model.object_points[static_cast<size_t>(m.trainIdx)];
-      p1.emplace_back(q.x * 1000.f, q.y * 1000.f);
-      p2.push_back(image.keypoints[static_cast<size_t>(m.queryIdx)].pt);
-    }
-    const features::ModelFit fit = fit_local(p1, p2, image_size, options);
+    std::vector<int> cluster;
+    for (int i : cluster_all)
+      if (!used[static_cast<size_t>(i)]) cluster.push_back(i);
+    if (static_cast<int>(cluster.size()) < options.min_votes) continue;
+    ++tried;
+    // Matches already explained by an accepted instance take no part in the next one.
+    std::vector<cv::Point2f> q1, q2;
+    std::vector<int> idx;
+    for (size_t i = 0; i < matches.size(); ++i)
+      if (!used[i]) {
+        q1.push_back(p1[i]);
+        q2.push_back(p2[i]);
+        idx.push_back(static_cast<int>(i));
+      }
+    std::vector<int> local;
+    for (int c : cluster)
+      local.push_back(static_cast<int>(std::lower_bound(idx.begin(), idx.end(), c) - idx.begin()));
+    const features::ModelFit fit = fit_cluster(q1, q2, local, options);
     if (!fit.ok || fit.inliers < options.min_inliers) {
       if (reason == Reason::none) reason = Reason::too_few_inliers;
-      break;
+      continue;
     }
     Detection d;
     d.H = fit.H;
-    std::vector<cv::DMatch> rest;
-    double sq = 0;
-    const std::vector<double> err = features::transfer_errors(p1, p2, fit.H);
-    for (size_t i = 0; i < remaining.size(); ++i) {
-      if (fit.inlier[i]) {
-        d.inliers.push_back(remaining[i]);
-        sq += err[i] * err[i];
-      } else {
-        rest.push_back(remaining[i]);
-      }
-    }
-    d.transfer_rms_px = std::sqrt(sq / std::max<size_t>(1, d.inliers.size()));
     cv::perspectiveTransform(corners_mm, d.outline, cv::Mat(fit.H));
     if (!plausible(d.outline, options)) {
-      if (reason == Reason::none) reason = Reason::ambiguous;
-      remaining = std::move(rest);
+      if (reason == Reason::none || reason == Reason::too_few_inliers) reason = Reason::ambiguous;
       continue;
     }
-    // Drop every match inside this instance's outline (its outliers are no other instance).
-    std::vector<cv::DMatch> outside;
-    for (const auto& m : rest)
-      if (cv::pointPolygonTest(d.outline, image.keypoints[static_cast<size_t>(m.queryIdx)].pt,
-                               true) < -2.0)
-        outside.push_back(m);
-    remaining = std::move(outside);
+    double sq = 0;
+    const std::vector<double> err = features::transfer_errors(q1, q2, fit.H);
+    for (size_t k = 0; k < q1.size(); ++k)
+      if (fit.inlier[k]) {
+        d.inliers.push_back(matches[static_cast<size_t>(idx[k])]);
+        sq += err[k] * err[k];
+      }
+    d.transfer_rms_px = std::sqrt(sq / std::max<size_t>(1, d.inliers.size()));
+    // Every match inside this instance's outline is used up (its outliers are no other instance).
+    for (size_t i = 0; i < matches.size(); ++i)
+      if (!used[i] && cv::pointPolygonTest(d.outline, p2[i], true) > -2.0) used[i] = 1;
     d.region = cv::boundingRect(d.outline) & frame;
     if (d.region.empty()) continue;
     out.push_back(std::move(d));
-    reason = Reason::none;
   }
   if (why) *why = out.empty() ? (reason == Reason::none ? Reason::no_match : reason) : Reason::none;
   return out;

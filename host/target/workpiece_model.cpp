@@ -18,6 +18,44 @@ cv::Mat affine_to_mat(const cv::Affine3d& T) {
   return cv::Mat(T.matrix, true);
 }
 
+// The first view's face, grey, at most 320 px on its long side (the dense alignment's template).
+cv::Mat face_image_of(const ReferenceView& view) {
+  cv::Rect crop = view.crop;
+  if (crop.empty() && !view.mask.empty()) crop = cv::boundingRect(view.mask);
+  if (crop.empty()) crop = cv::Rect(0, 0, view.image.cols, view.image.rows);
+  cv::Mat grey;
+  if (view.image.channels() == 3)
+    cv::cvtColor(view.image(crop), grey, cv::COLOR_BGR2GRAY);
+  else
+    grey = view.image(crop).clone();
+  const double s = 320.0 / std::max(grey.cols, grey.rows);
+  if (s < 1) cv::resize(grey, grey, {}, s, s, cv::INTER_AREA);
+  return grey;
+}
+
+// Centre offsets and sizes for a file without keypoint_frames: as if every keypoint came from the
+// unwarped view (the crop's pixel size follows from the keypoints' pixel and metric positions).
+void derive_keypoint_frames(WorkpieceModel& m) {
+  size_t lo = 0, hi = 0;
+  for (size_t i = 0; i < m.keypoints.size(); ++i) {
+    if (m.keypoints[i].pt.x < m.keypoints[lo].pt.x) lo = i;
+    if (m.keypoints[i].pt.x > m.keypoints[hi].pt.x) hi = i;
+  }
+  const double dp = m.keypoints[hi].pt.x - m.keypoints[lo].pt.x;
+  const double sx = dp > 1 ? (m.object_points[hi].x - m.object_points[lo].x) / dp : 1e-3;
+  m.centre_offsets.clear();
+  m.size_mm.clear();
+  for (size_t i = 0; i < m.keypoints.size(); ++i) {
+    const cv::KeyPoint& k = m.keypoints[i];
+    const double vx = -m.object_points[i].x / sx, vy = m.object_points[i].y / sx;
+    const double a = k.angle * CV_PI / 180.0, ca = std::cos(a), sa = std::sin(a);
+    const double sz = std::max(1e-3f, k.size);
+    m.centre_offsets.emplace_back(static_cast<float>((ca * vx + sa * vy) / sz),
+                                  static_cast<float>((-sa * vx + ca * vy) / sz));
+    m.size_mm.push_back(static_cast<float>(k.size * sx * 1000.0));
+  }
+}
+
 }  // namespace
 
 features::ExtractorOptions locate_extractor_options() {
@@ -95,9 +133,14 @@ WorkpieceModel build_model(const std::vector<ReferenceView>& views, const ModelS
         }
     }
     for (const cv::Matx23d& A : warps) {
-      cv::Mat img = grey, msk = face_mask;
+      // Fresh outputs for every warp: img/msk must never alias grey/face_mask, or one view's
+      // warp would overwrite the reference for all the views after it.
+      cv::Mat img, msk;
       const bool identity = A(0, 0) == 1 && A(1, 1) == 1 && A(0, 1) == 0 && A(1, 0) == 0;
-      if (!identity) {
+      if (identity) {
+        img = grey;
+        msk = face_mask;
+      } else {
         const cv::Size canvas(static_cast<int>(std::ceil(grey.cols * std::max(1.0, A(0, 0)))),
                               static_cast<int>(std::ceil(grey.rows * std::max(1.0, A(1, 1)))));
         const double shrink =
@@ -117,6 +160,15 @@ WorkpieceModel build_model(const std::vector<ReferenceView>& views, const ModelS
         if (!cv::Rect(0, 0, msk.cols, msk.rows).contains(q) || msk.at<uint8_t>(q) == 0) continue;
         const cv::Vec2d p = Ai * cv::Vec3d(kp.pt.x, kp.pt.y, 1.0);  // back on the face
         kp.pt = cv::Point2f(static_cast<float>(p[0]), static_cast<float>(p[1]));
+        // Centre offset and size in the warped view (what an oblique camera sees), see the header.
+        const cv::Vec2d cw = A * cv::Vec3d(grey.cols / 2.0 - 0.5, grey.rows / 2.0 - 0.5, 1.0);
+        const double a = kp.angle * CV_PI / 180.0, ca = std::cos(a), sa = std::sin(a);
+        const double vx = cw[0] - f.keypoints[i].pt.x, vy = cw[1] - f.keypoints[i].pt.y;
+        const double sz = std::max(1e-3f, kp.size);
+        m.centre_offsets.emplace_back(static_cast<float>((ca * vx + sa * vy) / sz),
+                                      static_cast<float>((-sa * vx + ca * vy) / sz));
+        const double det = std::abs(A(0, 0) * A(1, 1) - A(0, 1) * A(1, 0));
+        m.size_mm.push_back(static_cast<float>(kp.size * 1000.0 * sx / std::sqrt(det)));
         m.keypoints.push_back(kp);
         rows.push_back(f.descriptors.row(static_cast<int>(i)));
         m.object_points.emplace_back(static_cast<float>((p[0] + 0.5) * sx - spec.face_width / 2),
@@ -131,6 +183,7 @@ WorkpieceModel build_model(const std::vector<ReferenceView>& views, const ModelS
         " keypoints on the face (need >= 8; more texture or a larger view)");
   cv::vconcat(rows, m.descriptors);
   m.views = static_cast<int>(views.size());
+  m.face_image = face_image_of(views.front());
   return m;
 }
 
@@ -159,6 +212,14 @@ void save_model(const std::string& path, const WorkpieceModel& m) {
   fs << "keypoints" << kp << "descriptors" << m.descriptors;
   fs << "object_points" << cv::Mat(m.object_points, true).reshape(1);
   fs << "views" << m.views;
+  cv::Mat frames(m.size(), 3, CV_32F);
+  for (int i = 0; i < m.size() && m.centre_offsets.size() == m.keypoints.size(); ++i) {
+    frames.at<float>(i, 0) = m.centre_offsets[static_cast<size_t>(i)].x;
+    frames.at<float>(i, 1) = m.centre_offsets[static_cast<size_t>(i)].y;
+    frames.at<float>(i, 2) = m.size_mm[static_cast<size_t>(i)];
+  }
+  if (m.centre_offsets.size() == m.keypoints.size()) fs << "keypoint_frames" << frames;
+  if (!m.face_image.empty()) fs << "face_image" << m.face_image;
 }
 
 WorkpieceModel load_model(const std::string& path) {
@@ -215,6 +276,23 @@ WorkpieceModel load_model(const std::string& path) {
       m.object_points.emplace_back(op.at<float>(i, 0), op.at<float>(i, 1), op.at<float>(i, 2));
     }
     m.views = fs["views"].empty() ? 1 : static_cast<int>(fs["views"]);
+    cv::Mat frames;
+    if (!fs["keypoint_frames"].empty()) fs["keypoint_frames"] >> frames;
+    if (frames.empty()) {
+      derive_keypoint_frames(m);
+    } else {
+      if (frames.rows != kp.rows || frames.cols != 3 || frames.type() != CV_32F)
+        bad_file(path, "'keypoint_frames' must be Nx3 float, one row per keypoint");
+      for (int i = 0; i < frames.rows; ++i) {
+        m.centre_offsets.emplace_back(frames.at<float>(i, 0), frames.at<float>(i, 1));
+        m.size_mm.push_back(frames.at<float>(i, 2));
+      }
+    }
+    if (!fs["face_image"].empty()) {
+      fs["face_image"] >> m.face_image;
+      if (m.face_image.type() != CV_8UC1 || m.face_image.cols < 16 || m.face_image.rows < 16)
+        bad_file(path, "'face_image' must be an 8-bit grey image of at least 16x16 px");
+    }
   } catch (const cv::Exception& e) {
     bad_file(path, std::string("malformed content (") + e.err + ")");
   }

@@ -14,7 +14,10 @@
 //   format ("stereograsp-workpiece-1"), name, detector, descriptor, face_width, face_height,
 //   thickness, T_obj_grasp (4x4), keypoints (Nx7: x y size angle response octave class_id in
 //   reference-image pixels of the view they came from), descriptors (N rows), object_points (Nx3,
-//   metres, object frame), views (count).
+//   metres, object frame), views (count), and two optional keys: keypoint_frames (Nx3: centre
+//   offset x y in units of the keypoint's size and in its rotated frame, size in face mm; derived
+//   when absent) and face_image (the first view's face, grey, at most 320 px on its long side;
+//   without it locate skips the dense alignment and keeps the feature-based pose).
 #pragma once
 
 #include <opencv2/core.hpp>
@@ -63,6 +66,12 @@ struct WorkpieceModel {
   std::vector<cv::KeyPoint> keypoints;     // in the reference view they came from
   cv::Mat descriptors;                     // one row per keypoint
   std::vector<cv::Point3f> object_points;  // metric position of each keypoint (object frame)
+  // Where the face centre lies as seen from each keypoint, in the keypoint's own frame (rotated
+  // by its angle, in units of its size), and the keypoint's size in face millimetres: one match
+  // then predicts the face's centre, scale and rotation in an image (Hough voting).
+  std::vector<cv::Point2f> centre_offsets;
+  std::vector<float> size_mm;
+  cv::Mat face_image;  // CV_8UC1, the face fronto-parallel (columns along x, rows along -y)
   int views = 0;
 
   // The face's four corners in the object frame (x-, y+), (x+, y+), (x+, y-), (x-, y-): the

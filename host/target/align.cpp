@@ -1,0 +1,105 @@
+// Stage 6a of locate: dense alignment of the model's face image with a rectified image (ECC,
+// Evangelidis & Psarakis 2008, through cv::findTransformECC), and the right image's homography
+// predicted from the left one and the disparity plane.
+#include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+#include "target/locate_stages.hpp"
+
+namespace sg::target {
+namespace {
+
+cv::Point2d apply(const cv::Matx33d& H, double x, double y) {
+  const cv::Vec3d h = H * cv::Vec3d(x, y, 1);
+  return {h[0] / h[2], h[1] / h[2]};
+}
+
+}  // namespace
+
+FaceAlignment align_face(const WorkpieceModel& model, const cv::Mat& grey,
+                         const cv::Matx33d& H_init, const AlignOptions& o) {
+  FaceAlignment out;
+  out.H = H_init;
+  if (model.face_image.empty() || grey.empty() || grey.type() != CV_8UC1) return out;
+  const double w = 1000.0 * model.face_width, h = 1000.0 * model.face_height;  // mm
+  // Image pixels per face millimetre at the face centre: the template is sampled at that pitch.
+  const cv::Point2d c = apply(H_init, 0, 0), cx = apply(H_init, 1, 0), cy = apply(H_init, 0, 1);
+  const double s = std::sqrt(std::abs((cx - c).cross(cy - c)));
+  const int fw = static_cast<int>(std::lround(w * s)), fh = static_cast<int>(std::lround(h * s));
+  const int mx = static_cast<int>(std::ceil(o.margin * fw)),
+            my = static_cast<int>(std::ceil(o.margin * fh));
+  if (fw - 2 * mx < 12 || fh - 2 * my < 12) return out;
+  cv::Mat face;
+  cv::resize(model.face_image, face, {fw, fh}, 0, 0,
+             fw < model.face_image.cols ? cv::INTER_AREA : cv::INTER_LINEAR);
+  const cv::Mat templ = face(cv::Rect(mx, my, fw - 2 * mx, fh - 2 * my));
+  // Template pixel (u, v) -> face mm (x right, y up).
+  const cv::Matx33d S(w / fw, 0, -w / 2 + (mx + 0.5) * w / fw, 0, -h / fh,
+                      h / 2 - (my + 0.5) * h / fh, 0, 0, 1);
+  // The image around the face only (ECC filters and differentiates all of its input).
+  std::vector<cv::Point2f> corners;
+  for (const auto& q : model.face_corners())
+    corners.push_back(cv::Point2f(apply(H_init, 1000.0 * q.x, 1000.0 * q.y)));
+  const cv::Rect roi =
+      (cv::boundingRect(corners) + cv::Size(2 * o.roi_margin_px, 2 * o.roi_margin_px) -
+       cv::Point(o.roi_margin_px, o.roi_margin_px)) &
+      cv::Rect(0, 0, grey.cols, grey.rows);
+  if (roi.width < templ.cols / 2 || roi.height < templ.rows / 2) return out;
+  const cv::Matx33d T(1, 0, -roi.x, 0, 1, -roi.y, 0, 0, 1), Ti(1, 0, roi.x, 0, 1, roi.y, 0, 0, 1);
+  cv::Mat W(cv::Matx33f(T * H_init * S));
+  try {
+    out.correlation =
+        cv::findTransformECC(templ, grey(roi), W, cv::MOTION_HOMOGRAPHY,
+                             cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS,
+                                              o.max_iterations, o.epsilon),
+                             cv::noArray(), o.blur);
+  } catch (const cv::Exception&) {
+    return out;  // did not converge
+  }
+  cv::Matx33d Wd;
+  W.convertTo(cv::Mat(3, 3, CV_64F, Wd.val), CV_64F);
+  out.H = Ti * Wd * S.inv();
+  out.H *= 1.0 / out.H(2, 2);
+  // Far from the start: ECC locked onto something else.
+  double moved = 0;
+  for (const auto& q : model.face_corners()) {
+    const cv::Point2d a = apply(H_init, 1000.0 * q.x, 1000.0 * q.y);
+    const cv::Point2d b = apply(out.H, 1000.0 * q.x, 1000.0 * q.y);
+    moved = std::max(moved, cv::norm(a - b));
+  }
+  out.ok = std::isfinite(out.correlation) && out.correlation >= o.min_correlation &&
+           moved <= o.max_shift_px;
+  return out;
+}
+
+cv::Matx33d right_homography(const cv::Matx33d& H_left,
+                             const std::vector<StereoObservation>& stereo) {
+  // A plane's disparity is affine in the left pixel, d = a x + b y + c, and x_right = x - d.
+  double a = 0, b = 0, c = 0;
+  if (stereo.size() >= 3) {
+    cv::Mat A(static_cast<int>(stereo.size()), 3, CV_64F), y(A.rows, 1, CV_64F), x;
+    for (int i = 0; i < A.rows; ++i) {
+      const auto& s = stereo[static_cast<size_t>(i)];
+      A.at<double>(i, 0) = s.left.x;
+      A.at<double>(i, 1) = s.left.y;
+      A.at<double>(i, 2) = 1;
+      y.at<double>(i) = s.left.x - s.xr;
+    }
+    if (cv::solve(A, y, x, cv::DECOMP_SVD)) {
+      a = x.at<double>(0);
+      b = x.at<double>(1);
+      c = x.at<double>(2);
+    }
+  }
+  if (stereo.size() < 3 || !std::isfinite(a + b + c)) {
+    a = b = 0;
+    c = 0;
+    for (const auto& s : stereo) c += (s.left.x - s.xr) / static_cast<double>(stereo.size());
+  }
+  return cv::Matx33d(1 - a, -b, -c, 0, 1, 0, 0, 0, 1) * H_left;
+}
+
+}  // namespace sg::target
