@@ -190,8 +190,9 @@ int demo(const DemoArgs& a) {
   const auto& lt = g.locate.timings_ms;
   std::printf(
       "   locate      %7.1f ms (rectify %.1f, features %.1f, match %.1f, homography %.1f, "
-      "stereo %.1f, centre %.1f, pose %.1f)\n",
-      lt.total, lt.rectify, lt.features, lt.match, lt.homography, lt.stereo, lt.centre, lt.pose);
+      "stereo %.1f, centre %.1f, pose %.1f, align %.1f)\n",
+      lt.total, lt.rectify, lt.features, lt.match, lt.homography, lt.stereo, lt.centre, lt.pose,
+      lt.align);
   std::printf("   stabilise   %7.3f s  (%d frames)\n", g.stabilise_s, cfg.cell.stable_frames);
   std::printf("   reach check %7.3f ms\n", g.check_ms);
   std::printf("   send grasp  %7.1f ms (command round trip)\n", g.send_ms);

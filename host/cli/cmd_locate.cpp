@@ -6,8 +6,9 @@
 // JSON (best instance at top level, every instance in "instances"): found, position_cam (m),
 // quaternion_cam (w x y z), position_base, quaternion_base, grasp_base {position, quaternion},
 // inliers, stereo_points, reprojection_px, sigma_position_m, sigma_rotation_deg, centre_px,
-// timings_ms {rectify, features, match, homography, stereo, centre, pose, total}. Nothing found:
-// found false with reason no_match | too_few_inliers | ambiguous | out_of_depth_range, exit 0.
+// timings_ms {rectify, features, match, homography, stereo, centre, pose, align, total}. Nothing
+// found: found false with reason no_match | too_few_inliers | ambiguous | out_of_depth_range, exit
+// 0.
 #include <opencv2/imgcodecs.hpp>
 
 #include <nlohmann/json.hpp>
@@ -134,7 +135,8 @@ void run(const LocateArgs& a) {
   j["timings_ms"] = {{"rectify", t.rectify}, {"features", t.features},
                      {"match", t.match},     {"homography", t.homography},
                      {"stereo", t.stereo},   {"centre", t.centre},
-                     {"pose", t.pose},       {"total", t.total}};
+                     {"pose", t.pose},       {"align", t.align},
+                     {"total", t.total}};
   if (a.json) {
     std::cout << j.dump(2) << "\n";
     return;

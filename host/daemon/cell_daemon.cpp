@@ -368,7 +368,7 @@ RunReport CellDaemon::run(const std::atomic<bool>& stop) {
     for (auto [k, v] : {std::pair{"rectify", st.rectify}, std::pair{"features", st.features},
                         std::pair{"match", st.match}, std::pair{"homography", st.homography},
                         std::pair{"stereo", st.stereo}, std::pair{"centre", st.centre},
-                        std::pair{"pose", st.pose}})
+                        std::pair{"pose", st.pose}, std::pair{"align", st.align}})
       m.metrics.add(std::string("locate.") + k, v);
     ++m.report.frames_processed;
     m.on_result(*f, r);

@@ -71,7 +71,7 @@ FaceAlignment align_face(const WorkpieceModel& model, const cv::Mat& grey,
     moved = std::max(moved, cv::norm(a - b));
   }
   out.ok = std::isfinite(out.correlation) && out.correlation >= o.min_correlation &&
-           moved <= o.max_shift_px;
+           moved <= o.max_shift * std::sqrt(static_cast<double>(fw) * fh);
   return out;
 }
 

@@ -53,11 +53,11 @@ struct RecogniseOptions {
   double same_point_m = 0.003;   // farther than this from the best one on the face
   double ransac_px = 3.0;        // MSAC inlier threshold (px)
   int min_matches = 10;          // fewer ratio-test matches: no_match
-  int min_inliers = 8;           // fewer homography inliers: too_few_inliers
+  int min_inliers = 4;           // fewer homography inliers: too_few_inliers (ECC verifies)
   int max_instances = 4;         // instances searched for in one image
   double min_side_px = 12;       // smallest projected face side accepted
   double max_anisotropy = 4;     // longest / shortest projected side ratio accepted
-  int min_votes = 4;             // Hough bin votes (distinct image keypoints) for a candidate
+  int min_votes = 3;             // Hough bin votes (distinct image keypoints) for a candidate
   int max_clusters = 12;         // candidates tried, most votes first
   double hough_position = 0.25;  // centre bin, as a fraction of the face diagonal
   double hough_log_scale = 1.0;  // scale bin (octaves)
@@ -89,7 +89,7 @@ std::vector<Detection> recognise(const WorkpieceModel& model, const features::Fe
 
 // A left point matched into the right image on the same row (rectified pixels).
 struct StereoObservation {
-  int model_index = -1;
+  int model_index = -1;  // model keypoint, -1 for a grid point
   cv::Point2f left;
   double xr = 0, disparity_sigma = 0;
 };
@@ -108,6 +108,16 @@ std::vector<StereoObservation> stereo_in_region(const stereo::RegionMatcher& mat
                                                 const Detection& detection,
                                                 StereoCounts* counts = nullptr);
 
+// Region matching of a 9 x 7 grid over the face's inside, through the detection's homography
+// (after dense alignment): the points between the keypoints (model_index -1). The disparity
+// plane of `guide` (the keypoints' observations, >= 3) limits the search to +- search_radius and
+// drops matches more than 1.5 px off it; without a guide the whole range is searched. Points on
+// untextured patches fail the matcher's texture check and are left out.
+std::vector<StereoObservation> stereo_on_face_grid(const stereo::RegionMatcher& matcher,
+                                                   const WorkpieceModel& model,
+                                                   const Detection& detection,
+                                                   const std::vector<StereoObservation>& guide);
+
 // Seed 000 sec. 3.3: Canny on the contrast-stretched region, an opening and a closing, then the
 // mean of the edge points inside the outline. nullopt when fewer than 20 edge points remain.
 std::optional<cv::Point2f> edge_centre(const cv::Mat& grey_left, const Detection& detection);
@@ -120,7 +130,7 @@ struct AlignOptions {
   double epsilon = 1e-5;         // ECC stops when the correlation gains less
   int blur = 3;                  // ECC's Gaussian pre-filter (px, odd)
   double min_correlation = 0.7;  // less: not the workpiece (or not aligned)
-  double max_shift_px = 12;      // a corner moving farther from its start: rejected
+  double max_shift = 0.5;        // a corner moving farther (x the face's size in px): rejected
 };
 struct FaceAlignment {
   bool ok = false;

@@ -135,16 +135,9 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right) {
     t0 = Clock::now();
     const stereo::RegionMatcher matcher(left_rect, right_rect, s.region);
     tm.stereo += ms_since(t0);
+    int cand = 0;
     for (const Detection& det : dets) {
-      t0 = Clock::now();
-      StereoCounts counts;
-      const std::vector<StereoObservation> st = stereo_in_region(matcher, f, det, &counts);
-      tm.stereo += ms_since(t0);
-      if (static_cast<int>(st.size()) < o.min_stereo_points) {
-        why = counts.out_of_range * 2 > counts.tried ? Reason::out_of_depth_range
-                                                     : Reason::too_few_inliers;
-        continue;
-      }
+      ++cand;
       // Dense alignment of the face in the left image: verifies the detection (a wrong
       // homography does not correlate) and makes its outline exact for the edge centre.
       const bool dense = !s.model.face_image.empty();
@@ -156,6 +149,9 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right) {
         tm.align += ms_since(t0);
         if (!left_al.ok) {
           why = Reason::ambiguous;
+          res.rejected.push_back("candidate " + std::to_string(cand) +
+                                 ": face not aligned in the left image (correlation " +
+                                 std::to_string(left_al.correlation) + ")");
           continue;
         }
         d.H = left_al.H;
@@ -165,6 +161,23 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right) {
           d.outline.emplace_back(static_cast<float>(h[0] / h[2]), static_cast<float>(h[1] / h[2]));
         }
         d.region = cv::boundingRect(d.outline) & cv::Rect(0, 0, left_rect.cols, left_rect.rows);
+      }
+      t0 = Clock::now();
+      StereoCounts counts;
+      std::vector<StereoObservation> st = stereo_in_region(matcher, f, d, &counts);
+      if (dense) {
+        // The aligned face also gives points between the keypoints to match along the rows.
+        const std::vector<StereoObservation> g = stereo_on_face_grid(matcher, s.model, d, st);
+        st.insert(st.end(), g.begin(), g.end());
+      }
+      tm.stereo += ms_since(t0);
+      if (static_cast<int>(st.size()) < o.min_stereo_points) {
+        why = counts.out_of_range * 2 > counts.tried ? Reason::out_of_depth_range
+                                                     : Reason::too_few_inliers;
+        res.rejected.push_back("candidate " + std::to_string(cand) + ": " +
+                               std::to_string(st.size()) + " stereo points (need " +
+                               std::to_string(o.min_stereo_points) + ")");
+        continue;
       }
       t0 = Clock::now();
       const std::optional<cv::Point2f> centre = edge_centre(left_rect, d);
@@ -180,6 +193,7 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right) {
       tm.pose += ms_since(t0);
       if (!pe.ok) {
         why = Reason::ambiguous;
+        res.rejected.push_back("candidate " + std::to_string(cand) + ": no pose from the points");
         continue;
       }
       if (dense) {
@@ -189,6 +203,9 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right) {
         tm.align += ms_since(t0);
         if (!right_al.ok) {
           why = Reason::ambiguous;
+          res.rejected.push_back("candidate " + std::to_string(cand) +
+                                 ": face not aligned in the right image (correlation " +
+                                 std::to_string(right_al.correlation) + ")");
           continue;
         }
         t0 = Clock::now();
@@ -196,6 +213,8 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right) {
         tm.pose += ms_since(t0);
         if (!dp.ok) {
           why = Reason::ambiguous;
+          res.rejected.push_back("candidate " + std::to_string(cand) +
+                                 ": the two aligned faces fit no rigid pose");
           continue;
         }
         pe.T_rect_obj = dp.T_rect_obj;
@@ -211,6 +230,8 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right) {
       const double z = pe.T_rect_obj.translation()[2];
       if (z < o.z_min || z > o.z_max) {
         why = Reason::out_of_depth_range;
+        res.rejected.push_back("candidate " + std::to_string(cand) + ": depth " +
+                               std::to_string(z) + " m outside the working range");
         continue;
       }
       const double size_px = std::sqrt(std::max(1.0, cv::contourArea(d.outline)));
@@ -219,6 +240,10 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right) {
       if (pe.plane_rms_m > o.max_plane_rms || pe.reprojection_px > o.max_reprojection_px ||
           check > o.max_centre_disagreement * size_px) {
         why = Reason::ambiguous;
+        res.rejected.push_back("candidate " + std::to_string(cand) + ": plane rms " +
+                               std::to_string(pe.plane_rms_m) + " m, reprojection " +
+                               std::to_string(pe.reprojection_px) + " px, centre check " +
+                               std::to_string(check) + " px");
         continue;
       }
       Instance in;

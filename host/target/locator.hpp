@@ -12,6 +12,7 @@
 #include <opencv2/core/affine.hpp>
 
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "calib/stereo_calibration.hpp"
@@ -62,7 +63,8 @@ struct LocateResult {
   Reason reason = Reason::none;     // why nothing was found (Reason::none when found)
   std::vector<Instance> instances;  // best first (most inliers)
   StageTimings timings_ms;
-  int features = 0, matches = 0;  // left keypoints, ratio-test matches to the model
+  int features = 0, matches = 0;      // left keypoints, ratio-test matches to the model
+  std::vector<std::string> rejected;  // why each rejected candidate was rejected, in order
 };
 
 class Locator {

@@ -134,7 +134,8 @@ PoseEstimate estimate_pose(const WorkpieceModel& model, const Detection& det,
   std::vector<Obs> obs;
   std::vector<int> stereo_of(model.object_points.size(), -1);
   for (size_t i = 0; i < stereo.size(); ++i)
-    stereo_of[static_cast<size_t>(stereo[i].model_index)] = static_cast<int>(i);
+    if (stereo[i].model_index >= 0)
+      stereo_of[static_cast<size_t>(stereo[i].model_index)] = static_cast<int>(i);
   for (size_t i = 0; i < left_points.size(); ++i) {
     const int mi = left_model_index[i];
     const cv::Point3f& q = model.object_points[static_cast<size_t>(mi)];

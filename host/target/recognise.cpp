@@ -200,13 +200,13 @@ features::ModelFit fit_cluster(const std::vector<cv::Point2f>& p1,
     a.push_back(p1[static_cast<size_t>(i)]);
     b.push_back(p2[static_cast<size_t>(i)]);
   }
-  if (a.size() < 4) return out;
+  if (a.size() < 3) return out;
   cv::Mat h;
   if (a.size() >= 6) {
     h = cv::findHomography(a, b, cv::RANSAC, o.ransac_px, cv::noArray(), 200, 0.995);
   } else {
-    // Four or five votes: a similarity is all they can be trusted for.
-    const cv::Mat s = cv::estimateAffinePartial2D(a, b, cv::noArray(), cv::LMEDS);
+    // Three to five votes: an affine map is all they can be trusted for (ECC refines it later).
+    const cv::Mat s = cv::estimateAffine2D(a, b, cv::noArray(), cv::RANSAC, o.ransac_px);
     if (!s.empty()) {
       h = cv::Mat::eye(3, 3, CV_64F);
       s.copyTo(h.rowRange(0, 2));
@@ -231,7 +231,7 @@ features::ModelFit fit_cluster(const std::vector<cv::Point2f>& p1,
         features::fit_least_squares(a, b, features::Model::homography, H))
       out.H = H;
   }
-  out.ok = out.inliers >= 4;
+  out.ok = out.inliers >= 3;
   return out;
 }
 

@@ -80,6 +80,37 @@ std::vector<StereoObservation> stereo_in_region(const stereo::RegionMatcher& mat
   return out;
 }
 
+std::vector<StereoObservation> stereo_on_face_grid(const stereo::RegionMatcher& matcher,
+                                                   const WorkpieceModel& model,
+                                                   const Detection& detection,
+                                                   const std::vector<StereoObservation>& guide) {
+  std::vector<StereoObservation> out;
+  // The keypoints' disparity plane guides the search (a plane's disparity is affine in x, y).
+  std::vector<stereo::RegionMatch> g;
+  for (const auto& o : guide) {
+    stereo::RegionMatch m;
+    m.status = stereo::RegionStatus::ok;
+    m.left = o.left;
+    m.xr = o.xr;
+    m.disparity = o.left.x - o.xr;
+    g.push_back(m);
+  }
+  cv::Vec3d abc;
+  const bool guided = fit_disparity_plane(g, abc);
+  const double w = 1000.0 * model.face_width, h = 1000.0 * model.face_height;
+  for (int j = 0; j < 7; ++j)
+    for (int i = 0; i < 9; ++i) {
+      const cv::Vec3d q =
+          detection.H * cv::Vec3d((i / 8.0 - 0.5) * 0.8 * w, (j / 6.0 - 0.5) * 0.8 * h, 1.0);
+      const cv::Point2f p(static_cast<float>(q[0] / q[2]), static_cast<float>(q[1] / q[2]));
+      const double dp = guided ? abc[0] * p.x + abc[1] * p.y + abc[2] : 0;
+      const stereo::RegionMatch m = guided ? matcher.match(p, dp) : matcher.match(p);
+      if (!m.ok() || (guided && std::abs(m.disparity - dp) > 1.5)) continue;
+      out.push_back({-1, p, m.xr, m.disparity_sigma});
+    }
+  return out;
+}
+
 std::optional<cv::Point2f> edge_centre(const cv::Mat& grey_left, const Detection& detection) {
   const cv::Rect roi = detection.region;
   if (roi.width < 8 || roi.height < 8) return std::nullopt;

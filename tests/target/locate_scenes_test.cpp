@@ -4,6 +4,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <stdexcept>
@@ -46,15 +47,17 @@ TEST(Recognise, NothingInNoise) {
   EXPECT_NE(why, sg::target::Reason::none);
 }
 
-// Generated scenes at 0.45-0.6 m. Checked: no false detection anywhere (with and without the
-// workpiece), every detection within 5 mm and 10 deg of the truth, and a detected share that the
-// present pipeline reaches (the 95 % is not reached yet, see BENCHMARKS.md).
+// Generated scenes at 0.45-0.65 m. Checked: no false detection anywhere (with and without the
+// workpiece); over the detections the accuracy (position <= 1 mm RMS, orientation
+// <= 0.5 deg RMS) and no single one beyond 2 mm or 1 deg; at least 6 of the 8 parts found (the
+// issue's 95 % is not reached by SURF_FREAK yet, see BENCHMARKS.md).
 TEST(LocateScenes, GroundTruthOnGeneratedScenes) {
   const Fixture& fx = fixture();
   const auto rig = sg::sim::default_rig();
   const sg::sim::StereoRenderer renderer(rig, fx.tex);
   sg::target::Locator loc(fx.model, rig);
   int parts = 0, detected = 0;
+  double pos_sq = 0, rot_sq = 0;
   int made = 0;
   for (uint64_t seed = 7000; made < 10 && seed < 7040; ++seed) {
     sg::sim::SceneOptions so;
@@ -77,14 +80,19 @@ TEST(LocateScenes, GroundTruthOnGeneratedScenes) {
       EXPECT_NE(r.reason, sg::target::Reason::none);
     }
     for (const auto& e : s.errors) {
-      EXPECT_LT(e.position_m, 0.005) << "seed " << seed;
-      EXPECT_LT(e.rotation_rad * 180 / CV_PI, 10.0) << "seed " << seed;
+      EXPECT_LT(e.position_m, 0.002) << "seed " << seed;
+      EXPECT_LT(e.rotation_rad * 180 / CV_PI, 1.0) << "seed " << seed;
+      pos_sq += e.position_m * e.position_m;
+      rot_sq += e.rotation_rad * e.rotation_rad;
     }
     parts += s.workpieces;
     detected += s.detected;
   }
   EXPECT_EQ(parts, 8);
-  EXPECT_GE(detected, 3);
+  EXPECT_GE(detected, 6);
+  ASSERT_GT(detected, 0);
+  EXPECT_LE(std::sqrt(pos_sq / detected), 0.001);
+  EXPECT_LE(std::sqrt(rot_sq / detected) * 180 / CV_PI, 0.5);
 }
 
 }  // namespace

@@ -51,6 +51,7 @@ int main(int argc, char** argv) {
   double zmin = 0.5, zmax = 0.8;
   std::string methods = "surf_freak,orb,sift";
   bool json = false, verbose = false;
+  sg::target::LocateOptions lo;
   app.add_option("--scenes", scenes, "scenes with the workpiece");
   app.add_option("--empty", empty, "scenes without it (false detections)");
   app.add_option("--seed", seed, "first scene seed");
@@ -59,10 +60,17 @@ int main(int argc, char** argv) {
   app.add_option("--min-distance", zmin, "camera to workpiece (m)");
   app.add_option("--max-distance", zmax, "camera to workpiece (m)");
   app.add_option("--methods", methods, "comma list: surf_freak, orb, sift, surf_surf, ...");
+  app.add_option("--ratio", lo.recognise.ratio, "Lowe's ratio test");
+  app.add_option("--min-votes", lo.recognise.min_votes, "Hough votes of a candidate");
+  app.add_option("--min-inliers", lo.recognise.min_inliers, "homography inliers of an instance");
+  app.add_option("--min-correlation", lo.align.min_correlation, "ECC correlation of the face");
+  float hessian = lo.extractor.surf.hessian_threshold;
+  app.add_option("--hessian", hessian, "SURF Hessian threshold (model and scenes)");
   app.add_flag("--json", json, "JSON output");
   app.add_flag("--verbose", verbose, "one line per scene on stderr");
   CLI11_PARSE(app, argc, argv);
 
+  lo.extractor.surf.hessian_threshold = hessian;
   std::vector<Method> ms;
   std::stringstream ss(methods);
   for (std::string m; std::getline(ss, m, ',');) ms.push_back(parse_method(m));
@@ -75,7 +83,9 @@ int main(int argc, char** argv) {
     sg::target::ModelSpec spec = sg::target::sim_model_spec(part);
     spec.detector = m.det;
     spec.descriptor = m.des;
-    locators.emplace_back(sg::target::build_sim_model(tex, part, spec), rig);
+    spec.extractor = lo.extractor;
+    locators.emplace_back(sg::target::build_sim_model(tex, part, spec), rig,
+                          cv::Affine3d::Identity(), lo);
   }
   std::vector<Tally> tally(ms.size());
   for (int i = 0; i < scenes + empty; ++i) {
@@ -122,9 +132,10 @@ int main(int argc, char** argv) {
         const auto& tm = r.timings_ms;
         std::fprintf(stderr,
                      "  feat %d match %d  ms: rect %.1f feat %.1f match %.1f H %.1f st %.1f c %.1f "
-                     "pose %.1f total %.1f\n",
+                     "pose %.1f align %.1f total %.1f\n",
                      r.features, r.matches, tm.rectify, tm.features, tm.match, tm.homography,
-                     tm.stereo, tm.centre, tm.pose, tm.total);
+                     tm.stereo, tm.centre, tm.pose, tm.align, tm.total);
+        for (const auto& why : r.rejected) std::fprintf(stderr, "    rejected %s\n", why.c_str());
       }
     }
   }
