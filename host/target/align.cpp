@@ -19,18 +19,26 @@ cv::Point2d apply(const cv::Matx33d& H, double x, double y) {
 
 }  // namespace
 
-FaceAlignment align_face(const WorkpieceModel& model, const cv::Mat& grey,
-                         const cv::Matx33d& H_init, const AlignOptions& o) {
-  FaceAlignment out;
-  out.H = H_init;
-  if (model.face_image.empty() || grey.empty() || grey.type() != CV_8UC1) return out;
+namespace {
+
+struct Level {
+  bool ok = false;
+  cv::Matx33d H;  // face mm -> ROI pixels
+  double correlation = 0;
+};
+
+// ECC at image scale k (1: the ROI itself, 0.5: half size): the template is the face image
+// sampled at the image's pitch, its border margin left out.
+Level ecc_at(const WorkpieceModel& model, const cv::Mat& roi, const cv::Matx33d& H_roi, double k,
+             int iterations, double epsilon, const AlignOptions& o) {
+  Level out;
   const double w = 1000.0 * model.face_width, h = 1000.0 * model.face_height;  // mm
   // Image pixels per face millimetre at the face centre: the template is sampled at that pitch.
-  const cv::Point2d c = apply(H_init, 0, 0), cx = apply(H_init, 1, 0), cy = apply(H_init, 0, 1);
-  const double s = std::sqrt(std::abs((cx - c).cross(cy - c)));
+  const cv::Point2d c = apply(H_roi, 0, 0), cx = apply(H_roi, 1, 0), cy = apply(H_roi, 0, 1);
+  const double s = k * std::sqrt(std::abs((cx - c).cross(cy - c)));
   const int fw = static_cast<int>(std::lround(w * s)), fh = static_cast<int>(std::lround(h * s));
-  const int mx = static_cast<int>(std::ceil(o.margin * fw)),
-            my = static_cast<int>(std::ceil(o.margin * fh));
+  const int mx = static_cast<int>(std::ceil(o.margin * fw));
+  const int my = static_cast<int>(std::ceil(o.margin * fh));
   if (fw - 2 * mx < 12 || fh - 2 * my < 12) return out;
   cv::Mat face;
   cv::resize(model.face_image, face, {fw, fh}, 0, 0,
@@ -39,6 +47,35 @@ FaceAlignment align_face(const WorkpieceModel& model, const cv::Mat& grey,
   // Template pixel (u, v) -> face mm (x right, y up).
   const cv::Matx33d S(w / fw, 0, -w / 2 + (mx + 0.5) * w / fw, 0, -h / fh,
                       h / 2 - (my + 0.5) * h / fh, 0, 0, 1);
+  // ROI pixel -> scaled pixel (pixel centres: x_k = k (x + 0.5) - 0.5).
+  const cv::Matx33d K(k, 0, 0.5 * k - 0.5, 0, k, 0.5 * k - 0.5, 0, 0, 1);
+  cv::Mat image = roi;
+  if (k != 1.0) cv::resize(roi, image, {}, k, k, cv::INTER_AREA);
+  if (image.cols < templ.cols / 2 || image.rows < templ.rows / 2) return out;
+  cv::Mat W(cv::Matx33f(K * H_roi * S));
+  try {
+    out.correlation = cv::findTransformECC(
+        templ, image, W, cv::MOTION_HOMOGRAPHY,
+        cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, iterations, epsilon),
+        cv::noArray(), o.blur);
+  } catch (const cv::Exception&) {
+    return out;  // did not converge
+  }
+  cv::Matx33d Wd;
+  W.convertTo(cv::Mat(3, 3, CV_64F, Wd.val), CV_64F);
+  out.H = K.inv() * Wd * S.inv();
+  out.H *= 1.0 / out.H(2, 2);
+  out.ok = std::isfinite(out.correlation);
+  return out;
+}
+
+}  // namespace
+
+FaceAlignment align_face(const WorkpieceModel& model, const cv::Mat& grey,
+                         const cv::Matx33d& H_init, const AlignOptions& o) {
+  FaceAlignment out;
+  out.H = H_init;
+  if (model.face_image.empty() || grey.empty() || grey.type() != CV_8UC1) return out;
   // The image around the face only (ECC filters and differentiates all of its input).
   std::vector<cv::Point2f> corners;
   for (const auto& q : model.face_corners())
@@ -47,21 +84,22 @@ FaceAlignment align_face(const WorkpieceModel& model, const cv::Mat& grey,
       (cv::boundingRect(corners) + cv::Size(2 * o.roi_margin_px, 2 * o.roi_margin_px) -
        cv::Point(o.roi_margin_px, o.roi_margin_px)) &
       cv::Rect(0, 0, grey.cols, grey.rows);
-  if (roi.width < templ.cols / 2 || roi.height < templ.rows / 2) return out;
-  const cv::Matx33d T(1, 0, -roi.x, 0, 1, -roi.y, 0, 0, 1), Ti(1, 0, roi.x, 0, 1, roi.y, 0, 0, 1);
-  cv::Mat W(cv::Matx33f(T * H_init * S));
-  try {
-    out.correlation =
-        cv::findTransformECC(templ, grey(roi), W, cv::MOTION_HOMOGRAPHY,
-                             cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS,
-                                              o.max_iterations, o.epsilon),
-                             cv::noArray(), o.blur);
-  } catch (const cv::Exception&) {
-    return out;  // did not converge
+  if (roi.width < 16 || roi.height < 16) return out;
+  const cv::Matx33d T(1, 0, -roi.x, 0, 1, -roi.y, 0, 0, 1);
+  cv::Matx33d H = T * H_init;
+  // Coarse to fine: half resolution first (a wider basin, a quarter of the pixels), where a
+  // candidate that is not the workpiece is given up early.
+  const double size_px = std::sqrt(cv::contourArea(corners));
+  if (size_px >= 4 * 24) {
+    const Level coarse = ecc_at(model, grey(roi), H, 0.5, o.coarse_iterations, 1e-4, o);
+    out.correlation = coarse.correlation;
+    if (!coarse.ok || coarse.correlation < o.min_correlation - o.coarse_slack) return out;
+    H = coarse.H;
   }
-  cv::Matx33d Wd;
-  W.convertTo(cv::Mat(3, 3, CV_64F, Wd.val), CV_64F);
-  out.H = Ti * Wd * S.inv();
+  const Level fine = ecc_at(model, grey(roi), H, 1.0, o.max_iterations, o.epsilon, o);
+  out.correlation = fine.correlation;
+  if (!fine.ok) return out;
+  out.H = T.inv() * fine.H;
   out.H *= 1.0 / out.H(2, 2);
   // Far from the start: ECC locked onto something else.
   double moved = 0;
@@ -70,8 +108,7 @@ FaceAlignment align_face(const WorkpieceModel& model, const cv::Mat& grey,
     const cv::Point2d b = apply(out.H, 1000.0 * q.x, 1000.0 * q.y);
     moved = std::max(moved, cv::norm(a - b));
   }
-  out.ok = std::isfinite(out.correlation) && out.correlation >= o.min_correlation &&
-           moved <= o.max_shift * std::sqrt(static_cast<double>(fw) * fh);
+  out.ok = out.correlation >= o.min_correlation && moved <= o.max_shift * size_px;
   return out;
 }
 

@@ -126,8 +126,10 @@ std::optional<cv::Point2f> edge_centre(const cv::Mat& grey_left, const Detection
 struct AlignOptions {
   double margin = 0.06;          // fraction of the face left out at each side (its edges)
   int roi_margin_px = 10;        // image margin around the predicted outline
-  int max_iterations = 40;       // ECC iterations
-  double epsilon = 1e-5;         // ECC stops when the correlation gains less
+  int coarse_iterations = 15;    // ECC iterations at half resolution (faces >= 48 px)
+  double coarse_slack = 0.25;    // half resolution correlation below min - slack: rejected
+  int max_iterations = 15;       // ECC iterations at full resolution
+  double epsilon = 1e-4;         // ECC stops when the correlation gains less
   int blur = 3;                  // ECC's Gaussian pre-filter (px, odd)
   double min_correlation = 0.7;  // less: not the workpiece (or not aligned)
   double max_shift = 0.5;        // a corner moving farther (x the face's size in px): rejected

@@ -59,6 +59,7 @@ void locate(benchmark::State& state, sg::features::Detector det, sg::features::D
     sum.stereo += t.stereo;
     sum.centre += t.centre;
     sum.pose += t.pose;
+    sum.align += t.align;
     found = r.found ? 1 : 0;
   }
   const double n = static_cast<double>(state.iterations());
@@ -69,6 +70,7 @@ void locate(benchmark::State& state, sg::features::Detector det, sg::features::D
   state.counters["stereo_ms"] = sum.stereo / n;
   state.counters["centre_ms"] = sum.centre / n;
   state.counters["pose_ms"] = sum.pose / n;
+  state.counters["align_ms"] = sum.align / n;
   state.counters["found"] = found;
 }
 

@@ -64,6 +64,9 @@ int main(int argc, char** argv) {
   app.add_option("--min-votes", lo.recognise.min_votes, "Hough votes of a candidate");
   app.add_option("--min-inliers", lo.recognise.min_inliers, "homography inliers of an instance");
   app.add_option("--min-correlation", lo.align.min_correlation, "ECC correlation of the face");
+  app.add_option("--ecc-iterations", lo.align.max_iterations, "ECC iterations");
+  app.add_option("--ecc-epsilon", lo.align.epsilon, "ECC stop on correlation gain");
+  app.add_option("--max-clusters", lo.recognise.max_clusters, "Hough candidates tried");
   float hessian = lo.extractor.surf.hessian_threshold;
   app.add_option("--hessian", hessian, "SURF Hessian threshold (model and scenes)");
   app.add_flag("--json", json, "JSON output");
