@@ -20,6 +20,7 @@
 
 #include "calib/stereo_calibration.hpp"
 #include "command.hpp"
+#include "length_arg.hpp"
 #include "target/hand_eye.hpp"
 #include "target/locator.hpp"
 
@@ -30,18 +31,6 @@ struct LocateArgs {
   int threads = 1;
   bool json = false;
 };
-
-double metres(const std::string& s, const char* what) {
-  double v = 0;
-  char unit[8] = {0};
-  if (std::sscanf(s.c_str(), "%lf%7s", &v, unit) >= 1) {
-    const std::string u(unit);
-    if (u == "m") return v;
-    if (u == "mm") return v / 1000.0;
-  }
-  throw sg::cli::Failure(
-      std::string("--") + what + " '" + s + "': give a length with a unit (m, mm)", 2);
-}
 
 nlohmann::json vec(const cv::Vec3d& v) {
   return {v[0], v[1], v[2]};
@@ -111,8 +100,8 @@ void run(const LocateArgs& a) {
   if (left.empty()) throw sg::cli::Failure("cannot read image " + a.left, 2);
   if (right.empty()) throw sg::cli::Failure("cannot read image " + a.right, 2);
   sg::target::LocateOptions opt;
-  opt.z_min = metres(a.z_min, "z-min");
-  opt.z_max = metres(a.z_max, "z-max");
+  opt.z_min = sg::cli::length_arg(a.z_min, "z-min");
+  opt.z_max = sg::cli::length_arg(a.z_max, "z-max");
   opt.threads = a.threads;
   sg::target::LocateResult r;
   try {

@@ -17,6 +17,7 @@
 #include <sstream>
 
 #include "command.hpp"
+#include "length_arg.hpp"
 #include "target/sim_reference.hpp"
 #include "target/workpiece_model.hpp"
 
@@ -29,18 +30,6 @@ struct ModelArgs {
   std::string grasp_xyz = "0,0,0", grasp_rpy = "0,0,0";
   bool sim_part = false, json = false;
 };
-
-double length_m(const std::string& s, const char* what) {
-  double v = 0;
-  char unit[8] = {0};
-  if (std::sscanf(s.c_str(), "%lf%7s", &v, unit) >= 1) {
-    const std::string u(unit);
-    if (u == "m") return v;
-    if (u == "mm") return v / 1000.0;
-  }
-  throw sg::cli::Failure(
-      std::string("--") + what + " '" + s + "': give a length with a unit (e.g. 90mm, 0.09m)", 2);
-}
 
 std::vector<double> numbers(const std::string& s, size_t n, const char* what) {
   std::vector<double> v;
@@ -91,9 +80,9 @@ void run(const ModelArgs& a) {
       if (a.width.empty() || a.height.empty())
         throw sg::cli::Failure("--width and --height (face size with a unit) are required", 2);
       sg::target::ModelSpec spec;
-      spec.face_width = length_m(a.width, "width");
-      spec.face_height = length_m(a.height, "height");
-      spec.thickness = length_m(a.thickness, "thickness");
+      spec.face_width = sg::cli::length_arg(a.width, "width");
+      spec.face_height = sg::cli::length_arg(a.height, "height");
+      spec.thickness = sg::cli::length_arg(a.thickness, "thickness", true);
       spec.detector = *det;
       spec.descriptor = *des;
       spec.T_obj_grasp = grasp;

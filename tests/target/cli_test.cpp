@@ -133,7 +133,7 @@ TEST_F(LocateCli, BadFilesGiveOneClearLine) {
     EXPECT_NE(r.out.find(c.expect), std::string::npos) << r.out;
     EXPECT_LT(std::count(r.out.begin(), r.out.end(), '\n'), 3) << r.out;
   }
-  const auto bad = run("model create --out " + path("x.yaml") + " --width 9cm --height 60mm " +
+  const auto bad = run("model create --out " + path("x.yaml") + " --width 9in --height 60mm " +
                        path("left.png"));
   EXPECT_NE(bad.status, 0);
   EXPECT_NE(bad.out.find("width"), std::string::npos) << bad.out;
