@@ -1,7 +1,7 @@
 // `stereograsp locate`: the workpiece's 6-D pose and grasp in one stereo pair.
 //
 //   stereograsp locate --calib stereo.yaml --handeye handeye.yaml --model part.yaml LEFT RIGHT
-//       [--z-min 0.4m --z-max 1.2m] [--threads 2] --json
+//       [--z-min 0.4m --z-max 1.2m] [--threads 2] [--upsample 1.5] --json
 //
 // JSON (best instance at top level, every instance in "instances"): found, position_cam (m),
 // quaternion_cam (w x y z), position_base, quaternion_base, grasp_base {position, quaternion},
@@ -29,6 +29,7 @@ namespace {
 struct LocateArgs {
   std::string calib, handeye, model, left, right, z_min = "0.4m", z_max = "1.2m";
   int threads = 1;
+  double upsample = sg::target::LocateOptions{}.upsample;
   bool json = false;
 };
 
@@ -103,6 +104,7 @@ void run(const LocateArgs& a) {
   opt.z_min = sg::cli::length_arg(a.z_min, "z-min");
   opt.z_max = sg::cli::length_arg(a.z_max, "z-max");
   opt.threads = a.threads;
+  opt.upsample = a.upsample;
   sg::target::LocateResult r;
   try {
     sg::target::Locator loc(std::move(model), calib, he.T_base_cam, opt);
@@ -153,6 +155,9 @@ void add_locate(CLI::App& app) {
   c->add_option("--z-min", args->z_min, "nearest working depth (e.g. 0.4m)");
   c->add_option("--z-max", args->z_max, "farthest working depth (e.g. 1.2m)");
   c->add_option("--threads", args->threads, "1, or 2 (right image on a second thread)");
+  c->add_option("--upsample", args->upsample,
+                "left image resampled by this before feature extraction (1: off; 1..4)")
+      ->check(CLI::Range(1.0, 4.0));
   c->add_flag("--json", args->json, "JSON output");
   c->callback([args] { run(*args); });
 }

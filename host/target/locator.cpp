@@ -40,6 +40,7 @@ struct Locator::Impl {
   stereo::Rectifier rectifier;
   features::Extractor extractor;
   stereo::RegionMatchOptions region;
+  cv::Mat upsampled;  // the resampled left image (reused buffer)
 
   Impl(WorkpieceModel m, const calib::StereoCalibration& c, const cv::Affine3d& T, LocateOptions o)
       : model(std::move(m)),
@@ -66,6 +67,8 @@ Locator::Locator(WorkpieceModel model, const calib::StereoCalibration& calib,
     throw std::invalid_argument("locate: the workpiece model has no (or inconsistent) keypoints");
   if (calib.K1.empty() || calib.K2.empty() || calib.image_size.area() == 0)
     throw std::invalid_argument("locate: the calibration has no intrinsics or image size");
+  if (!(options.upsample >= 1.0) || options.upsample > 4.0)
+    throw std::invalid_argument("locate: upsample must be within 1..4");
   if (!(options.z_min > 0) || !(options.z_max > options.z_min))
     throw std::invalid_argument("locate: depth range needs 0 < z_min < z_max");
   impl_ = std::make_unique<Impl>(std::move(model), calib, T_base_cam, std::move(options));
@@ -111,7 +114,22 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right) {
   const cv::Mat left_rect = rectify_grey(s.maps_left, left);
   tm.rectify = ms_since(t0);
   t0 = Clock::now();
-  const features::Features f = s.extractor.extract(left_rect);
+  features::Features f;
+  if (o.upsample > 1.0) {
+    // SURF's finest filter (9 px) is coarse for a face of 60-100 px: resampled, the image shows
+    // it the finer texture (seen: 73 % -> 98 % of the parts found at 1.5x, BENCHMARKS.md).
+    const double k = o.upsample;
+    cv::resize(left_rect, s.upsampled, {}, k, k, cv::INTER_LINEAR);
+    f = s.extractor.extract(s.upsampled);
+    // Pixel centres: x = (x_k + 0.5) / k - 0.5.
+    const float inv = static_cast<float>(1.0 / k);
+    for (auto& kp : f.keypoints) {
+      kp.pt = (kp.pt + cv::Point2f(0.5f, 0.5f)) * inv - cv::Point2f(0.5f, 0.5f);
+      kp.size *= inv;
+    }
+  } else {
+    f = s.extractor.extract(left_rect);
+  }
   tm.features = ms_since(t0);
   res.features = static_cast<int>(f.keypoints.size());
   t0 = Clock::now();

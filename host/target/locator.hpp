@@ -33,6 +33,7 @@ struct LocateOptions {
   double max_reprojection_px = 8.0;       // RMS; more: ambiguous
   double max_centre_disagreement = 0.35;  // edge centre vs feature centroid, / sqrt(outline area)
   int threads = 1;                        // 2: the right image is prepared on a second thread
+  double upsample = 1.5;  // left image resampled by this before feature extraction (1: off)
 };
 
 struct Instance {

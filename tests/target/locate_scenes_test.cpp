@@ -49,8 +49,8 @@ TEST(Recognise, NothingInNoise) {
 
 // Generated scenes at 0.45-0.65 m. Checked: no false detection anywhere (with and without the
 // workpiece); over the detections the accuracy (position <= 1 mm RMS, orientation
-// <= 0.5 deg RMS) and no single one beyond 2 mm or 1 deg; at least 6 of the 8 parts found (the
-// issue's 95 % is not reached by SURF_FREAK yet, see BENCHMARKS.md).
+// <= 0.5 deg RMS) and no single one beyond 2 mm or 1 deg; all 8 parts found (the full benchmark,
+// BENCHMARKS.md, finds 98 %).
 TEST(LocateScenes, GroundTruthOnGeneratedScenes) {
   const Fixture& fx = fixture();
   const auto rig = sg::sim::default_rig();
@@ -89,7 +89,7 @@ TEST(LocateScenes, GroundTruthOnGeneratedScenes) {
     detected += s.detected;
   }
   EXPECT_EQ(parts, 8);
-  EXPECT_GE(detected, 6);
+  EXPECT_GE(detected, 8);
   ASSERT_GT(detected, 0);
   EXPECT_LE(std::sqrt(pos_sq / detected), 0.001);
   EXPECT_LE(std::sqrt(rot_sq / detected) * 180 / CV_PI, 0.5);
