@@ -113,6 +113,10 @@ CellConfig load_cell_config(const std::filesystem::path& file) {
   read_number(dn, "daemon", "camera_timeout_s", d.camera_timeout_s, where);
   read_number(dn, "daemon", "status_period_s", d.status_period_s, where);
   read_string(dn, "daemon", "log", d.log, where);
+  int track = d.track ? 1 : 0;
+  read_number(dn, "daemon", "track", track, where);
+  check_range(track, 0, 1, "daemon.track", where);
+  d.track = track != 0;
   d.log = resolve(dir, d.log);
   check_range(d.queue_depth, 1, 64, "daemon.queue_depth", where);
   check_range(d.camera_timeout_s, 0.05, 600.0, "daemon.camera_timeout_s", where);

@@ -10,7 +10,7 @@
 //   cell:   { stable_frames: 3, stable_position_m: 0.004, stable_rotation_deg: 2.0,
 //             lost_frames: 15, approach_m: 0.05, retreat_m: 0.04, speed: 1.0,
 //             grasp_timeout_s: 30, max_attempts: 3, cycles: 0 }      cycles 0 = run until stopped
-//   daemon: { queue_depth: 2, camera_timeout_s: 2.0, status_period_s: 1.0, log: "" }
+//   daemon: { queue_depth: 2, camera_timeout_s: 2.0, status_period_s: 1.0, log: "", track: 1 }
 //   sim:    { max_frames: 0 }            sim camera: stop delivering after this many frames
 //
 // Put comments on lines of their own (FileStorage reads "x  # y" as the string "x  # y").
@@ -46,6 +46,7 @@ struct DaemonSettings {
   double camera_timeout_s = 2.0;  // no frame this long: the camera has stopped; reopen it
   double status_period_s = 1.0;   // status line on stdout
   std::string log;                // structured log file; empty = stderr
+  bool track = true;              // search the next pair around the last part found only
 };
 
 struct CellConfig {

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "daemon/capture_thread.hpp"
 #include "daemon/link_keeper.hpp"
@@ -336,6 +337,7 @@ RunReport CellDaemon::run(const std::atomic<bool>& stop) {
   auto status_t = t0;
   cap.start();
   m.link.get();
+  cv::Rect track;  // search region of the next pair (raw left pixels); empty: the whole image
   while (!stop) {
     if (cap.fatal()) {
       m.report.fatal = cap.fatal_error();
@@ -358,7 +360,7 @@ RunReport CellDaemon::run(const std::atomic<bool>& stop) {
     target::LocateResult r;
     const auto tl = Clock::now();
     try {
-      r = m.deps.locator->locate(f->left, f->right);
+      r = m.deps.locator->locate(f->left, f->right, track);
     } catch (const std::exception& e) {
       m.log.error("locate_error", {{"frame", f->index}, {"error", e.what()}});
       continue;
@@ -371,6 +373,15 @@ RunReport CellDaemon::run(const std::atomic<bool>& stop) {
                         std::pair{"pose", st.pose}, std::pair{"align", st.align}})
       m.metrics.add(std::string("locate.") + k, v);
     ++m.report.frames_processed;
+    // Tracking: the next pair is searched around this one's best instance only (a lost part
+    // brings back the whole image on the pair after).
+    track = cv::Rect();
+    if (m.cfg.daemon.track && r.found) {
+      const cv::Rect b = cv::boundingRect(r.instances.front().outline_px);
+      const int grow = std::max(48, static_cast<int>(0.6 * std::max(b.width, b.height)));
+      track = cv::Rect(b.x - grow, b.y - grow, b.width + 2 * grow, b.height + 2 * grow) &
+              cv::Rect(0, 0, f->left.cols, f->left.rows);
+    }
     m.on_result(*f, r);
   }
   cap.stop();

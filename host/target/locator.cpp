@@ -85,6 +85,10 @@ const LocateOptions& Locator::options() const {
 }
 
 LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right) {
+  return locate(left, right, cv::Rect());
+}
+
+LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv::Rect& region) {
   Impl& s = *impl_;
   const LocateOptions& o = s.opt;
   if (left.empty() || right.empty() || left.depth() != CV_8U || right.depth() != CV_8U)
@@ -114,21 +118,41 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right) {
   const cv::Mat left_rect = rectify_grey(s.maps_left, left);
   tm.rectify = ms_since(t0);
   t0 = Clock::now();
-  features::Features f;
-  if (o.upsample > 1.0) {
-    // SURF's finest filter (9 px) is coarse for a face of 60-100 px: resampled, the image shows
-    // it the finer texture (seen: 73 % -> 98 % of the parts found at 1.5x, BENCHMARKS.md).
-    const double k = o.upsample;
-    cv::resize(left_rect, s.upsampled, {}, k, k, cv::INTER_LINEAR);
-    f = s.extractor.extract(s.upsampled);
-    // Pixel centres: x = (x_k + 0.5) / k - 0.5.
-    const float inv = static_cast<float>(1.0 / k);
-    for (auto& kp : f.keypoints) {
-      kp.pt = (kp.pt + cv::Point2f(0.5f, 0.5f)) * inv - cv::Point2f(0.5f, 0.5f);
-      kp.size *= inv;
+  // The search area in rectified pixels: the rectified region's bounding box.
+  const cv::Rect full(0, 0, left_rect.cols, left_rect.rows);
+  cv::Rect area = full;
+  if (!region.empty()) {
+    std::vector<cv::Point2f> edge;
+    for (int i = 0; i <= 4; ++i) {
+      const float a = static_cast<float>(i) / 4.f;
+      const float x0 = static_cast<float>(region.x), y0 = static_cast<float>(region.y);
+      const float x1 = static_cast<float>(region.br().x), y1 = static_cast<float>(region.br().y);
+      edge.insert(edge.end(), {{x0 + a * (x1 - x0), y0},
+                               {x0 + a * (x1 - x0), y1},
+                               {x0, y0 + a * (y1 - y0)},
+                               {x1, y0 + a * (y1 - y0)}});
     }
+    area = cv::boundingRect(s.rectifier.rectify_left_points(edge)) & full;
+    const int min_side = static_cast<int>(std::ceil(40.0 / o.upsample));
+    if (area.width < min_side || area.height < min_side) area = full;
+  }
+  res.searched = area;
+  features::Features f;
+  // SURF's finest filter (9 px) is coarse for a face of 60-100 px: resampled, the image shows it
+  // the finer texture (seen: 73 % -> 98 % of the parts found at 1.5x, BENCHMARKS.md).
+  const double k = o.upsample;
+  if (k > 1.0) {
+    cv::resize(left_rect(area), s.upsampled, {}, k, k, cv::INTER_LINEAR);
+    f = s.extractor.extract(s.upsampled);
   } else {
-    f = s.extractor.extract(left_rect);
+    f = s.extractor.extract(left_rect(area));
+  }
+  // Back to rectified pixels (pixel centres: x = (x_k + 0.5) / k - 0.5, then the area's offset).
+  const float inv = static_cast<float>(1.0 / k);
+  const cv::Point2f off(static_cast<float>(area.x), static_cast<float>(area.y));
+  for (auto& kp : f.keypoints) {
+    kp.pt = (kp.pt + cv::Point2f(0.5f, 0.5f)) * inv - cv::Point2f(0.5f, 0.5f) + off;
+    kp.size *= inv;
   }
   tm.features = ms_since(t0);
   res.features = static_cast<int>(f.keypoints.size());

@@ -65,6 +65,7 @@ struct LocateResult {
   std::vector<Instance> instances;  // best first (most inliers)
   StageTimings timings_ms;
   int features = 0, matches = 0;      // left keypoints, ratio-test matches to the model
+  cv::Rect searched;  // the rectified left image area the features came from
   std::vector<std::string> rejected;  // why each rejected candidate was rejected, in order
 };
 
@@ -80,6 +81,10 @@ class Locator {
   // Raw (distorted) 8-bit BGR or grey images of the calibration's size; throws
   // std::invalid_argument otherwise. Finding nothing is a result (found = false), not an error.
   LocateResult locate(const cv::Mat& left, const cv::Mat& right);
+  // Tracking: features are extracted only inside `region` (raw left image pixels, e.g. the last
+  // instance's outline_px bounding box grown by a margin); every other stage as above. An empty
+  // region, or one too small for the detector, is the whole image.
+  LocateResult locate(const cv::Mat& left, const cv::Mat& right, const cv::Rect& region);
 
   const WorkpieceModel& model() const;
   const LocateOptions& options() const;

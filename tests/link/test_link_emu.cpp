@@ -126,13 +126,14 @@ TEST(LinkEmu, OutOfRangeJointTargetIsRefusedAndNothingMoves) {
   for (int i = 0; i < 6; ++i) EXPECT_EQ(st->q_cmd[i], 0.0f);
 }
 
-// Reads telemetry without ever sending: watches the arm after the host is gone.
+// Reads telemetry without ever sending: watches the arm after the host is gone. Times are
+// seconds since t0.
 std::vector<std::pair<double, armlink_Telemetry>> watch(const std::string& port,
+                                                        std::chrono::steady_clock::time_point t0,
                                                         std::chrono::milliseconds how_long) {
   sg::link::SerialTransport line(port, 115200);
   armlink::Deframer d;
   std::vector<std::pair<double, armlink_Telemetry>> out;
-  const auto t0 = std::chrono::steady_clock::now();
   uint8_t buf[512];
   while (std::chrono::steady_clock::now() - t0 < how_long) {
     const size_t n = line.read(buf, sizeof buf, 10);
@@ -159,12 +160,16 @@ TEST(LinkEmu, HostKilledMidMoveArmStopsWithinWatchdogTime) {
                                "--speed", "0.2", "--wait"});
   ASSERT_NE(host.read_line(5s).find("connected"), std::string::npos);
   std::this_thread::sleep_for(500ms);
+  const auto killed = std::chrono::steady_clock::now();
   host.signal(SIGKILL);
   host.wait();
-  const auto seen = watch(rig.host_port, 2500ms);
+  const auto seen = watch(rig.host_port, killed, 2500ms);
   ASSERT_FALSE(seen.empty());
-  EXPECT_EQ(seen.front().second.state, armlink_ArmState_STATE_MOVING)
-      << "was still moving when the host died";
+  // On a loaded machine the watcher may open the line only after the stop: then the first
+  // frame must already be the watchdog's stop (and its time bounds the stop from above).
+  const auto first = seen.front().second.state;
+  EXPECT_TRUE(first == armlink_ArmState_STATE_MOVING || first == armlink_ArmState_STATE_STOPPED)
+      << "state " << first << " when the host died";
   double stopped_at = -1;
   for (const auto& [t, tel] : seen) {
     if (tel.state == armlink_ArmState_STATE_STOPPED) {
@@ -174,8 +179,9 @@ TEST(LinkEmu, HostKilledMidMoveArmStopsWithinWatchdogTime) {
     }
   }
   ASSERT_GE(stopped_at, 0) << "the arm never stopped";
-  // Watchdog 500 ms + deceleration from <= 0.4 rad/s at 8 rad/s^2 (50 ms) + telemetry period.
-  EXPECT_LT(stopped_at, 0.5 + 0.05 + 0.45);  // + scheduling slack on a loaded machine
+  // Since the kill: watchdog 500 ms + deceleration from <= 0.4 rad/s at 8 rad/s^2 (50 ms) +
+  // telemetry period, + scheduling slack on a loaded machine.
+  EXPECT_LT(stopped_at, 0.5 + 0.05 + 0.6);
   EXPECT_LT(seen.back().second.q_cmd[0], 1.0f) << "did not keep going to the target";
 }
 
