@@ -95,4 +95,38 @@ TEST(LocateScenes, GroundTruthOnGeneratedScenes) {
   EXPECT_LE(std::sqrt(rot_sq / detected) * 180 / CV_PI, 0.5);
 }
 
+// Tracking: a search region around the part (raw left pixels) finds it as the whole image does,
+// with features from that region only; a region away from it finds nothing.
+TEST(LocateScenes, SearchRegionTracksThePart) {
+  const Fixture& fx = fixture();
+  const auto rig = sg::sim::default_rig();
+  const sg::sim::StereoRenderer renderer(rig, fx.tex);
+  sg::target::Locator loc(fx.model, rig);
+  sg::sim::SceneOptions so;
+  so.min_distance = 0.45;
+  so.max_distance = 0.6;
+  so.min_clutter = so.max_clutter = 0;
+  const sg::sim::SimScene scene = sg::sim::generate_scene(rig, *fx.tex, so, 7001);
+  const auto pair = renderer.render(scene, 0, 2);
+  const auto whole = loc.locate(pair.left, pair.right);
+  ASSERT_TRUE(whole.found);
+  const cv::Rect b = cv::boundingRect(whole.instances[0].outline_px);
+  const cv::Rect around(b.x - 40, b.y - 40, b.width + 80, b.height + 80);
+  const auto tracked = loc.locate(pair.left, pair.right, around);
+  ASSERT_TRUE(tracked.found);
+  EXPECT_LT(tracked.searched.area(), whole.searched.area() / 4);
+  EXPECT_LT(tracked.features, whole.features);
+  const auto e = sg::target::score_scene(tracked, scene);
+  ASSERT_EQ(e.detected, 1);
+  EXPECT_LT(e.errors[0].position_m, 0.002);
+  EXPECT_LT(e.errors[0].rotation_rad * 180 / CV_PI, 1.0);
+  // The same size of region in the opposite corner of the image.
+  const cv::Point centre = (b.tl() + b.br()) / 2;
+  const int x = centre.x < pair.left.cols / 2 ? pair.left.cols - around.width - 1 : 0;
+  const int y = centre.y < pair.left.rows / 2 ? pair.left.rows - around.height - 1 : 0;
+  const auto away = loc.locate(pair.left, pair.right, cv::Rect(x, y, around.width, around.height));
+  EXPECT_FALSE(away.found);
+  EXPECT_NE(away.reason, sg::target::Reason::none);
+}
+
 }  // namespace

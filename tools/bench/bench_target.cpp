@@ -1,9 +1,14 @@
 // bench_target: Locator::locate on one generated stereo pair (640x480, workpiece at ~0.5 m),
-// per method (surf_freak, orb_orb, sift_sift) and thread count (1, 2). Counters: mean ms per
-// stage (rectify, features, match, homography, stereo, centre, pose) and found (0/1).
+// per method (surf_freak, orb_orb, sift_sift), thread count (1, 2) and mode (0: the whole image,
+// 1: tracking, features only around the instance a first full locate found, as the daemon does).
+// Counters: mean ms per stage (rectify, features, match, homography, stereo, centre, pose, align)
+// and found (0/1).
 #include <benchmark/benchmark.h>
 
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
 
 #include <map>
 #include <memory>
@@ -46,10 +51,19 @@ void locate(benchmark::State& state, sg::features::Detector det, sg::features::D
   opt.threads = threads;
   sg::target::Locator loc(sg::target::build_sim_model(s.tex, s.part, spec), s.rig,
                           cv::Affine3d::Identity(), opt);
+  cv::Rect region;
+  if (state.range(1) == 1) {
+    const auto first = loc.locate(s.pair.left, s.pair.right);
+    if (first.found) {
+      const cv::Rect b = cv::boundingRect(first.instances.front().outline_px);
+      const int grow = std::max(48, static_cast<int>(0.6 * std::max(b.width, b.height)));
+      region = cv::Rect(b.x - grow, b.y - grow, b.width + 2 * grow, b.height + 2 * grow);
+    }
+  }
   sg::target::StageTimings sum;
   int found = 0;
   for (auto _ : state) {
-    const auto r = loc.locate(s.pair.left, s.pair.right);
+    const auto r = loc.locate(s.pair.left, s.pair.right, region);
     benchmark::DoNotOptimize(r.found);
     const auto& t = r.timings_ms;
     sum.rectify += t.rectify;
@@ -84,9 +98,27 @@ void BM_Locate_Sift(benchmark::State& s) {
   locate(s, sg::features::Detector::sift, sg::features::Descriptor::sift);
 }
 
-BENCHMARK(BM_Locate_SurfFreak)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_Locate_Orb)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_Locate_Sift)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Locate_SurfFreak)
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Args({1, 1})
+    ->Args({2, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_Locate_Orb)
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Args({1, 1})
+    ->Args({2, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_Locate_Sift)
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Args({1, 1})
+    ->Args({2, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 

@@ -42,3 +42,5 @@ daemon:
   camera_timeout_s: 2.0
   status_period_s: 1.0
   log: ""
+  # 1: search the next pair only around the part last found (the whole image when lost)
+  track: 1
