@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 namespace sg::stereo {
 
@@ -52,6 +53,53 @@ struct Peak {
   double curvature = 0;  // -d2(score)/dd2 at the peak (per px^2)
 };
 
+// ZNCC of `templ` (win x win) with each of the n windows of `strip` (win x (n - 1 + win)), what
+// cv::matchTemplate's TM_CCOEFF_NORMED gives, computed directly: for one row of windows its
+// set-up costs more than the sums (0 where a window or the template has no variance).
+void zncc_row(const cv::Mat& strip, const cv::Mat& templ, int n, std::vector<float>& out) {
+  const int win = templ.rows;
+  const double npix = double(win) * win;
+  double tsum = 0, tsq = 0;
+  for (int r = 0; r < win; ++r)
+    for (int c = 0; c < win; ++c) {
+      const double t = templ.at<float>(r, c);
+      tsum += t;
+      tsq += t * t;
+    }
+  const double tmean = tsum / npix, tnorm = std::sqrt(std::max(0.0, tsq - tsum * tmean));
+  // Column sums of the strip, then windows by a running sum.
+  const int cols = strip.cols;
+  std::vector<double> cs(static_cast<size_t>(cols), 0.0), cq(static_cast<size_t>(cols), 0.0);
+  for (int r = 0; r < win; ++r) {
+    const float* row = strip.ptr<float>(r);
+    for (int c = 0; c < cols; ++c) {
+      cs[static_cast<size_t>(c)] += row[c];
+      cq[static_cast<size_t>(c)] += double(row[c]) * row[c];
+    }
+  }
+  out.assign(static_cast<size_t>(n), 0.f);
+  double ws = 0, wq = 0;
+  for (int c = 0; c < win; ++c) {
+    ws += cs[static_cast<size_t>(c)];
+    wq += cq[static_cast<size_t>(c)];
+  }
+  for (int i = 0; i < n; ++i) {
+    if (i > 0) {
+      ws += cs[static_cast<size_t>(i + win - 1)] - cs[static_cast<size_t>(i - 1)];
+      wq += cq[static_cast<size_t>(i + win - 1)] - cq[static_cast<size_t>(i - 1)];
+    }
+    double cross = 0;
+    for (int r = 0; r < win; ++r) {
+      const float* t = templ.ptr<float>(r);
+      const float* w = strip.ptr<float>(r) + i;
+      for (int c = 0; c < win; ++c) cross += double(t[c]) * w[c];
+    }
+    const double wvar = wq - ws * ws / npix;
+    const double den = std::sqrt(std::max(0.0, wvar)) * tnorm;
+    out[static_cast<size_t>(i)] = den > 1e-9 ? static_cast<float>((cross - tmean * ws) / den) : 0.f;
+  }
+}
+
 // Searches along the row of `pt` in `search`, for the window of `templ_img` around `pt`.
 // dir = +1: candidates x = pt.x - d (left -> right); dir = -1: x = pt.x + d (right -> left).
 Peak search_row(const cv::Mat& templ_img, const cv::Mat& search, cv::Point2f pt, double dlo,
@@ -79,9 +127,9 @@ Peak search_row(const cv::Mat& templ_img, const cv::Mat& search, cv::Point2f pt,
   }
   const float cx = static_cast<float>(pt.x - dir * (dlo + dhi) / 2.0);
   cv::getRectSubPix(search, {n - 1 + win, win}, {cx, pt.y}, strip);
-  cv::Mat res;
-  cv::matchTemplate(strip, templ, res, cv::TM_CCOEFF_NORMED);
-  const float* s = res.ptr<float>(0);
+  std::vector<float> res;
+  zncc_row(strip, templ, n, res);
+  const float* s = res.data();
   int k = 0;
   for (int i = 1; i < n; ++i)
     if (s[i] > s[k]) k = i;
@@ -119,6 +167,10 @@ RegionMatch RegionMatcher::match(cv::Point2f left) const {
 RegionMatch RegionMatcher::match(cv::Point2f left, double disparity_guess) const {
   return match_range(left, std::max(opt_.min_disparity, disparity_guess - opt_.search_radius),
                      std::min(opt_.max_disparity, disparity_guess + opt_.search_radius));
+}
+
+RegionMatch RegionMatcher::match_between(cv::Point2f left, double dlo, double dhi) const {
+  return match_range(left, std::max(opt_.min_disparity, dlo), std::min(opt_.max_disparity, dhi));
 }
 
 RegionMatch RegionMatcher::match_range(cv::Point2f pt, double dlo, double dhi) const {

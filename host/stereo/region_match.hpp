@@ -50,6 +50,8 @@ class RegionMatcher {
   RegionMatch match(cv::Point2f left) const;
   // Searches disparity_guess +- search_radius (clipped to the full range).
   RegionMatch match(cv::Point2f left, double disparity_guess) const;
+  // Searches [dlo, dhi] (clipped to the full range): epipolar limits narrower than the options'.
+  RegionMatch match_between(cv::Point2f left, double dlo, double dhi) const;
 
   const RegionMatchOptions& options() const { return opt_; }
 

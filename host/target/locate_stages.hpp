@@ -46,6 +46,8 @@ struct RectifyMaps {
 };
 // Raw 8-bit BGR or grey image -> rectified CV_8UC1 (grey conversion first: a third of the remap).
 cv::Mat rectify_grey(const RectifyMaps& maps, const cv::Mat& image);
+// The same, only `rows` of the output filled (the rest 0): the rows a tracked part covers.
+cv::Mat rectify_grey(const RectifyMaps& maps, const cv::Mat& image, const cv::Range& rows);
 
 struct RecogniseOptions {
   float ratio = 0.8f;            // Lowe's ratio test ...
@@ -99,14 +101,16 @@ struct StereoCounts {
 };
 
 // Region matching (ZNCC along the row) of every inlier keypoint, the disparity search range set
-// by the depth range [z_min, z_max] (epipolar limits); the disparity predicted by the homography's
-// A spread sample of up to 16 points is searched over the whole range; the disparity plane fitted
-// to it guides the search of the rest (+- RegionMatchOptions::search_radius), and matches more
-// than 1.5 px off that plane are dropped.
+// by the depth range [z_min, z_max] (epipolar limits). With the baseline given, the range is
+// narrowed further to the depth the homography's scale implies (its larger singular value is
+// f / z whatever the face's tilt), -25 % / +30 %. A spread sample of up to 16 points is searched
+// over that range; the disparity plane fitted to it guides the search of the rest
+// (+- RegionMatchOptions::search_radius), and matches more than 1.5 px off that plane are dropped.
 std::vector<StereoObservation> stereo_in_region(const stereo::RegionMatcher& matcher,
                                                 const features::Features& image,
                                                 const Detection& detection,
-                                                StereoCounts* counts = nullptr);
+                                                StereoCounts* counts = nullptr,
+                                                double baseline_m = 0);
 
 // Region matching of a 9 x 7 grid over the face's inside, through the detection's homography
 // (after dense alignment): the points between the keypoints (model_index -1). The disparity

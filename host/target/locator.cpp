@@ -102,24 +102,8 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv
   StageTimings& tm = res.timings_ms;
   const auto t_start = Clock::now();
 
-  // Right image: rectified and prepared for region matching, on a second thread if allowed.
-  double right_ms = 0;
-  auto prepare_right = [&]() {
-    const auto t0 = Clock::now();
-    cv::Mat r = rectify_grey(s.maps_right, right);
-    right_ms = ms_since(t0);
-    return r;
-  };
-  std::future<cv::Mat> right_future;
-  cv::Mat right_rect;
-  if (o.threads >= 2) right_future = std::async(std::launch::async, prepare_right);
-
-  auto t0 = Clock::now();
-  const cv::Mat left_rect = rectify_grey(s.maps_left, left);
-  tm.rectify = ms_since(t0);
-  t0 = Clock::now();
   // The search area in rectified pixels: the rectified region's bounding box.
-  const cv::Rect full(0, 0, left_rect.cols, left_rect.rows);
+  const cv::Rect full(0, 0, s.calib.image_size.width, s.calib.image_size.height);
   cv::Rect area = full;
   if (!region.empty()) {
     std::vector<cv::Point2f> edge;
@@ -136,6 +120,26 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv
     const int min_side = static_cast<int>(std::ceil(40.0 / o.upsample));
     if (area.width < min_side || area.height < min_side) area = full;
   }
+  // Rectified rows are the same in both images: only the area's rows (+ the ECC and region
+  // matching margins) are rectified, in both.
+  const cv::Range rows(std::max(0, area.y - 24), std::min(full.height, area.br().y + 24));
+
+  // Right image: rectified and prepared for region matching, on a second thread if allowed.
+  double right_ms = 0;
+  auto prepare_right = [&]() {
+    const auto t0 = Clock::now();
+    cv::Mat r = rectify_grey(s.maps_right, right, rows);
+    right_ms = ms_since(t0);
+    return r;
+  };
+  std::future<cv::Mat> right_future;
+  cv::Mat right_rect;
+  if (o.threads >= 2) right_future = std::async(std::launch::async, prepare_right);
+
+  auto t0 = Clock::now();
+  const cv::Mat left_rect = rectify_grey(s.maps_left, left, rows);
+  tm.rectify = ms_since(t0);
+  t0 = Clock::now();
   res.searched = area;
   features::Features f;
   // SURF's finest filter (9 px) is coarse for a face of 60-100 px: resampled, the image shows it
@@ -206,7 +210,7 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv
       }
       t0 = Clock::now();
       StereoCounts counts;
-      std::vector<StereoObservation> st = stereo_in_region(matcher, f, d, &counts);
+      std::vector<StereoObservation> st = stereo_in_region(matcher, f, d, &counts, s.cam.baseline);
       if (dense) {
         // The aligned face also gives points between the keypoints to match along the rows.
         const std::vector<StereoObservation> g = stereo_on_face_grid(matcher, s.model, d, st);

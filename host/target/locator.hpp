@@ -65,7 +65,7 @@ struct LocateResult {
   std::vector<Instance> instances;  // best first (most inliers)
   StageTimings timings_ms;
   int features = 0, matches = 0;      // left keypoints, ratio-test matches to the model
-  cv::Rect searched;  // the rectified left image area the features came from
+  cv::Rect searched;                  // the rectified left image area the features came from
   std::vector<std::string> rejected;  // why each rejected candidate was rejected, in order
 };
 

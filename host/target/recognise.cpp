@@ -38,9 +38,25 @@ RectifyMaps RectifyMaps::from(const calib::StereoCalibration& calib, bool right_
 }
 
 cv::Mat rectify_grey(const RectifyMaps& maps, const cv::Mat& image) {
-  cv::Mat g = image, out;
+  return rectify_grey(maps, image, cv::Range(0, maps.map1.rows));
+}
+
+cv::Mat rectify_grey(const RectifyMaps& maps, const cv::Mat& image, const cv::Range& rows) {
+  cv::Mat g = image;
   if (image.channels() == 3) cv::cvtColor(image, g, cv::COLOR_BGR2GRAY);
-  cv::remap(g, out, maps.map1, maps.map2, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+  const cv::Range r(std::clamp(rows.start, 0, maps.map1.rows),
+                    std::clamp(rows.end, 0, maps.map1.rows));
+  cv::Mat out;
+  if (r.start == 0 && r.end == maps.map1.rows) {
+    cv::remap(g, out, maps.map1, maps.map2, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+    return out;
+  }
+  out = cv::Mat::zeros(maps.map1.size(), CV_8UC1);
+  if (r.end > r.start) {
+    cv::Mat band = out.rowRange(r);  // remap writes into the band (same size and type)
+    cv::remap(g, band, maps.map1.rowRange(r), maps.map2.rowRange(r), cv::INTER_LINEAR,
+              cv::BORDER_CONSTANT);
+  }
   return out;
 }
 
@@ -262,6 +278,7 @@ std::vector<Detection> recognise(const WorkpieceModel& model, const features::Fe
   const std::vector<std::vector<int>> clusters = hough_clusters(model, image, matches, options);
   if (clusters.empty()) reason = Reason::too_few_inliers;
   int tried = 0;
+  std::vector<std::vector<int>> tried_sets;
   for (const auto& cluster_all : clusters) {
     if (static_cast<int>(out.size()) >= options.max_instances || tried >= options.max_clusters)
       break;
@@ -269,6 +286,14 @@ std::vector<Detection> recognise(const WorkpieceModel& model, const features::Fe
     for (int i : cluster_all)
       if (!used[static_cast<size_t>(i)]) cluster.push_back(i);
     if (static_cast<int>(cluster.size()) < options.min_votes) continue;
+    // Neighbouring bins share most of their votes (each match votes for 16): a candidate whose
+    // votes all lie in one tried before gives the same homography.
+    std::sort(cluster.begin(), cluster.end());
+    bool seen = false;
+    for (const auto& t : tried_sets)
+      seen = seen || std::includes(t.begin(), t.end(), cluster.begin(), cluster.end());
+    if (seen) continue;
+    tried_sets.push_back(cluster);
     ++tried;
     // Matches already explained by an accepted instance take no part in the next one.
     std::vector<cv::Point2f> q1, q2;

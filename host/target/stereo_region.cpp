@@ -41,8 +41,30 @@ bool fit_disparity_plane(const std::vector<stereo::RegionMatch>& m, cv::Vec3d& a
 
 std::vector<StereoObservation> stereo_in_region(const stereo::RegionMatcher& matcher,
                                                 const features::Features& image,
-                                                const Detection& detection, StereoCounts* counts) {
+                                                const Detection& detection, StereoCounts* counts,
+                                                double baseline_m) {
   const auto& in = detection.inliers;
+  double dlo = matcher.options().min_disparity, dhi = matcher.options().max_disparity;
+  if (baseline_m > 0) {
+    // d = f B / z and s_max = f / (1000 z) px per face mm: d = 1000 B s_max.
+    const cv::Vec3d c = detection.H * cv::Vec3d(0, 0, 1);
+    const double w = c[2];
+    const cv::Matx22d J((detection.H(0, 0) - c[0] * detection.H(2, 0) / w) / w,
+                        (detection.H(0, 1) - c[0] * detection.H(2, 1) / w) / w,
+                        (detection.H(1, 0) - c[1] * detection.H(2, 0) / w) / w,
+                        (detection.H(1, 1) - c[1] * detection.H(2, 1) / w) / w);
+    cv::Matx21d sv;
+    cv::SVD::compute(J, sv, cv::SVD::NO_UV);
+    const double d = 1000.0 * baseline_m * sv(0);
+    if (std::isfinite(d) && d > 0) {
+      dlo = std::max(dlo, 0.75 * d);
+      dhi = std::min(dhi, 1.3 * d);
+    }
+    if (!(dhi > dlo)) {  // the prediction lies outside the depth range: keep the full range
+      dlo = matcher.options().min_disparity;
+      dhi = matcher.options().max_disparity;
+    }
+  }
   std::vector<stereo::RegionMatch> res(in.size());
   auto at = [&](size_t i) { return image.keypoints[static_cast<size_t>(in[i].queryIdx)].pt; };
   std::vector<bool> done(in.size(), false);
@@ -51,7 +73,7 @@ std::vector<StereoObservation> stereo_in_region(const stereo::RegionMatcher& mat
   const size_t sample = std::min<size_t>(in.size(), 16);
   for (size_t k = 0; k < sample; ++k) {
     const size_t i = k * in.size() / sample;
-    res[i] = matcher.match(at(i));
+    res[i] = matcher.match_between(at(i), dlo, dhi);
     res[i].left = at(i);
     done[i] = true;
   }
@@ -60,7 +82,8 @@ std::vector<StereoObservation> stereo_in_region(const stereo::RegionMatcher& mat
   for (size_t i = 0; i < in.size(); ++i) {
     if (done[i]) continue;
     const cv::Point2f p = at(i);
-    res[i] = guided ? matcher.match(p, abc[0] * p.x + abc[1] * p.y + abc[2]) : matcher.match(p);
+    res[i] = guided ? matcher.match(p, abc[0] * p.x + abc[1] * p.y + abc[2])
+                    : matcher.match_between(p, dlo, dhi);
     res[i].left = p;
   }
   std::vector<StereoObservation> out;
