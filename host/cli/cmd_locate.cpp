@@ -6,9 +6,9 @@
 // JSON (best instance at top level, every instance in "instances"): found, position_cam (m),
 // quaternion_cam (w x y z), position_base, quaternion_base, grasp_base {position, quaternion},
 // inliers, stereo_points, reprojection_px, sigma_position_m, sigma_rotation_deg, centre_px,
-// timings_ms {rectify, features, match, homography, stereo, centre, pose, align, total}. Nothing
-// found: found false with reason no_match | too_few_inliers | ambiguous | out_of_depth_range, exit
-// 0.
+// correlation (ECC of the aligned face), timings_ms {rectify, features, match, homography, stereo,
+// centre, pose, align, total}, rejected (one line per candidate turned down, why). Nothing found:
+// found false with reason no_match | too_few_inliers | ambiguous | out_of_depth_range, exit 0.
 #include <opencv2/imgcodecs.hpp>
 
 #include <nlohmann/json.hpp>
@@ -74,7 +74,8 @@ nlohmann::json instance_json(const sg::target::Instance& in) {
           {"reprojection_px", in.reprojection_px},
           {"sigma_position_m", vec(in.sigma_position)},
           {"sigma_rotation_deg", vec(in.sigma_rotation * (180.0 / CV_PI))},
-          {"centre_px", {in.centre_px.x, in.centre_px.y}}};
+          {"centre_px", {in.centre_px.x, in.centre_px.y}},
+          {"correlation", in.correlation}};
 }
 
 void run(const LocateArgs& a) {
@@ -123,6 +124,7 @@ void run(const LocateArgs& a) {
   for (const auto& in : r.instances) j["instances"].push_back(instance_json(in));
   j["features"] = r.features;
   j["matches"] = r.matches;
+  j["rejected"] = r.rejected;
   j["timings_ms"] = {{"rectify", t.rectify}, {"features", t.features},
                      {"match", t.match},     {"homography", t.homography},
                      {"stereo", t.stereo},   {"centre", t.centre},
