@@ -133,6 +133,9 @@ int main(int argc, char** argv) {
           std::fprintf(stderr, "  [%.2f mm %.3f deg]", e.position_m * 1e3,
                        e.rotation_rad * 180 / CV_PI);
         if (!r.found) std::fprintf(stderr, "  reason %s", sg::target::to_string(r.reason));
+        for (const auto& in : r.instances)
+          std::fprintf(stderr, "  sigma %.2f mm %.3f deg", cv::norm(in.sigma_position) * 1e3,
+                       cv::norm(in.sigma_rotation) * 180 / CV_PI);
         const auto& tm = r.timings_ms;
         std::fprintf(stderr,
                      "  feat %d match %d  ms: rect %.1f feat %.1f match %.1f H %.1f st %.1f c %.1f "
