@@ -182,6 +182,11 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv
     const stereo::RegionMatcher matcher(left_rect, right_rect, s.region);
     tm.stereo += ms_since(t0);
     int cand = 0;
+    // A candidate turned down: the reason for found = false, and a line for the user.
+    auto reject = [&](Reason r, const std::string& what) {
+      why = r;
+      res.rejected.push_back("candidate " + std::to_string(cand) + ": " + what);
+    };
     for (const Detection& det : dets) {
       ++cand;
       // Dense alignment of the face in the left image: verifies the detection (a wrong
@@ -194,10 +199,8 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv
         left_al = align_face(s.model, left_rect, det.H, o.align);
         tm.align += ms_since(t0);
         if (!left_al.ok) {
-          why = Reason::ambiguous;
-          res.rejected.push_back("candidate " + std::to_string(cand) +
-                                 ": face not aligned in the left image (correlation " +
-                                 std::to_string(left_al.correlation) + ")");
+          reject(Reason::ambiguous, "face not aligned in the left image (correlation " +
+                                        std::to_string(left_al.correlation) + ")");
           continue;
         }
         d.H = left_al.H;
@@ -218,11 +221,10 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv
       }
       tm.stereo += ms_since(t0);
       if (static_cast<int>(st.size()) < o.min_stereo_points) {
-        why = counts.out_of_range * 2 > counts.tried ? Reason::out_of_depth_range
-                                                     : Reason::too_few_inliers;
-        res.rejected.push_back("candidate " + std::to_string(cand) + ": " +
-                               std::to_string(st.size()) + " stereo points (need " +
-                               std::to_string(o.min_stereo_points) + ")");
+        reject(counts.out_of_range * 2 > counts.tried ? Reason::out_of_depth_range
+                                                      : Reason::too_few_inliers,
+               std::to_string(st.size()) + " stereo points (need " +
+                   std::to_string(o.min_stereo_points) + ")");
         continue;
       }
       t0 = Clock::now();
@@ -238,8 +240,7 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv
       PoseEstimate pe = estimate_pose(s.model, d, st, lp, li, s.cam);
       tm.pose += ms_since(t0);
       if (!pe.ok) {
-        why = Reason::ambiguous;
-        res.rejected.push_back("candidate " + std::to_string(cand) + ": no pose from the points");
+        reject(Reason::ambiguous, "no pose from the points");
         continue;
       }
       if (dense) {
@@ -248,19 +249,15 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv
             align_face(s.model, right_rect, right_homography(d.H, st), o.align);
         tm.align += ms_since(t0);
         if (!right_al.ok) {
-          why = Reason::ambiguous;
-          res.rejected.push_back("candidate " + std::to_string(cand) +
-                                 ": face not aligned in the right image (correlation " +
-                                 std::to_string(right_al.correlation) + ")");
+          reject(Reason::ambiguous, "face not aligned in the right image (correlation " +
+                                        std::to_string(right_al.correlation) + ")");
           continue;
         }
         t0 = Clock::now();
         const PoseEstimate dp = refine_pose_dense(s.model, d.H, right_al.H, s.cam, pe);
         tm.pose += ms_since(t0);
         if (!dp.ok) {
-          why = Reason::ambiguous;
-          res.rejected.push_back("candidate " + std::to_string(cand) +
-                                 ": the two aligned faces fit no rigid pose");
+          reject(Reason::ambiguous, "the two aligned faces fit no rigid pose");
           continue;
         }
         pe.T_rect_obj = dp.T_rect_obj;
@@ -275,9 +272,8 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv
       }
       const double z = pe.T_rect_obj.translation()[2];
       if (z < o.z_min || z > o.z_max) {
-        why = Reason::out_of_depth_range;
-        res.rejected.push_back("candidate " + std::to_string(cand) + ": depth " +
-                               std::to_string(z) + " m outside the working range");
+        reject(Reason::out_of_depth_range,
+               "depth " + std::to_string(z) + " m outside the working range");
         continue;
       }
       const double size_px = std::sqrt(std::max(1.0, cv::contourArea(d.outline)));
@@ -285,11 +281,9 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv
       const double check = centre ? std::hypot(centre->x - fc.x, centre->y - fc.y) : 0.0;
       if (pe.plane_rms_m > o.max_plane_rms || pe.reprojection_px > o.max_reprojection_px ||
           check > o.max_centre_disagreement * size_px) {
-        why = Reason::ambiguous;
-        res.rejected.push_back("candidate " + std::to_string(cand) + ": plane rms " +
-                               std::to_string(pe.plane_rms_m) + " m, reprojection " +
-                               std::to_string(pe.reprojection_px) + " px, centre check " +
-                               std::to_string(check) + " px");
+        reject(Reason::ambiguous, "plane rms " + std::to_string(pe.plane_rms_m) +
+                                      " m, reprojection " + std::to_string(pe.reprojection_px) +
+                                      " px, centre check " + std::to_string(check) + " px");
         continue;
       }
       Instance in;

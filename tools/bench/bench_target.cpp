@@ -98,27 +98,16 @@ void BM_Locate_Sift(benchmark::State& s) {
   locate(s, sg::features::Detector::sift, sg::features::Descriptor::sift);
 }
 
-BENCHMARK(BM_Locate_SurfFreak)
-    ->Args({1, 0})
-    ->Args({2, 0})
-    ->Args({1, 1})
-    ->Args({2, 1})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
-BENCHMARK(BM_Locate_Orb)
-    ->Args({1, 0})
-    ->Args({2, 0})
-    ->Args({1, 1})
-    ->Args({2, 1})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
-BENCHMARK(BM_Locate_Sift)
-    ->Args({1, 0})
-    ->Args({2, 0})
-    ->Args({1, 1})
-    ->Args({2, 1})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+// Threads 1 and 2, each over the whole image and tracking.
+void modes(benchmark::internal::Benchmark* b) {
+  for (int track : {0, 1})
+    for (int threads : {1, 2}) b->Args({threads, track});
+  b->Unit(benchmark::kMillisecond)->UseRealTime();
+}
+
+BENCHMARK(BM_Locate_SurfFreak)->Apply(modes);
+BENCHMARK(BM_Locate_Orb)->Apply(modes);
+BENCHMARK(BM_Locate_Sift)->Apply(modes);
 
 }  // namespace
 
