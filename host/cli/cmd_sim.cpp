@@ -73,15 +73,19 @@ void run_rig(const SimArgs& a) {
     std::printf("wrote %s (default simulated rig, baseline %.4f m)\n", a.out.c_str(), c.baseline());
 }
 
-void run_scene(const SimArgs& a) {
-  const auto calib = rig_of(a);
-  make_dir(a.out);
-  std::shared_ptr<const sg::sim::TextureSet> tex;
+// The texture set --textures names (the bundled one when empty); a bad folder is a usage error.
+std::shared_ptr<const sg::sim::TextureSet> textures_of(const SimArgs& a) {
   try {
-    tex = std::make_shared<const sg::sim::TextureSet>(a.textures);
+    return std::make_shared<const sg::sim::TextureSet>(a.textures);
   } catch (const std::exception& e) {
     throw sg::cli::Failure(e.what(), 2);
   }
+}
+
+void run_scene(const SimArgs& a) {
+  const auto calib = rig_of(a);
+  make_dir(a.out);
+  const auto tex = textures_of(a);
   const sg::sim::StereoRenderer renderer(calib, tex);
   sg::sim::SceneOptions opt;
   opt.random_workpieces = a.workpieces;
@@ -139,12 +143,7 @@ void run_boards(const SimArgs& a) {
   } catch (const std::exception& e) {
     throw sg::cli::Failure(e.what(), 2);
   }
-  std::shared_ptr<const sg::sim::TextureSet> tex;
-  try {
-    tex = std::make_shared<const sg::sim::TextureSet>(a.textures);
-  } catch (const std::exception& e) {
-    throw sg::cli::Failure(e.what(), 2);
-  }
+  const auto tex = textures_of(a);
   const sg::sim::StereoRenderer renderer(calib, tex);
   sg::sim::BoardViewOptions vo;
   vo.noise_sigma = a.noise;

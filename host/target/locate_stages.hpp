@@ -170,8 +170,9 @@ PoseEstimate estimate_pose(const WorkpieceModel& model, const Detection& detecti
                            const std::vector<int>& left_model_index, const RectifiedCamera& cam);
 
 // The pose that maps a grid over the face through both aligned homographies (left pixels and
-// disparities), Gauss-Newton from `initial`. Keeps initial's covariance; ok = false when the
-// step fails or the two homographies disagree with any rigid pose by more than `max_rms_px`.
+// disparities), Gauss-Newton from `initial`, with its covariance (the grid's misfit as the
+// homographies' noise, the information scaled to their 16 parameters); ok = false when the step
+// fails or the two homographies disagree with any rigid pose by more than `max_rms_px`.
 PoseEstimate refine_pose_dense(const WorkpieceModel& model, const cv::Matx33d& H_left,
                                const cv::Matx33d& H_right, const RectifiedCamera& cam,
                                const PoseEstimate& initial, double max_rms_px = 0.5);

@@ -261,6 +261,7 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv
           continue;
         }
         pe.T_rect_obj = dp.T_rect_obj;
+        pe.covariance = dp.covariance;
         // The inlier keypoints' left reprojection under the final pose.
         double sq = 0;
         for (size_t i = 0; i < lp.size(); ++i) {

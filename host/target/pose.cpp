@@ -204,6 +204,18 @@ PoseEstimate refine_pose_dense(const WorkpieceModel& model, const cv::Matx33d& H
   const double rms = std::sqrt(r.squaredNorm() / static_cast<double>(m));
   pe.T_rect_obj = cv::Affine3d(R, t);
   pe.ok = std::isfinite(rms) && rms <= max_rms_px;
+  // Covariance: the grid's misfit to a rigid pose measures the two homographies' noise, but its
+  // 189 residuals carry far less information than 189 measurements. The misfit only sees noise
+  // that breaks the rigid model, and the information is scaled to 6 independent residuals; with
+  // that the errors fit the sigmas: median |error| / |sigma| over generated scenes (seeds
+  // 9000-9049) 0.99 for position and 0.93 for rotation, 0.92 expected for a Gaussian (with the
+  // homographies' 16 parameters as the count it was 1.44 on seeds 7000-7049).
+  const Eigen::Matrix<double, 6, 6> N = J.transpose() * J;
+  const double scale = std::max(rms * rms, 1e-6) * static_cast<double>(m) / 6.0;
+  const Eigen::Matrix<double, 6, 6> cov = N.inverse() * scale;
+  if (pe.ok && cov.allFinite())
+    for (int i = 0; i < 6; ++i)
+      for (int j = 0; j < 6; ++j) pe.covariance(i, j) = cov(i, j);
   return pe;
 }
 

@@ -34,11 +34,9 @@ uint32_t symbol_address(const std::filesystem::path& elf, const std::string& nam
 }
 
 TEST(FaultReportOnQemu, FaultBeforeTheResetIsReportedAtTheNextBoot) {
-  if (const std::string why = sg::test::qemu_missing(); !why.empty()) GTEST_SKIP() << why;
-  const auto elf = sg::test::firmware_elf("armfw.elf");
-  if (!std::filesystem::exists(elf))
-    GTEST_SKIP() << "SKIPPED: firmware ELF not found at " << elf
-                 << " (build the stm32f4 preset, or set SG_FIRMWARE_ELF)";
+  std::filesystem::path elf;
+  if (const std::string why = sg::test::guest_missing("armfw.elf", elf); !why.empty())
+    GTEST_SKIP() << why;
   const uint32_t addr = symbol_address(elf, "armfw_fault_record");
   if (addr == 0)
     GTEST_SKIP() << "SKIPPED: arm-none-eabi-nm could not locate armfw_fault_record in " << elf;

@@ -51,11 +51,8 @@ CliResult run_cli(const std::string& args) {
 class FirmwareOnQemu : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (const std::string why = sg::test::qemu_missing(); !why.empty()) GTEST_SKIP() << why;
-    elf_ = sg::test::firmware_elf("armfw.elf");
-    if (!std::filesystem::exists(elf_))
-      GTEST_SKIP() << "SKIPPED: firmware ELF not found at " << elf_
-                   << " (build the stm32f4 preset, or set SG_FIRMWARE_ELF)";
+    if (const std::string why = sg::test::guest_missing("armfw.elf", elf_); !why.empty())
+      GTEST_SKIP() << why;
     start({});
   }
 

@@ -17,11 +17,9 @@ namespace {
 using namespace std::chrono_literals;
 
 TEST(GraspOnQemu, ApproachGripRetreatEndsAboveTheTargetHoldingThePart) {
-  if (const std::string why = sg::test::qemu_missing(); !why.empty()) GTEST_SKIP() << why;
-  const auto elf = sg::test::firmware_elf("armfw.elf");
-  if (!std::filesystem::exists(elf))
-    GTEST_SKIP() << "SKIPPED: firmware ELF not found at " << elf
-                 << " (build the stm32f4 preset, or set SG_FIRMWARE_ELF)";
+  std::filesystem::path elf;
+  if (const std::string why = sg::test::guest_missing("armfw.elf", elf); !why.empty())
+    GTEST_SKIP() << why;
   sg::test::QemuMachine m(elf);
   sg::test::SerialRelay relay(m.serial_fd());
   ASSERT_TRUE(relay.wait_ready(10s).has_value());

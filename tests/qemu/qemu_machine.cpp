@@ -31,6 +31,14 @@ std::string qemu_missing() {
   return "SKIPPED: qemu-system-arm not found on PATH (tools/setup installs it)";
 }
 
+std::string guest_missing(const std::string& name, std::filesystem::path& elf) {
+  if (std::string why = qemu_missing(); !why.empty()) return why;
+  elf = firmware_elf(name);
+  if (std::filesystem::exists(elf)) return {};
+  return "SKIPPED: firmware ELF not found at " + elf.string() +
+         " (build the stm32f4 preset, or set SG_FIRMWARE_ELF)";
+}
+
 namespace {
 
 std::filesystem::path make_temp_dir() {

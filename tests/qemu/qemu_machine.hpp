@@ -34,6 +34,10 @@ std::filesystem::path firmware_elf(const std::string& name);
 // Empty when qemu-system-arm is on PATH, else a message for GTEST_SKIP.
 std::string qemu_missing();
 
+// Empty when QEMU and the firmware ELF `name` are there (elf set to its path), else a message
+// for GTEST_SKIP naming what is missing.
+std::string guest_missing(const std::string& name, std::filesystem::path& elf);
+
 class QemuMachine {
  public:
   // Starts qemu-system-arm -M netduinoplus2 -kernel elf with USART1 on a unix socket and

@@ -9,11 +9,9 @@
 namespace {
 
 TEST(BoardSelftestOnQemu, EveryBringUpCheckPassesAcrossAFaultReset) {
-  if (const std::string why = sg::test::qemu_missing(); !why.empty()) GTEST_SKIP() << why;
-  const auto elf = sg::test::firmware_elf("armfw-selftest.elf");
-  if (!std::filesystem::exists(elf))
-    GTEST_SKIP() << "SKIPPED: " << elf
-                 << " not found (build the stm32f4 preset, or set SG_FIRMWARE_ELF)";
+  std::filesystem::path elf;
+  if (const std::string why = sg::test::guest_missing("armfw-selftest.elf", elf); !why.empty())
+    GTEST_SKIP() << why;
   const sg::test::GuestRun r = sg::test::run_semihosting_guest(elf, std::chrono::seconds(60));
   EXPECT_EQ(r.status, 0) << r.output;  // the number of failed checks; 100+ = never reached stage 2
   EXPECT_EQ(r.output.find("FAIL"), std::string::npos) << r.output;
@@ -28,11 +26,9 @@ namespace {
 // armfw-bench.elf solves the IK of 24 poses in float on the Cortex-M4 (every branch) and
 // reports the largest FK(IK) position error it measured there.
 TEST(KinematicsOnTheMcu, EveryIkBranchReproducesThePoseInFloat) {
-  if (const std::string why = sg::test::qemu_missing(); !why.empty()) GTEST_SKIP() << why;
-  const auto elf = sg::test::firmware_elf("armfw-bench.elf");
-  if (!std::filesystem::exists(elf))
-    GTEST_SKIP() << "SKIPPED: " << elf
-                 << " not found (build the stm32f4 preset, or set SG_FIRMWARE_ELF)";
+  std::filesystem::path elf;
+  if (const std::string why = sg::test::guest_missing("armfw-bench.elf", elf); !why.empty())
+    GTEST_SKIP() << why;
   const sg::test::GuestRun r = sg::test::run_semihosting_guest(elf, std::chrono::seconds(120));
   ASSERT_EQ(r.status, 0) << r.output;
   const std::string key = "check ik_fk_residual_max_um_float ";

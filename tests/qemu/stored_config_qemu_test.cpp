@@ -40,11 +40,8 @@ std::vector<uint8_t> config_record(const armfw::ArmConfig& cfg) {
 class StoredConfigOnQemu : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (const std::string why = sg::test::qemu_missing(); !why.empty()) GTEST_SKIP() << why;
-    elf_ = sg::test::firmware_elf("armfw.elf");
-    if (!std::filesystem::exists(elf_))
-      GTEST_SKIP() << "SKIPPED: firmware ELF not found at " << elf_
-                   << " (build the stm32f4 preset, or set SG_FIRMWARE_ELF)";
+    if (const std::string why = sg::test::guest_missing("armfw.elf", elf_); !why.empty())
+      GTEST_SKIP() << why;
     file_ = std::filesystem::temp_directory_path() /
             ("sg-config-record-" + std::to_string(::getpid()) + ".bin");
   }

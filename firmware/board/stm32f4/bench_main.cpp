@@ -16,6 +16,7 @@
 #include "armlink.pb.h"
 #include "board/stm32f4/clock.hpp"
 #include "board/stm32f4/registers.hpp"
+#include "board/stm32f4/semihost.hpp"
 #include "codec/frame.hpp"
 #include "codec/packet.hpp"
 #include "core/arm_config.hpp"
@@ -41,21 +42,8 @@ uint32_t stack_used_bytes() {
   return uint32_t(reinterpret_cast<uintptr_t>(&__stack_top) - reinterpret_cast<uintptr_t>(p));
 }
 
-int semihost(int op, const void* arg) {
-  register int r0 asm("r0") = op;
-  register const void* r1 asm("r1") = arg;
-  asm volatile("bkpt 0xAB" : "+r"(r0) : "r"(r1) : "memory");
-  return r0;
-}
-void put(const char* s) {
-  semihost(0x04, s);
-}
-[[noreturn]] void exit_with(uint32_t code) {
-  const uint32_t block[2] = {0x20026u, code};
-  semihost(0x20, block);
-  for (;;) {
-  }
-}
+using armfw_board::semihost::exit_with;
+using armfw_board::semihost::put;
 
 // A memory barrier on each side keeps the timed work between the two SysTick reads.
 inline uint32_t now() {

@@ -14,27 +14,14 @@
 #include "board/stm32f4/fault_record.hpp"
 #include "board/stm32f4/pwm.hpp"
 #include "board/stm32f4/registers.hpp"
+#include "board/stm32f4/semihost.hpp"
 #include "board/stm32f4/systick.hpp"
 #include "board/stm32f4/usart.hpp"
 
 namespace {
 
-// ---- semihosting (ARM "Semihosting for AArch32 and AArch64", SYS_WRITE0 / SYS_EXIT_EXTENDED)
-int semihost(int op, const void* arg) {
-  register int r0 asm("r0") = op;
-  register const void* r1 asm("r1") = arg;
-  asm volatile("bkpt 0xAB" : "+r"(r0) : "r"(r1) : "memory");
-  return r0;
-}
-void put(const char* s) {
-  semihost(0x04, s);
-}
-[[noreturn]] void exit_with(uint32_t code) {
-  const uint32_t block[2] = {0x20026u /* ADP_Stopped_ApplicationExit */, code};
-  semihost(0x20, block);
-  for (;;) {
-  }
-}
+using armfw_board::semihost::exit_with;
+using armfw_board::semihost::put;
 
 uint32_t g_failed = 0;
 void check(bool ok, const char* what) {
