@@ -73,10 +73,14 @@ cv::Vec3f TextureSet::sample(const std::string& name, double u, double v,
   const int l0 = static_cast<int>(std::floor(lod));
   const int l1 = std::min(l0 + 1, static_cast<int>(m.levels.size()) - 1);
   const float t = static_cast<float>(lod - l0);
+  // cv::pyrDown centres texel j of the next level on texel 2j of this one, so level l's
+  // coordinate is u / 2^l + (1 - 2^-l) / 2, not u / 2^l (that shifted coarse levels by up to a
+  // texel and a half towards +u, +v: a far part's texture sat off its geometry).
   const double s0 = std::ldexp(1.0, -l0), s1 = std::ldexp(1.0, -l1);
-  cv::Vec3f c = bilinear(m.levels[static_cast<size_t>(l0)], u * s0, v * s0);
+  const double o0 = 0.5 * (1 - s0), o1 = 0.5 * (1 - s1);
+  cv::Vec3f c = bilinear(m.levels[static_cast<size_t>(l0)], u * s0 + o0, v * s0 + o0);
   if (t > 0 && l1 != l0)
-    c = c * (1 - t) + bilinear(m.levels[static_cast<size_t>(l1)], u * s1, v * s1) * t;
+    c = c * (1 - t) + bilinear(m.levels[static_cast<size_t>(l1)], u * s1 + o1, v * s1 + o1) * t;
   return c;
 }
 

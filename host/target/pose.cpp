@@ -208,8 +208,8 @@ PoseEstimate refine_pose_dense(const WorkpieceModel& model, const cv::Matx33d& H
   // 189 residuals carry far less information than 189 measurements. The misfit only sees noise
   // that breaks the rigid model, and the information is scaled to 6 independent residuals; with
   // that the errors fit the sigmas: median |error| / |sigma| over generated scenes (seeds
-  // 9000-9049) 0.99 for position and 0.93 for rotation, 0.92 expected for a Gaussian (with the
-  // homographies' 16 parameters as the count it was 1.44 on seeds 7000-7049).
+  // 9000-9049) 0.68 for position and 0.96 for rotation, 0.92 expected for a Gaussian (with the
+  // homographies' 16 parameters as the count it was about 1.5 on seeds 7000-7049).
   const Eigen::Matrix<double, 6, 6> N = J.transpose() * J;
   const double scale = std::max(rms * rms, 1e-6) * static_cast<double>(m) / 6.0;
   const Eigen::Matrix<double, 6, 6> cov = N.inverse() * scale;
