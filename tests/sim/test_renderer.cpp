@@ -7,11 +7,14 @@
 
 #include <cstdio>
 #include <memory>
+#include <random>
+#include <string>
 
 #include "sim/chessboard_views.hpp"
 #include "sim/default_rig.hpp"
 #include "sim/renderer.hpp"
 #include "sim/scene_generator.hpp"
+#include "sim/textures.hpp"
 
 namespace sg::sim {
 
@@ -82,6 +85,38 @@ TEST(Renderer, ImagesHaveTheCalibrationSizeAndShowTheScene) {
   cv::projectPoints(std::vector<cv::Point3d>{cv::Point3d(s.objects[0].T_cam_obj.translation())},
                     cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), rig.K1, rig.D1, px);
   EXPECT_TRUE(cv::Rect(0, 0, 640, 480).contains(cv::Point(px[0])));
+}
+
+namespace {
+
+// Mean |difference| between the texture at mip level 1 and the 2x2 texel box average of level 0
+// taken `shift` texels along u from the same point.
+double level1_vs_box(const TextureSet& tex, const std::string& name, double shift) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> uv(20.0, 400.0);
+  double sum = 0;
+  const int n = 4000;
+  for (int i = 0; i < n; ++i) {
+    const double u = uv(rng), v = uv(rng);
+    const cv::Vec3f coarse = tex.sample(name, u, v, 2.0);  // exactly level 1
+    cv::Vec3f box(0, 0, 0);
+    for (double du : {-0.5, 0.5})
+      for (double dv : {-0.5, 0.5}) box += tex.sample(name, u + shift + du, v + dv, 1.0) * 0.25f;
+    sum += cv::norm(coarse - box, cv::NORM_L1);
+  }
+  return sum / n;
+}
+
+}  // namespace
+
+// A coarse mip level shows the texture where the fine one does: no offset fits it better than
+// zero (sampled half a texel off, a far part's texture sat beside its geometry).
+TEST(Textures, CoarseMipLevelsStayOnTheFineOnes) {
+  const TextureSet tex;
+  for (const std::string& name : tex.names()) {
+    const double at0 = level1_vs_box(tex, name, 0.0);
+    for (double s : {-1.0, -0.5, 0.5, 1.0}) EXPECT_LT(at0, level1_vs_box(tex, name, s)) << name;
+  }
 }
 
 }  // namespace sg::sim
