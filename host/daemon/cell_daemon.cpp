@@ -8,7 +8,6 @@
 #include <thread>
 
 #include <opencv2/calib3d.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include "daemon/capture_thread.hpp"
 #include "daemon/link_keeper.hpp"
@@ -376,12 +375,8 @@ RunReport CellDaemon::run(const std::atomic<bool>& stop) {
     // Tracking: the next pair is searched around this one's best instance only (a lost part
     // brings back the whole image on the pair after).
     track = cv::Rect();
-    if (m.cfg.daemon.track && r.found) {
-      const cv::Rect b = cv::boundingRect(r.instances.front().outline_px);
-      const int grow = std::max(48, static_cast<int>(0.6 * std::max(b.width, b.height)));
-      track = cv::Rect(b.x - grow, b.y - grow, b.width + 2 * grow, b.height + 2 * grow) &
-              cv::Rect(0, 0, f->left.cols, f->left.rows);
-    }
+    if (m.cfg.daemon.track && r.found)
+      track = target::tracking_region(r.instances.front(), f->left.size());
     m.on_result(*f, r);
   }
   cap.stop();

@@ -77,9 +77,7 @@ FaceAlignment align_face(const WorkpieceModel& model, const cv::Mat& grey,
   out.H = H_init;
   if (model.face_image.empty() || grey.empty() || grey.type() != CV_8UC1) return out;
   // The image around the face only (ECC filters and differentiates all of its input).
-  std::vector<cv::Point2f> corners;
-  for (const auto& q : model.face_corners())
-    corners.push_back(cv::Point2f(apply(H_init, 1000.0 * q.x, 1000.0 * q.y)));
+  const std::vector<cv::Point2f> corners = face_outline(model, H_init);
   const cv::Rect roi =
       (cv::boundingRect(corners) + cv::Size(2 * o.roi_margin_px, 2 * o.roi_margin_px) -
        cv::Point(o.roi_margin_px, o.roi_margin_px)) &
@@ -103,11 +101,9 @@ FaceAlignment align_face(const WorkpieceModel& model, const cv::Mat& grey,
   out.H *= 1.0 / out.H(2, 2);
   // Far from the start: ECC locked onto something else.
   double moved = 0;
-  for (const auto& q : model.face_corners()) {
-    const cv::Point2d a = apply(H_init, 1000.0 * q.x, 1000.0 * q.y);
-    const cv::Point2d b = apply(out.H, 1000.0 * q.x, 1000.0 * q.y);
-    moved = std::max(moved, cv::norm(a - b));
-  }
+  const std::vector<cv::Point2f> done = face_outline(model, out.H);
+  for (size_t i = 0; i < done.size(); ++i)
+    moved = std::max(moved, double(cv::norm(done[i] - corners[i])));
   out.ok = out.correlation >= o.min_correlation && moved <= o.max_shift * size_px;
   return out;
 }
@@ -115,28 +111,11 @@ FaceAlignment align_face(const WorkpieceModel& model, const cv::Mat& grey,
 cv::Matx33d right_homography(const cv::Matx33d& H_left,
                              const std::vector<StereoObservation>& stereo) {
   // A plane's disparity is affine in the left pixel, d = a x + b y + c, and x_right = x - d.
-  double a = 0, b = 0, c = 0;
-  if (stereo.size() >= 3) {
-    cv::Mat A(static_cast<int>(stereo.size()), 3, CV_64F), y(A.rows, 1, CV_64F), x;
-    for (int i = 0; i < A.rows; ++i) {
-      const auto& s = stereo[static_cast<size_t>(i)];
-      A.at<double>(i, 0) = s.left.x;
-      A.at<double>(i, 1) = s.left.y;
-      A.at<double>(i, 2) = 1;
-      y.at<double>(i) = s.left.x - s.xr;
-    }
-    if (cv::solve(A, y, x, cv::DECOMP_SVD)) {
-      a = x.at<double>(0);
-      b = x.at<double>(1);
-      c = x.at<double>(2);
-    }
+  cv::Vec3d abc(0, 0, 0);
+  if (!fit_disparity_plane(stereo, abc)) {
+    for (const auto& s : stereo) abc[2] += (s.left.x - s.xr) / static_cast<double>(stereo.size());
   }
-  if (stereo.size() < 3 || !std::isfinite(a + b + c)) {
-    a = b = 0;
-    c = 0;
-    for (const auto& s : stereo) c += (s.left.x - s.xr) / static_cast<double>(stereo.size());
-  }
-  return cv::Matx33d(1 - a, -b, -c, 0, 1, 0, 0, 0, 1) * H_left;
+  return cv::Matx33d(1 - abc[0], -abc[1], -abc[2], 0, 1, 0, 0, 0, 1) * H_left;
 }
 
 }  // namespace sg::target

@@ -66,6 +66,11 @@ struct RecogniseOptions {
   double hough_angle_deg = 30;   // rotation bin
 };
 
+// The face's corners (WorkpieceModel::face_corners order) through H (face mm -> image pixels).
+std::vector<cv::Point2f> face_outline(const WorkpieceModel& model, const cv::Matx33d& H);
+// A 9 x 7 grid over the face's central `fraction` of width and height (face mm).
+std::vector<cv::Point2d> face_grid(const WorkpieceModel& model, double fraction);
+
 // Image keypoint (queryIdx) -> model keypoint (trainIdx) matches passing the ratio test.
 std::vector<cv::DMatch> match_to_model(const WorkpieceModel& model, const features::Features& image,
                                        int norm, const RecogniseOptions& options);
@@ -111,6 +116,11 @@ std::vector<StereoObservation> stereo_in_region(const stereo::RegionMatcher& mat
                                                 const Detection& detection,
                                                 StereoCounts* counts = nullptr,
                                                 double baseline_m = 0);
+
+// Least-squares disparity plane d = a x + b y + c through the observations (d = left.x - xr; a
+// plane in space is one in (x, y, d) for a rectified pair), with one round of rejecting those
+// more than 1.5 px off it. False with fewer than 3 (left).
+bool fit_disparity_plane(const std::vector<StereoObservation>& observations, cv::Vec3d& abc);
 
 // Region matching of a 9 x 7 grid over the face's inside, through the detection's homography
 // (after dense alignment): the points between the keypoints (model_index -1). The disparity

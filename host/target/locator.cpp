@@ -60,6 +60,13 @@ struct Locator::Impl {
   }
 };
 
+cv::Rect tracking_region(const Instance& instance, cv::Size image) {
+  const cv::Rect b = cv::boundingRect(instance.outline_px);
+  const int grow = std::max(48, static_cast<int>(0.6 * std::max(b.width, b.height)));
+  return cv::Rect(b.x - grow, b.y - grow, b.width + 2 * grow, b.height + 2 * grow) &
+         cv::Rect(0, 0, image.width, image.height);
+}
+
 Locator::Locator(WorkpieceModel model, const calib::StereoCalibration& calib,
                  const cv::Affine3d& T_base_cam, LocateOptions options) {
   if (model.keypoints.empty() || model.descriptors.rows != model.size() ||
@@ -204,11 +211,7 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv
           continue;
         }
         d.H = left_al.H;
-        d.outline.clear();
-        for (const auto& q : s.model.face_corners()) {
-          const cv::Vec3d h = d.H * cv::Vec3d(1000.0 * q.x, 1000.0 * q.y, 1);
-          d.outline.emplace_back(static_cast<float>(h[0] / h[2]), static_cast<float>(h[1] / h[2]));
-        }
+        d.outline = face_outline(s.model, d.H);
         d.region = cv::boundingRect(d.outline) & cv::Rect(0, 0, left_rect.cols, left_rect.rows);
       }
       t0 = Clock::now();

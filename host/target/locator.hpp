@@ -69,6 +69,10 @@ struct LocateResult {
   std::vector<std::string> rejected;  // why each rejected candidate was rejected, in order
 };
 
+// The search region for the pair after one where `instance` was found (raw left pixels): its
+// outline's bounding box grown by 60 % of its longer side (at least 48 px), within `image`.
+cv::Rect tracking_region(const Instance& instance, cv::Size image);
+
 class Locator {
  public:
   // Throws std::invalid_argument for a model without keypoints or an unusable calibration.

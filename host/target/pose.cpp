@@ -180,19 +180,16 @@ PoseEstimate refine_pose_dense(const WorkpieceModel& model, const cv::Matx33d& H
   PoseEstimate pe = initial;
   pe.ok = false;
   if (!initial.ok) return pe;
-  // A 9 x 7 grid over the face (mm), seen through both homographies.
-  const double w = 1000.0 * model.face_width, h = 1000.0 * model.face_height;
-  const float z = static_cast<float>(model.thickness / 2);
+  // A grid over the face (mm), seen through both homographies.
+  const double z = model.thickness / 2;
   std::vector<Obs> obs;
-  for (int j = 0; j < 7; ++j)
-    for (int i = 0; i < 9; ++i) {
-      const double x = (i / 8.0 - 0.5) * 0.9 * w, y = (j / 6.0 - 0.5) * 0.9 * h;
-      const cv::Vec3d l = H_left * cv::Vec3d(x, y, 1), r = H_right * cv::Vec3d(x, y, 1);
-      const cv::Point2d pl(l[0] / l[2], l[1] / l[2]);
-      const double d = pl.x - r[0] / r[2];
-      if (!(d > 0)) return pe;
-      obs.push_back({cv::Vec3d(x / 1000.0, y / 1000.0, z), pl, d, 1.0});
-    }
+  for (const cv::Point2d& q : face_grid(model, 0.9)) {
+    const cv::Vec3d l = H_left * cv::Vec3d(q.x, q.y, 1), r = H_right * cv::Vec3d(q.x, q.y, 1);
+    const cv::Point2d pl(l[0] / l[2], l[1] / l[2]);
+    const double d = pl.x - r[0] / r[2];
+    if (!(d > 0)) return pe;
+    obs.push_back({cv::Vec3d(q.x / 1000.0, q.y / 1000.0, z), pl, d, 1.0});
+  }
   cv::Matx33d R = initial.T_rect_obj.rotation();
   cv::Vec3d t = initial.T_rect_obj.translation();
   const Eigen::Index m = static_cast<Eigen::Index>(obs.size() * 3);

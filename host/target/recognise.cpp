@@ -60,6 +60,24 @@ cv::Mat rectify_grey(const RectifyMaps& maps, const cv::Mat& image, const cv::Ra
   return out;
 }
 
+std::vector<cv::Point2f> face_outline(const WorkpieceModel& model, const cv::Matx33d& H) {
+  std::vector<cv::Point2f> out;
+  for (const auto& q : model.face_corners()) {
+    const cv::Vec3d h = H * cv::Vec3d(1000.0 * q.x, 1000.0 * q.y, 1.0);
+    out.emplace_back(static_cast<float>(h[0] / h[2]), static_cast<float>(h[1] / h[2]));
+  }
+  return out;
+}
+
+std::vector<cv::Point2d> face_grid(const WorkpieceModel& model, double fraction) {
+  const double w = 1000.0 * model.face_width, h = 1000.0 * model.face_height;
+  std::vector<cv::Point2d> out;
+  for (int j = 0; j < 7; ++j)
+    for (int i = 0; i < 9; ++i)
+      out.emplace_back((i / 8.0 - 0.5) * fraction * w, (j / 6.0 - 0.5) * fraction * h);
+  return out;
+}
+
 const char* to_string(Reason r) {
   switch (r) {
     case Reason::none:
@@ -265,8 +283,6 @@ std::vector<Detection> recognise(const WorkpieceModel& model, const features::Fe
   if (model.centre_offsets.size() != model.keypoints.size() ||
       model.size_mm.size() != model.keypoints.size())
     throw std::invalid_argument("locate: the workpiece model has no keypoint frames");
-  std::vector<cv::Point2f> corners_mm;
-  for (const auto& c : model.face_corners()) corners_mm.emplace_back(c.x * 1000.f, c.y * 1000.f);
   std::vector<cv::Point2f> p1, p2;
   for (const auto& m : matches) {
     const cv::Point3f& q = model.object_points[static_cast<size_t>(m.trainIdx)];
@@ -314,7 +330,7 @@ std::vector<Detection> recognise(const WorkpieceModel& model, const features::Fe
     }
     Detection d;
     d.H = fit.H;
-    cv::perspectiveTransform(corners_mm, d.outline, cv::Mat(fit.H));
+    d.outline = face_outline(model, fit.H);
     if (!plausible(d.outline, options)) {
       if (reason == Reason::none || reason == Reason::too_few_inliers) reason = Reason::ambiguous;
       continue;

@@ -9,35 +9,55 @@
 namespace sg::target {
 namespace {
 
-// Least-squares disparity plane d = a x + b y + c (a plane in space is one in (x, y, d) for a
-// rectified pinhole pair), with one round of outlier rejection.
-bool fit_disparity_plane(const std::vector<stereo::RegionMatch>& m, cv::Vec3d& abc) {
-  std::vector<const stereo::RegionMatch*> use;
-  for (const auto& r : m)
-    if (r.ok()) use.push_back(&r);
+// fit_disparity_plane on left points and their disparities.
+bool fit_plane(const std::vector<cv::Point2f>& p, const std::vector<double>& d, cv::Vec3d& abc) {
+  std::vector<size_t> use(p.size());
+  for (size_t i = 0; i < use.size(); ++i) use[i] = i;
   for (int round = 0; round < 2; ++round) {
     if (use.size() < 3) return false;
     cv::Mat A(static_cast<int>(use.size()), 3, CV_64F), b(static_cast<int>(use.size()), 1, CV_64F);
     for (int i = 0; i < A.rows; ++i) {
-      A.at<double>(i, 0) = use[static_cast<size_t>(i)]->left.x;
-      A.at<double>(i, 1) = use[static_cast<size_t>(i)]->left.y;
+      const size_t k = use[static_cast<size_t>(i)];
+      A.at<double>(i, 0) = p[k].x;
+      A.at<double>(i, 1) = p[k].y;
       A.at<double>(i, 2) = 1;
-      b.at<double>(i) = use[static_cast<size_t>(i)]->disparity;
+      b.at<double>(i) = d[k];
     }
     cv::Mat x;
     if (!cv::solve(A, b, x, cv::DECOMP_SVD)) return false;
     abc = {x.at<double>(0), x.at<double>(1), x.at<double>(2)};
-    std::vector<const stereo::RegionMatch*> keep;
-    for (const auto* r : use)
-      if (std::abs(abc[0] * r->left.x + abc[1] * r->left.y + abc[2] - r->disparity) < 1.5)
-        keep.push_back(r);
+    if (!std::isfinite(abc[0] + abc[1] + abc[2])) return false;
+    std::vector<size_t> keep;
+    for (size_t k : use)
+      if (std::abs(abc[0] * p[k].x + abc[1] * p[k].y + abc[2] - d[k]) < 1.5) keep.push_back(k);
     if (keep.size() == use.size()) return true;
     use = std::move(keep);
   }
   return use.size() >= 3;
 }
 
+bool fit_disparity_plane(const std::vector<stereo::RegionMatch>& m, cv::Vec3d& abc) {
+  std::vector<cv::Point2f> p;
+  std::vector<double> d;
+  for (const auto& r : m)
+    if (r.ok()) {
+      p.push_back(r.left);
+      d.push_back(r.disparity);
+    }
+  return fit_plane(p, d, abc);
+}
+
 }  // namespace
+
+bool fit_disparity_plane(const std::vector<StereoObservation>& observations, cv::Vec3d& abc) {
+  std::vector<cv::Point2f> p;
+  std::vector<double> d;
+  for (const auto& o : observations) {
+    p.push_back(o.left);
+    d.push_back(o.left.x - o.xr);
+  }
+  return fit_plane(p, d, abc);
+}
 
 std::vector<StereoObservation> stereo_in_region(const stereo::RegionMatcher& matcher,
                                                 const features::Features& image,
@@ -108,29 +128,17 @@ std::vector<StereoObservation> stereo_on_face_grid(const stereo::RegionMatcher& 
                                                    const Detection& detection,
                                                    const std::vector<StereoObservation>& guide) {
   std::vector<StereoObservation> out;
-  // The keypoints' disparity plane guides the search (a plane's disparity is affine in x, y).
-  std::vector<stereo::RegionMatch> g;
-  for (const auto& o : guide) {
-    stereo::RegionMatch m;
-    m.status = stereo::RegionStatus::ok;
-    m.left = o.left;
-    m.xr = o.xr;
-    m.disparity = o.left.x - o.xr;
-    g.push_back(m);
-  }
+  // The keypoints' disparity plane guides the search.
   cv::Vec3d abc;
-  const bool guided = fit_disparity_plane(g, abc);
-  const double w = 1000.0 * model.face_width, h = 1000.0 * model.face_height;
-  for (int j = 0; j < 7; ++j)
-    for (int i = 0; i < 9; ++i) {
-      const cv::Vec3d q =
-          detection.H * cv::Vec3d((i / 8.0 - 0.5) * 0.8 * w, (j / 6.0 - 0.5) * 0.8 * h, 1.0);
-      const cv::Point2f p(static_cast<float>(q[0] / q[2]), static_cast<float>(q[1] / q[2]));
-      const double dp = guided ? abc[0] * p.x + abc[1] * p.y + abc[2] : 0;
-      const stereo::RegionMatch m = guided ? matcher.match(p, dp) : matcher.match(p);
-      if (!m.ok() || (guided && std::abs(m.disparity - dp) > 1.5)) continue;
-      out.push_back({-1, p, m.xr, m.disparity_sigma});
-    }
+  const bool guided = fit_disparity_plane(guide, abc);
+  for (const cv::Point2d& q : face_grid(model, 0.8)) {
+    const cv::Vec3d h = detection.H * cv::Vec3d(q.x, q.y, 1.0);
+    const cv::Point2f p(static_cast<float>(h[0] / h[2]), static_cast<float>(h[1] / h[2]));
+    const double dp = guided ? abc[0] * p.x + abc[1] * p.y + abc[2] : 0;
+    const stereo::RegionMatch m = guided ? matcher.match(p, dp) : matcher.match(p);
+    if (!m.ok() || (guided && std::abs(m.disparity - dp) > 1.5)) continue;
+    out.push_back({-1, p, m.xr, m.disparity_sigma});
+  }
   return out;
 }
 

@@ -6,9 +6,7 @@
 #include <benchmark/benchmark.h>
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgproc.hpp>
 
-#include <algorithm>
 
 #include <map>
 #include <memory>
@@ -54,11 +52,8 @@ void locate(benchmark::State& state, sg::features::Detector det, sg::features::D
   cv::Rect region;
   if (state.range(1) == 1) {
     const auto first = loc.locate(s.pair.left, s.pair.right);
-    if (first.found) {
-      const cv::Rect b = cv::boundingRect(first.instances.front().outline_px);
-      const int grow = std::max(48, static_cast<int>(0.6 * std::max(b.width, b.height)));
-      region = cv::Rect(b.x - grow, b.y - grow, b.width + 2 * grow, b.height + 2 * grow);
-    }
+    if (first.found)
+      region = sg::target::tracking_region(first.instances.front(), s.pair.left.size());
   }
   sg::target::StageTimings sum;
   int found = 0;
