@@ -7,6 +7,13 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
+# Rebuilds after a small change are cheap with ccache (a Debian package tools/setup installs).
+find_program(SG_CCACHE ccache)
+if(SG_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_C_COMPILER_LAUNCHER ${SG_CCACHE})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${SG_CCACHE})
+endif()
+
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(warnings)
 include(nanopb)
