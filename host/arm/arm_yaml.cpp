@@ -2,6 +2,8 @@
 
 #include <opencv2/core.hpp>
 
+#include <Eigen/Geometry>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -37,23 +39,6 @@ void read_pose(const cv::FileNode& root, const char* key, const std::string& pat
   for (int i = 0; i < 4; ++i) q[i] = static_cast<double>(qn[i]);
 }
 
-// (w, x, y, z) product a * b.
-void quat_mul(const double a[4], const double b[4], double out[4]) {
-  const double r[4] = {a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
-                       a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
-                       a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
-                       a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]};
-  for (int i = 0; i < 4; ++i) out[i] = r[i];
-}
-
-void quat_rotate(const double q[4], const double v[3], double out[3]) {
-  const double p[4] = {0, v[0], v[1], v[2]}, qc[4] = {q[0], -q[1], -q[2], -q[3]};
-  double t[4], r[4];
-  quat_mul(q, p, t);
-  quat_mul(t, qc, r);
-  for (int i = 0; i < 3; ++i) out[i] = r[i + 1];
-}
-
 void write_pose(cv::FileStorage& fs, const char* key, const armfw::Pose3& p) {
   fs << key << "{";
   fs << "position"
@@ -67,12 +52,13 @@ void write_pose(cv::FileStorage& fs, const char* key, const armfw::Pose3& p) {
 
 void modified_to_standard(DhRowD rows[armfw::kMaxJoints], double base_p[3], double base_q[4]) {
   // Rx(alpha_0) Tx(a_0) = Tx(a_0) Rx(alpha_0): append to the base.
-  const double shift[3] = {rows[0].a, 0, 0};
-  double dp[3];
-  quat_rotate(base_q, shift, dp);
-  for (int i = 0; i < 3; ++i) base_p[i] += dp[i];
-  const double qx[4] = {std::cos(rows[0].alpha / 2), std::sin(rows[0].alpha / 2), 0, 0};
-  quat_mul(base_q, qx, base_q);
+  const Eigen::Quaterniond q(base_q[0], base_q[1], base_q[2], base_q[3]);
+  const Eigen::Vector3d p =
+      Eigen::Map<const Eigen::Vector3d>(base_p) + q * Eigen::Vector3d(rows[0].a, 0, 0);
+  const Eigen::Quaterniond qb =
+      q * Eigen::Quaterniond(Eigen::AngleAxisd(rows[0].alpha, Eigen::Vector3d::UnitX()));
+  for (int i = 0; i < 3; ++i) base_p[i] = p[i];
+  base_q[0] = qb.w(), base_q[1] = qb.x(), base_q[2] = qb.y(), base_q[3] = qb.z();
   for (int i = 0; i + 1 < armfw::kMaxJoints; ++i) {
     rows[i].a = rows[i + 1].a;
     rows[i].alpha = rows[i + 1].alpha;

@@ -3,5 +3,6 @@ sg_host_library(sg_calib
   board.cpp
   calibrate_stereo.cpp
   calibration_report.cpp
-  handeye.cpp)
-target_link_libraries(sg_calib PUBLIC ${OpenCV_LIBS} Eigen3::Eigen)
+  handeye.cpp
+  hand_eye_file.cpp)
+target_link_libraries(sg_calib PUBLIC sg_geometry ${OpenCV_LIBS} Eigen3::Eigen)

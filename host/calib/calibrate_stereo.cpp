@@ -1,4 +1,5 @@
 #include "calib/calibrate_stereo.hpp"
+#include "geometry/rotation.hpp"
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -31,9 +32,7 @@ double median(std::vector<double> v) {
 }
 
 double rotation_angle_deg(const cv::Mat& Ra, const cv::Mat& Rb) {
-  cv::Mat rv;
-  cv::Rodrigues(Ra * Rb.t(), rv);
-  return cv::norm(rv) * 180.0 / CV_PI;
+  return geometry::rotation_angle(cv::Matx33d(cv::Mat(Ra * Rb.t()))) * 180.0 / CV_PI;
 }
 
 double coverage(const std::vector<std::vector<cv::Point2f>>& views, cv::Size size) {

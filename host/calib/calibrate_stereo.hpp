@@ -1,5 +1,6 @@
-// Stereo calibration that checks itself (seed 000, 3.1 and 4.1): Zhang's method per camera
-// (cv::calibrateCamera) and for the pair (cv::stereoCalibrate, Levenberg-Marquardt), with
+// Stereo calibration that checks itself ("Workpiece Recognition and Grasping System Based on
+// Binocular Stereo Vision", sec. 3.1 and 4.1): Zhang's method per camera (cv::calibrateCamera) and
+// for the pair (cv::stereoCalibrate, Levenberg-Marquardt), with
 //   - per-view RMS for each camera and for the pair,
 //   - detection and repair (or rejection) of views whose right corner order is turned by 180 deg
 //     relative to the left (a symmetric chessboard seen upside down by one camera),

@@ -1,5 +1,6 @@
-// Human-readable views of a CalibrationReport: the per-view error table and its plot (seed 000
-// figure 5: per-view RMS of each camera and of the pair).
+// Human-readable views of a CalibrationReport: the per-view error table and its plot ("Workpiece
+// Recognition and Grasping System Based on Binocular Stereo Vision", figure 5: per-view RMS of each
+// camera and of the pair).
 #pragma once
 
 #include <opencv2/core.hpp>

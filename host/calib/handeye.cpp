@@ -1,4 +1,5 @@
 #include "calib/handeye.hpp"
+#include "geometry/rotation.hpp"
 
 #include <opencv2/calib3d.hpp>
 
@@ -9,9 +10,7 @@ namespace sg::calib {
 namespace {
 
 double angle_deg(const cv::Matx33d& R) {
-  cv::Vec3d rv;
-  cv::Rodrigues(R, rv);
-  return cv::norm(rv) * 180.0 / CV_PI;
+  return geometry::rotation_angle(R) * 180.0 / CV_PI;
 }
 
 bool proper_rotation(const cv::Mat& R) {
@@ -187,36 +186,16 @@ void save_poses(const std::string& path, const std::vector<cv::Affine3d>& poses,
   fs << "]";
 }
 
-void save_hand_eye(const std::string& path, const HandEyeResult& r) {
-  cv::FileStorage fs(path, cv::FileStorage::WRITE);
-  if (!fs.isOpened()) throw std::runtime_error("hand-eye " + path + ": cannot write");
+HandEyeFile hand_eye_file(const HandEyeResult& r) {
   const HandEyeSolution& b = r.chosen();
-  fs << "T_base_cam" << cv::Mat(b.T_base_cam.matrix, true);
-  fs << "T_gripper_board" << cv::Mat(b.T_gripper_board.matrix, true);
-  fs << "method" << b.method << "rms_mm" << b.rms_mm << "rms_deg" << b.rms_deg;
-  fs << "methods"
-     << "[";
-  for (const auto& s : r.solutions)
-    fs << "{"
-       << "method" << s.method << "ok" << static_cast<int>(s.ok) << "rms_mm" << s.rms_mm
-       << "rms_deg" << s.rms_deg << "}";
-  fs << "]";
-}
-
-cv::Affine3d load_hand_eye(const std::string& path) {
-  cv::FileStorage fs;
-  try {
-    if (!fs.open(path, cv::FileStorage::READ))
-      throw std::runtime_error("hand-eye " + path + ": cannot open");
-  } catch (const cv::Exception&) {
-    throw std::runtime_error("hand-eye " + path + ": cannot parse");
-  }
-  cv::Mat m;
-  fs["T_base_cam"] >> m;
-  if (m.rows != 4 || m.cols != 4)
-    throw std::runtime_error("hand-eye " + path + ": missing 'T_base_cam'");
-  m.convertTo(m, CV_64F);
-  return cv::Affine3d(cv::Matx44d(m));
+  HandEyeFile f;
+  f.T_base_cam = b.T_base_cam;
+  f.T_gripper_board = b.T_gripper_board;
+  f.method = b.method;
+  f.rms_mm = b.rms_mm;
+  f.rms_deg = b.rms_deg;
+  for (const auto& s : r.solutions) f.methods.push_back({s.method, s.ok, s.rms_mm, s.rms_deg});
+  return f;
 }
 
 }  // namespace sg::calib

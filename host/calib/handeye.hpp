@@ -1,8 +1,9 @@
-// Eye-to-hand calibration (seed 000, 4.3): the cameras are fixed on a bracket, the arm carries a
-// board. From N arm poses T_base_gripper and the board poses T_cam_board seen by the left camera,
-// solve T_base_cam (and the board's mount T_gripper_board) with every OpenCV hand-eye solver
-// (cv::calibrateHandEye: Tsai, Park, Horaud, Andreff, Daniilidis; cv::calibrateRobotWorldHandEye:
-// Shah, Li), report each one's residual and keep the best.
+// Eye-to-hand calibration ("Workpiece Recognition and Grasping System Based on Binocular Stereo
+// Vision", sec. 4.3): the cameras are fixed on a bracket, the arm carries a board. From N arm poses
+// T_base_gripper and the board poses T_cam_board seen by the left camera, solve T_base_cam (and the
+// board's mount T_gripper_board) with every OpenCV hand-eye solver (cv::calibrateHandEye: Tsai,
+// Park, Horaud, Andreff, Daniilidis; cv::calibrateRobotWorldHandEye: Shah, Li), report each one's
+// residual and keep the best.
 #pragma once
 
 #include <opencv2/core.hpp>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "calib/board.hpp"
+#include "calib/hand_eye_file.hpp"
 
 namespace sg::calib {
 
@@ -46,9 +48,8 @@ std::vector<cv::Affine3d> load_poses(const std::string& path, const std::string&
 void save_poses(const std::string& path, const std::vector<cv::Affine3d>& poses,
                 const std::string& key = "poses");
 
-// Result file: T_base_cam (4x4), method, residuals, and every method's residual.
-void save_hand_eye(const std::string& path, const HandEyeResult& result);
-// Reads T_base_cam from a file written by save_hand_eye.
-cv::Affine3d load_hand_eye(const std::string& path);
+// The result as a hand-eye file (calib/hand_eye_file.hpp): the chosen solution, its residual
+// and every method's residual. Write it with calib::save_hand_eye.
+HandEyeFile hand_eye_file(const HandEyeResult& result);
 
 }  // namespace sg::calib

@@ -62,7 +62,8 @@ const char* to_string(Layout layout) {
   return layout == Layout::pair ? "pair" : "side_by_side";
 }
 
-CameraConfig read_camera_config(const cv::FileNode& node, const std::string& where) {
+CameraConfig read_camera_config(const cv::FileNode& node, const std::string& where,
+                                const std::filesystem::path& base_dir) {
   if (node.empty() || !node.isMap())
     throw std::runtime_error(where + ": no `camera:` section (a map)");
   CameraConfig c;
@@ -85,6 +86,8 @@ CameraConfig read_camera_config(const cv::FileNode& node, const std::string& whe
   read_string(node, "left", c.left, where);
   read_string(node, "right", c.right, where);
   read_string(node, "path", c.path, where);
+  if (!c.path.empty() && !base_dir.empty() && std::filesystem::path(c.path).is_relative())
+    c.path = (base_dir / c.path).lexically_normal().string();
   read_bool(node, "loop", c.loop, where);
   read_bool(node, "grey", c.grey, where);
   read_number(node, "seed", c.seed, where);
@@ -124,7 +127,7 @@ CameraConfig load_camera_config(const std::filesystem::path& file) {
     throw std::runtime_error(where + ": not a readable YAML/JSON file (" + e.msg + ")");
   }
   if (!fs.isOpened()) throw std::runtime_error(where + ": not a readable YAML/JSON file");
-  return read_camera_config(fs["camera"], where);
+  return read_camera_config(fs["camera"], where, std::filesystem::absolute(file).parent_path());
 }
 
 }  // namespace sg::camera

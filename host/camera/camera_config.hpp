@@ -46,11 +46,15 @@ struct CameraConfig {
   int seed = 0;  // for generated sources (sim)
 };
 
-// Reads a `camera:` node; `where` names the file for error messages. Throws std::runtime_error
-// with one line ("cell.yaml: camera.fps must be > 0, got -1") on a malformed value.
-CameraConfig read_camera_config(const cv::FileNode& node, const std::string& where);
+// Reads a `camera:` node; `where` names the file for error messages. A relative `path` is
+// resolved against `base_dir` (the folder of the file it came from; empty: left as written).
+// Throws std::runtime_error with one line ("cell.yaml: camera.fps must be > 0, got -1") on a
+// malformed value.
+CameraConfig read_camera_config(const cv::FileNode& node, const std::string& where,
+                                const std::filesystem::path& base_dir = {});
 
-// Opens a YAML/JSON file and reads its top-level `camera` section.
+// Opens a YAML/JSON file and reads its top-level `camera` section (a relative `path` is
+// resolved against the file's folder, like every path of a cell configuration).
 CameraConfig load_camera_config(const std::filesystem::path& file);
 
 // Throws like read_camera_config when the values do not make sense together.

@@ -74,8 +74,11 @@ FilesSource::FilesSource(const CameraConfig& config) : config_(config) {
     for (const auto& [suffix, l] : lefts)
       if (auto r = rights.find(suffix); r != rights.end()) pairs_.emplace_back(l, r->second);
     if (pairs_.empty())
-      throw std::runtime_error("camera files: no image pairs '" + lp + "*' / '" + rp +
-                               "*' with matching names in " + path.string());
+      throw std::runtime_error("camera files: no image pairs in " + path.string() +
+                               ": the folder needs '" + lp + "<name>' and '" + rp +
+                               "<name>' images with the same <name> (camera.left / camera.right "
+                               "set the prefixes, default left / right), e.g. " +
+                               lp + "0001.png + " + rp + "0001.png");
   } else {
     video_.open(path.string());
     if (!video_.isOpened())

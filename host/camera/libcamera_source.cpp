@@ -317,6 +317,13 @@ struct LibcameraSource::Impl {
   }
 };
 
+std::string same_camera_message(const CameraConfig& config, const std::vector<CameraInfo>& found) {
+  const int l = find_camera(config.left, found), r = find_camera(config.right, found);
+  if (config.layout != Layout::pair || l < 0 || l != r) return "";
+  return "camera libcamera: left '" + config.left + "' and right '" + config.right +
+         "' name the same camera '" + found[static_cast<std::size_t>(l)].id + "'";
+}
+
 LibcameraSource::LibcameraSource(const CameraConfig& config)
     : impl_(std::make_unique<Impl>(config)) {
   validate(config, "camera libcamera");
@@ -326,10 +333,8 @@ LibcameraSource::LibcameraSource(const CameraConfig& config)
   if (config.layout == Layout::side_by_side) {
     impl_->open_eye(config.left.empty() ? "0" : config.left, "stereo", found);
   } else {
-    if (find_camera(config.left, found) == find_camera(config.right, found) &&
-        find_camera(config.left, found) >= 0)
-      throw std::runtime_error("camera libcamera: left and right name the same camera '" +
-                               config.left + "'");
+    if (const std::string same = same_camera_message(config, found); !same.empty())
+      throw std::runtime_error(same);
     impl_->open_eye(config.left, "left", found);
     impl_->open_eye(config.right, "right", found);
   }

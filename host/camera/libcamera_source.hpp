@@ -31,6 +31,10 @@ std::string missing_camera_message(const std::string& wanted, const std::string&
 // Index of the configured camera in `found`: an exact id, else a decimal index; -1 when missing.
 int find_camera(const std::string& wanted, const std::vector<CameraInfo>& found);
 
+// With layout pair: the one-line error when camera.left and camera.right select the same camera
+// of `found` (by id or by index, in either spelling); "" when they do not.
+std::string same_camera_message(const CameraConfig& config, const std::vector<CameraInfo>& found);
+
 class LibcameraSource final : public StereoSource {
  public:
   // Throws std::runtime_error: configured cameras missing (with the list found), camera busy,

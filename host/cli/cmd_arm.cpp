@@ -12,7 +12,9 @@
 
 #include "arm/arm_yaml.hpp"
 #include "command.hpp"
+#include "length_arg.hpp"
 #include "link/arm_client.hpp"
+#include "number_arg.hpp"
 
 namespace {
 
@@ -46,18 +48,12 @@ float parse_angle(const std::string& s, size_t index) {
       unit = us;
     }
   }
-  size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(num, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != num.size() || !std::isfinite(v))
+  const auto v = sg::cli::whole_number(num);
+  if (!v)
     throw Failure("joint value " + std::to_string(index + 1) + " '" + s +
                       "' is not a number (radians, or with a unit: 30deg)",
                   2);
-  return float(unit == "deg" ? v * M_PI / 180.0 : v);
+  return float(unit == "deg" ? *v * M_PI / 180.0 : *v);
 }
 
 json telemetry_json(const armlink_Telemetry& t) {
@@ -212,6 +208,7 @@ void run(const std::string& action, const ArmOptions& o) {
 void add_arm(CLI::App& app) {
   auto o = std::make_shared<ArmOptions>();
   CLI::App* arm = app.add_subcommand("arm", "Talk to the arm controller (firmware or armfw-emu)");
+  arm->group("Arm");
   arm->add_option(
          "--port", o->port,
          "serial device of the controller (e.g. /dev/ttyAMA0, or the pty armfw-emu printed)")
@@ -237,8 +234,13 @@ void add_arm(CLI::App& app) {
   mj->add_option("--timeout", o->timeout_s, "seconds to wait with --wait");
   auto* mp = add("move-pose", "grasp at a TCP pose in the base frame: X Y Z (m) QW QX QY QZ");
   mp->add_option("pose", o->pose, "x y z qw qx qy qz")->required()->expected(7);
-  mp->add_option("--approach", o->approach, "pre-grasp distance along the tool's -z, m");
-  mp->add_option("--retreat", o->retreat, "retreat distance along the tool's -z, m");
+  mp->add_option_function<std::string>(
+      "--approach", [o](const std::string& v) { o->approach = sg::cli::metres_arg(v, "approach"); },
+      "pre-grasp distance along the tool's -z: metres (a bare number, like the pose) or with a "
+      "unit (5cm, 50mm); default 0.05");
+  mp->add_option_function<std::string>(
+      "--retreat", [o](const std::string& v) { o->retreat = sg::cli::metres_arg(v, "retreat"); },
+      "retreat distance along the tool's -z: metres (a bare number) or with a unit; default 0.05");
   mp->add_flag("--no-grip", o->no_grip, "do not close the gripper at the target");
   mp->add_option("--speed", o->speed, "fraction of the configured limits (0, 1]")
       ->check(CLI::Range(0.01, 1.0));

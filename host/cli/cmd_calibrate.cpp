@@ -124,16 +124,18 @@ void run(const CalibArgs& a) {
 void add_calibrate(CLI::App& app) {
   auto a = std::make_shared<CalibArgs>();
   auto* c = app.add_subcommand("calibrate", "Stereo calibration from chessboard/ChArUco views");
+  c->group("Calibration");
   c->add_option("--left", a->left, "Left images: glob, folder or comma-separated list")->required();
   c->add_option("--right", a->right, "Right images: glob, folder or comma-separated list")
       ->required();
   c->add_option("--pattern", a->pattern, "chessboard (default) or charuco");
   c->add_option("--board", a->board,
                 "Chessboard inner corners / ChArUco squares, WxH (default 9x6)");
-  c->add_option("--square", a->square, "Square size with unit, e.g. 25mm")->required();
-  c->add_option("--marker", a->marker, "ChArUco marker size with unit");
+  c->add_option("--square", a->square, "square size with its unit (mm, cm or m), e.g. 25mm")
+      ->required();
+  c->add_option("--marker", a->marker, "ChArUco marker size with its unit (mm, cm or m)");
   c->add_option("--dictionary", a->dictionary, "ChArUco dictionary (default DICT_4X4_50)");
-  c->add_option("--out", a->out, "Output calibration YAML")->required();
+  c->add_option("-o,--out", a->out, "Output calibration YAML")->required();
   c->add_option("--plot", a->plot, "Write the per-view error plot to this PNG");
   c->add_option("--subpix", a->subpix, "cornerSubPix half window (default 11)");
   c->add_option("--alpha", a->alpha, "stereoRectify alpha (0 valid pixels only .. 1 all pixels)");

@@ -101,6 +101,7 @@ void grab(const GrabArgs& a) {
 void add_camera(CLI::App& app) {
   auto* c =
       app.add_subcommand("camera", "List cameras; grab stereo pairs from a cell configuration");
+  c->group("Cell");
   c->require_subcommand(1);
   auto json_list = std::make_shared<bool>(false);
   auto* l =
@@ -111,9 +112,14 @@ void add_camera(CLI::App& app) {
   auto args = std::make_shared<GrabArgs>();
   auto* g =
       c->add_subcommand("grab", "Grab pairs from the `camera:` section of a cell configuration");
+  g->footer(
+      "Camera backends (cell.yaml `camera:`; every relative path is taken from the folder of the "
+      "file): libcamera, v4l2, sim, and files: camera.path is a folder of pairs named "
+      "left<name> / right<name> (the prefixes are camera.left / camera.right, default left / "
+      "right), e.g. left0001.png + right0001.png, or a side-by-side video.");
   g->add_option("--config", args->config, "cell configuration (YAML)")->required();
   g->add_option("--count", args->count, "pairs to grab");
-  g->add_option("--out", args->out, "folder for left%04d.png / right%04d.png");
+  g->add_option("-o,--out", args->out, "folder for left%04d.png / right%04d.png");
   g->add_option("--timeout-s", args->timeout_s, "wait at most this long for each pair");
   g->add_flag("--json", args->json, "print the result as JSON");
   g->callback([args] { grab(*args); });

@@ -19,6 +19,7 @@
 #include <mutex>
 #include <string>
 
+#include "calib/hand_eye_file.hpp"
 #include "calib/stereo_calibration.hpp"
 #include "command.hpp"
 #include "daemon/annotate.hpp"
@@ -26,8 +27,9 @@
 #include "daemon/demo_cell.hpp"
 #include "daemon/emulator_process.hpp"
 #include "daemon/pose_stability.hpp"
+#include "geometry/rotation.hpp"
 #include "link/arm_client.hpp"
-#include "target/hand_eye.hpp"
+#include "sim/sim_stereo_source.hpp"
 
 namespace {
 
@@ -54,11 +56,11 @@ void export_cell(const std::string& dir) {
   auto textures = std::make_shared<const sg::sim::TextureSet>();
   try {
     sg::calib::save_stereo_calibration(dir + "/stereo_calibration.yaml", cell.rig);
-    sg::target::HandEye he;
+    sg::calib::HandEyeFile he;
     he.T_base_cam = cell.T_base_cam;
     he.method = "stereograsp demo: the simulated cell's camera placement";
-    sg::target::save_hand_eye(dir + "/handeye.yaml", he);
-    sg::target::save_model(dir + "/workpiece.yaml.gz", sg::daemon::demo_model(cell, textures));
+    sg::calib::save_hand_eye(dir + "/handeye.yaml", he);
+    sg::locate::save_model(dir + "/workpiece.yaml.gz", sg::daemon::demo_model(cell, textures));
   } catch (const std::exception& e) {
     throw sg::cli::Failure(e.what(), 2);
   }
@@ -93,13 +95,13 @@ int demo(const DemoArgs& a) {
               cv::norm(T_cam_true.translation()));
 
   {
-    sg::daemon::SceneSource first(cell.rig, textures, scene);
+    sg::sim::SimStereoSource first(cell.rig, textures, scene);
     const auto f = first.next(std::chrono::milliseconds(0));
     cv::imwrite(a.out + "/scene-left.png", f->left);
     cv::imwrite(a.out + "/scene-right.png", f->right);
   }
   std::printf("== workpiece model (rendered face of the part, %s)\n", cell.part.texture.c_str());
-  sg::target::WorkpieceModel model = sg::daemon::demo_model(cell, textures);
+  sg::locate::WorkpieceModel model = sg::daemon::demo_model(cell, textures);
   std::printf("   %d keypoints from %d views\n", model.size(), model.views);
 
   std::printf("== firmware emulator\n");
@@ -126,9 +128,9 @@ int demo(const DemoArgs& a) {
   deps.D1 = cell.rig.D1;
   deps.link_port = emu->port();
   deps.status_line = false;
-  deps.locator = std::make_unique<sg::target::Locator>(std::move(model), cell.rig, cell.T_base_cam);
+  deps.locator = std::make_unique<sg::locate::Locator>(std::move(model), cell.rig, cell.T_base_cam);
   deps.open_camera = [&]() {
-    return std::make_unique<sg::daemon::SceneSource>(cell.rig, textures, scene);
+    return std::make_unique<sg::sim::SimStereoSource>(cell.rig, textures, scene);
   };
   deps.arm = armfw::default_arm_config();
   std::mutex out_mu;
@@ -164,7 +166,8 @@ int demo(const DemoArgs& a) {
 
   const double pos_err = cv::norm(g.T_cam_obj.translation() - T_cam_true.translation());
   const double rot_err =
-      sg::daemon::rotation_angle(T_cam_true.rotation().t() * g.T_cam_obj.rotation()) * 180 / CV_PI;
+      sg::geometry::rotation_angle_between(T_cam_true.rotation(), g.T_cam_obj.rotation()) * 180 /
+      CV_PI;
   const cv::Affine3d T_grasp_true = T_base_true * cell.T_obj_grasp;
   const double miss = cv::norm(g.T_base_tcp.translation() - T_grasp_true.translation());
   std::printf("== pose of the workpiece (robot base frame)\n");
@@ -238,8 +241,9 @@ void add_demo(CLI::App& app) {
   auto* c = app.add_subcommand("demo",
                                "the whole cell with no hardware: sim camera, locate, "
                                "grasp on the emulated arm");
+  c->group("Cell");
   c->add_option("--seed", a->seed, "scene seed (the workpiece's pose)");
-  c->add_option("--out", a->out, "folder for annotated.png and demo-log.jsonl");
+  c->add_option("-o,--out", a->out, "folder for annotated.png and demo-log.jsonl");
   c->add_option("--emu-speed", a->emu_speed, "emulated time per real time")
       ->check(CLI::Range(0.1, 100.0));
   c->add_option("--export-cell", a->export_dir,

@@ -175,6 +175,7 @@ void add_features(CLI::App& app) {
   auto args = std::make_shared<FeaturesArgs>();
   auto* c = app.add_subcommand(
       "features", "Detect, describe and match features between two images (SURF_FREAK and peers)");
+  c->group("Vision");
   c->add_option("--detector", args->detector, "surf|sift|orb|brisk|akaze")
       ->check(CLI::IsMember({"surf", "sift", "orb", "brisk", "akaze"}));
   c->add_option("--descriptor", args->descriptor, "freak|surf|sift|orb|brisk|akaze")
@@ -184,7 +185,7 @@ void add_features(CLI::App& app) {
   c->add_option("IMG2", args->image2, "second image")->required();
   c->add_option("--homography", args->homography,
                 "ground-truth homography IMG1->IMG2, 3x3 text (Oxford H1toNp)");
-  c->add_option("--draw", args->draw, "write the matches before/after filtering to this image");
+  c->add_option("-o,--draw", args->draw, "write the matches before/after filtering to this image");
   c->add_option("--model", args->model, "homography|affine")
       ->check(CLI::IsMember({"homography", "affine"}));
   c->add_option("--inlier-px", args->threshold_px, "MSAC inlier threshold in pixels");

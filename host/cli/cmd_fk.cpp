@@ -37,6 +37,7 @@ void add_fk(CLI::App& app) {
   auto o = std::make_shared<FkOptions>();
   CLI::App* c =
       app.add_subcommand("fk", "Forward kinematics: TCP pose in the base frame (m, w x y z)");
+  c->group("Arm");
   c->add_option("--arm", o->arm, "arm file (firmware/arms/*.yaml)")->required();
   c->add_option("--joints", o->joints, "six joint angles, rad")->required()->expected(6);
   c->add_flag("--flange", o->flange, "report the flange instead of the TCP");

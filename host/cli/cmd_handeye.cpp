@@ -61,7 +61,7 @@ void run(const HandEyeArgs& a) {
   sg::calib::HandEyeResult r;
   try {
     r = sg::calib::solve_eye_to_hand(arm, boards);
-    sg::calib::save_hand_eye(a.out, r);
+    sg::calib::save_hand_eye(a.out, sg::calib::hand_eye_file(r));
   } catch (const std::exception& e) {
     throw sg::cli::Failure(e.what(), 1);
   }
@@ -94,6 +94,7 @@ void add_handeye(CLI::App& app) {
   auto a = std::make_shared<HandEyeArgs>();
   auto* c =
       app.add_subcommand("handeye", "Eye-to-hand calibration: T_base_cam from arm and board poses");
+  c->group("Calibration");
   c->add_option("--poses", a->poses, "YAML with `poses`: 4x4 T_base_gripper per view (m)")
       ->required();
   c->add_option("--images", a->images,
@@ -103,8 +104,8 @@ void add_handeye(CLI::App& app) {
   c->add_option("--board-poses", a->board_poses,
                 "YAML with `poses`: 4x4 T_cam_board per view, instead of images");
   c->add_option("--board", a->board, "Chessboard inner corners WxH (default 9x6)");
-  c->add_option("--square", a->square, "Square size with unit (default 25mm)");
-  c->add_option("--out", a->out, "Output YAML (T_base_cam and every method's residual)")
+  c->add_option("--square", a->square, "square size with its unit (mm, cm or m; default 25mm)");
+  c->add_option("-o,--out", a->out, "Output YAML (T_base_cam and every method's residual)")
       ->required();
   c->add_flag("--json", a->json, "Print the result as JSON");
   c->callback([a] { run(*a); });

@@ -87,6 +87,7 @@ void add_ik(CLI::App& app) {
   auto o = std::make_shared<IkOptions>();
   CLI::App* c =
       app.add_subcommand("ik", "Closed-form inverse kinematics: every branch of a TCP pose");
+  c->group("Arm");
   c->add_option("--arm", o->arm, "arm file (firmware/arms/*.yaml)")->required();
   c->add_option("--pose", o->pose, "TCP pose in the base frame: X Y Z (m) QW QX QY QZ")
       ->required()

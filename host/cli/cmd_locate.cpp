@@ -18,18 +18,19 @@
 #include <iostream>
 #include <memory>
 
+#include "calib/hand_eye_file.hpp"
 #include "calib/stereo_calibration.hpp"
 #include "command.hpp"
+#include "geometry/rotation.hpp"
 #include "length_arg.hpp"
-#include "target/hand_eye.hpp"
-#include "target/locator.hpp"
+#include "locate/locator.hpp"
 
 namespace {
 
 struct LocateArgs {
   std::string calib, handeye, model, left, right, z_min = "0.4m", z_max = "1.2m";
   int threads = 1;
-  double upsample = sg::target::LocateOptions{}.upsample;
+  double upsample = sg::locate::LocateOptions{}.upsample;
   bool json = false;
 };
 
@@ -38,30 +39,11 @@ nlohmann::json vec(const cv::Vec3d& v) {
 }
 
 nlohmann::json quat(const cv::Matx33d& R) {  // (w, x, y, z), w >= 0
-  const double tr = R(0, 0) + R(1, 1) + R(2, 2);
-  double w, x, y, z;
-  if (tr > 0) {
-    const double s = std::sqrt(tr + 1.0) * 2;
-    w = 0.25 * s, x = (R(2, 1) - R(1, 2)) / s, y = (R(0, 2) - R(2, 0)) / s,
-    z = (R(1, 0) - R(0, 1)) / s;
-  } else if (R(0, 0) > R(1, 1) && R(0, 0) > R(2, 2)) {
-    const double s = std::sqrt(1.0 + R(0, 0) - R(1, 1) - R(2, 2)) * 2;
-    w = (R(2, 1) - R(1, 2)) / s, x = 0.25 * s, y = (R(0, 1) + R(1, 0)) / s,
-    z = (R(0, 2) + R(2, 0)) / s;
-  } else if (R(1, 1) > R(2, 2)) {
-    const double s = std::sqrt(1.0 + R(1, 1) - R(0, 0) - R(2, 2)) * 2;
-    w = (R(0, 2) - R(2, 0)) / s, x = (R(0, 1) + R(1, 0)) / s, y = 0.25 * s,
-    z = (R(1, 2) + R(2, 1)) / s;
-  } else {
-    const double s = std::sqrt(1.0 + R(2, 2) - R(0, 0) - R(1, 1)) * 2;
-    w = (R(1, 0) - R(0, 1)) / s, x = (R(0, 2) + R(2, 0)) / s, y = (R(1, 2) + R(2, 1)) / s,
-    z = 0.25 * s;
-  }
-  const double n = std::sqrt(w * w + x * x + y * y + z * z), sg = w < 0 ? -1.0 : 1.0;
-  return {sg * w / n, sg * x / n, sg * y / n, sg * z / n};
+  const cv::Vec4d q = sg::geometry::quaternion_wxyz(R);
+  return {q[0], q[1], q[2], q[3]};
 }
 
-nlohmann::json instance_json(const sg::target::Instance& in) {
+nlohmann::json instance_json(const sg::locate::Instance& in) {
   return {{"position_cam", vec(in.T_cam_obj.translation())},
           {"quaternion_cam", quat(in.T_cam_obj.rotation())},
           {"position_base", vec(in.T_base_obj.translation())},
@@ -80,20 +62,20 @@ nlohmann::json instance_json(const sg::target::Instance& in) {
 
 void run(const LocateArgs& a) {
   sg::calib::StereoCalibration calib;
-  sg::target::HandEye he;
-  sg::target::WorkpieceModel model;
+  sg::calib::HandEyeFile he;
+  sg::locate::WorkpieceModel model;
   try {
     calib = sg::calib::load_stereo_calibration(a.calib);
   } catch (const std::exception& e) {
     throw sg::cli::Failure(e.what(), 2);
   }
   try {
-    he = sg::target::load_hand_eye(a.handeye);
+    he = sg::calib::load_hand_eye(a.handeye);
   } catch (const std::exception& e) {
     throw sg::cli::Failure(e.what(), 2);
   }
   try {
-    model = sg::target::load_model(a.model);
+    model = sg::locate::load_model(a.model);
   } catch (const std::exception& e) {
     throw sg::cli::Failure(e.what(), 2);
   }
@@ -101,14 +83,14 @@ void run(const LocateArgs& a) {
                 right = cv::imread(a.right, cv::IMREAD_COLOR);
   if (left.empty()) throw sg::cli::Failure("cannot read image " + a.left, 2);
   if (right.empty()) throw sg::cli::Failure("cannot read image " + a.right, 2);
-  sg::target::LocateOptions opt;
+  sg::locate::LocateOptions opt;
   opt.z_min = sg::cli::length_arg(a.z_min, "z-min");
   opt.z_max = sg::cli::length_arg(a.z_max, "z-max");
   opt.threads = a.threads;
   opt.upsample = a.upsample;
-  sg::target::LocateResult r;
+  sg::locate::LocateResult r;
   try {
-    sg::target::Locator loc(std::move(model), calib, he.T_base_cam, opt);
+    sg::locate::Locator loc(std::move(model), calib, he.T_base_cam, opt);
     r = loc.locate(left, right);
   } catch (const std::invalid_argument& e) {
     throw sg::cli::Failure(e.what(), 2);
@@ -118,7 +100,7 @@ void run(const LocateArgs& a) {
   if (r.found) {
     j.update(instance_json(r.instances.front()));
   } else {
-    j["reason"] = sg::target::to_string(r.reason);
+    j["reason"] = sg::locate::to_string(r.reason);
   }
   j["instances"] = nlohmann::json::array();
   for (const auto& in : r.instances) j["instances"].push_back(instance_json(in));
@@ -135,7 +117,7 @@ void run(const LocateArgs& a) {
     return;
   }
   if (!r.found) {
-    std::cout << "not found: " << sg::target::to_string(r.reason) << " (" << t.total << " ms)\n";
+    std::cout << "not found: " << sg::locate::to_string(r.reason) << " (" << t.total << " ms)\n";
     return;
   }
   for (const auto& in : r.instances) {
@@ -149,13 +131,16 @@ void run(const LocateArgs& a) {
 void add_locate(CLI::App& app) {
   auto args = std::make_shared<LocateArgs>();
   auto* c = app.add_subcommand("locate", "the workpiece's 6-D pose and grasp in a stereo pair");
+  c->group("Vision");
   c->add_option("--calib", args->calib, "stereo calibration YAML")->required();
   c->add_option("--handeye", args->handeye, "hand-eye YAML (T_base_cam)")->required();
   c->add_option("--model", args->model, "workpiece model YAML")->required();
   c->add_option("left", args->left, "left image")->required();
   c->add_option("right", args->right, "right image")->required();
-  c->add_option("--z-min", args->z_min, "nearest working depth (e.g. 0.4m)");
-  c->add_option("--z-max", args->z_max, "farthest working depth (e.g. 1.2m)");
+  c->add_option("--z-min", args->z_min,
+                "nearest working depth with its unit (mm, cm or m), e.g. 0.4m");
+  c->add_option("--z-max", args->z_max,
+                "farthest working depth with its unit (mm, cm or m), e.g. 1.2m");
   c->add_option("--threads", args->threads, "1, or 2 (right image on a second thread)");
   c->add_option("--upsample", args->upsample,
                 "left image resampled by this before feature extraction (1: off; 1..4)")

@@ -18,8 +18,8 @@
 
 #include "command.hpp"
 #include "length_arg.hpp"
-#include "target/sim_reference.hpp"
-#include "target/workpiece_model.hpp"
+#include "locate/workpiece_model.hpp"
+#include "sim/workpiece_reference.hpp"
 
 namespace {
 
@@ -63,37 +63,37 @@ void run(const ModelArgs& a) {
   cv::Rodrigues(cv::Vec3d(0, rpy[1] * d2r, 0), Ry);
   cv::Rodrigues(cv::Vec3d(0, 0, rpy[2] * d2r), Rz);
   const cv::Affine3d grasp(Rz * Ry * Rx, cv::Vec3d(xyz[0], xyz[1], xyz[2]));
-  sg::target::WorkpieceModel model;
+  sg::locate::WorkpieceModel model;
   try {
     if (a.sim_part) {
       auto tex = std::make_shared<const sg::sim::TextureSet>();
       sg::sim::WorkpieceSpec part;
       if (!tex->has(a.texture)) throw sg::cli::Failure("no texture '" + a.texture + "'", 2);
       part.texture = a.texture;
-      sg::target::ModelSpec spec = sg::target::sim_model_spec(part, grasp);
+      sg::locate::ModelSpec spec = sg::sim::sim_model_spec(part, grasp);
       spec.detector = *det;
       spec.descriptor = *des;
-      model = sg::target::build_sim_model(tex, part, spec);
+      model = sg::sim::build_sim_model(tex, part, spec);
     } else {
       if (a.images.empty())
         throw sg::cli::Failure("give at least one reference image (or --sim-part)", 2);
       if (a.width.empty() || a.height.empty())
         throw sg::cli::Failure("--width and --height (face size with a unit) are required", 2);
-      sg::target::ModelSpec spec;
+      sg::locate::ModelSpec spec;
       spec.face_width = sg::cli::length_arg(a.width, "width");
       spec.face_height = sg::cli::length_arg(a.height, "height");
       spec.thickness = sg::cli::length_arg(a.thickness, "thickness", true);
       spec.detector = *det;
       spec.descriptor = *des;
       spec.T_obj_grasp = grasp;
-      std::vector<sg::target::ReferenceView> views;
+      std::vector<sg::locate::ReferenceView> views;
       cv::Mat mask;
       if (!a.mask.empty()) {
         mask = cv::imread(a.mask, cv::IMREAD_GRAYSCALE);
         if (mask.empty()) throw sg::cli::Failure("cannot read mask " + a.mask, 2);
       }
       for (const auto& p : a.images) {
-        sg::target::ReferenceView v;
+        sg::locate::ReferenceView v;
         v.image = cv::imread(p, cv::IMREAD_COLOR);
         if (v.image.empty()) throw sg::cli::Failure("cannot read image " + p, 2);
         if (!a.crop.empty()) {
@@ -104,9 +104,9 @@ void run(const ModelArgs& a) {
         v.mask = mask;
         views.push_back(v);
       }
-      model = sg::target::build_model(views, spec);
+      model = sg::locate::build_model(views, spec);
     }
-    sg::target::save_model(a.out, model);
+    sg::locate::save_model(a.out, model);
   } catch (const sg::cli::Failure&) {
     throw;
   } catch (const std::exception& e) {
@@ -131,15 +131,20 @@ void run(const ModelArgs& a) {
 
 void add_model(CLI::App& app) {
   auto* m = app.add_subcommand("model", "workpiece models");
+  m->group("Vision");
   m->require_subcommand(1);
   auto args = std::make_shared<ModelArgs>();
   auto* c = m->add_subcommand("create", "build a workpiece model from reference views of its face");
   c->add_option("images", args->images, "fronto-parallel reference images of the face");
-  c->add_option("--out", args->out, "model YAML to write")->required();
-  c->add_option("--width", args->width, "face width along the image columns (e.g. 90mm)");
-  c->add_option("--height", args->height, "face height along the image rows (e.g. 60mm)");
-  c->add_option("--thickness", args->thickness,
-                "extent behind the face (object origin at its middle)");
+  c->add_option("-o,--out", args->out, "model YAML to write")->required();
+  c->add_option("--width", args->width,
+                "face width along the image columns with its unit (mm, cm or m), e.g. 90mm");
+  c->add_option("--height", args->height,
+                "face height along the image rows with its unit (mm, cm or m), e.g. 60mm");
+  c->add_option(
+      "--thickness", args->thickness,
+      "extent behind the face with its unit (mm, cm or m; 0 for a flat part), the object origin "
+      "at its middle");
   c->add_option("--crop", args->crop, "x,y,w,h of the face in every image (px)");
   c->add_option("--mask", args->mask, "8-bit mask image (non-zero = face)");
   c->add_option("--detector", args->detector, "surf, sift, orb, brisk, akaze");

@@ -96,12 +96,13 @@ void add_plan(CLI::App& app) {
   auto o = std::make_shared<PlanOptions>();
   CLI::App* c =
       app.add_subcommand("plan", "Synchronised jerk-limited joint trajectory: duration, samples");
+  c->group("Arm");
   c->add_option("--arm", o->arm, "arm file (firmware/arms/*.yaml)")->required();
   c->add_option("--from", o->from, "start joints at rest, rad")->required()->expected(6);
   c->add_option("--to", o->to, "target joints, rad")->required()->expected(6);
   c->add_option("--speed", o->speed, "speed scale (0, 1]");
   c->add_option("--rate", o->rate_hz, "CSV sample rate, Hz (default 1000)");
-  c->add_option("--csv", o->csv, "write samples t,q1..q6,v1..v6,a1..a6 to FILE ('-' = stdout)");
+  c->add_option("-o,--csv", o->csv, "write samples t,q1..q6,v1..v6,a1..a6 to FILE ('-' = stdout)");
   c->add_flag("--json", o->json, "print JSON (to stderr when the CSV goes to stdout)");
   c->callback([o] { run_plan(*o); });
 }

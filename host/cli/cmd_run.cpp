@@ -114,6 +114,12 @@ void run(const RunArgs& a) {
 void add_run(CLI::App& app) {
   auto a = std::make_shared<RunArgs>();
   auto* c = app.add_subcommand("run", "run the vision daemon on a cell config (cameras -> grasps)");
+  c->group("Cell");
+  c->footer(
+      "Camera backends (cell.yaml `camera:`; every relative path is taken from the folder of the "
+      "file): libcamera, v4l2, sim, and files: camera.path is a folder of pairs named "
+      "left<name> / right<name> (the prefixes are camera.left / camera.right, default left / "
+      "right), e.g. left0001.png + right0001.png, or a side-by-side video.");
   c->add_option("--config", a->config, "cell config YAML (see host/daemon/cell_config.hpp)")
       ->required();
   c->add_option("--port", a->port, "serial device of the arm controller (overrides link.port)");

@@ -179,16 +179,17 @@ void run_boards(const SimArgs& a) {
 
 void add_sim(CLI::App& app) {
   auto* sim = app.add_subcommand("sim", "Scene generator: rendered stereo pairs with ground truth");
+  sim->group("Vision");
   sim->require_subcommand(1);
   auto a = std::make_shared<SimArgs>();
 
   auto* rig = sim->add_subcommand("rig", "Write the default simulated rig's calibration YAML");
-  rig->add_option("--out", a->out, "Output YAML")->required();
+  rig->add_option("-o,--out", a->out, "Output YAML")->required();
   rig->add_flag("--json", a->json, "Print the result as JSON");
   rig->callback([a] { run_rig(*a); });
 
   auto common = [&](CLI::App* c) {
-    c->add_option("--out", a->out, "Output folder")->required();
+    c->add_option("-o,--out", a->out, "Output folder")->required();
     c->add_option("--calib", a->calib,
                   "Stereo calibration YAML of the rig (default: built-in rig)");
     c->add_option("--seed", a->seed, "Random seed (scenes use seed, seed+1, ...)");
@@ -211,7 +212,8 @@ void add_sim(CLI::App& app) {
   auto* boards = sim->add_subcommand("boards", "Render chessboard calibration views");
   common(boards);
   boards->add_option("--board", a->board, "Inner corners WxH (default 9x6)");
-  boards->add_option("--square", a->square, "Square size with unit (default 25mm)");
+  boards->add_option("--square", a->square,
+                     "square size with its unit (mm, cm or m; default 25mm)");
   boards->callback([a] { run_boards(*a); });
 }
 

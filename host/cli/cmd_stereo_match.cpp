@@ -1,5 +1,6 @@
 // `stereograsp stereo-match`: feature matches on a stereo pair -> epipolar filter -> ZNCC region
-// matching with sub-pixel refinement and left-right check (seed 000, 4.2).
+// matching with sub-pixel refinement and left-right check ("Workpiece Recognition and Grasping
+// System Based on Binocular Stereo Vision", sec. 4.2).
 //
 //   stereograsp stereo-match --calib stereo.yaml LEFT RIGHT [--z-min 0.4m] [--z-max 0.9m] --json
 //   stereograsp stereo-match --rectified LEFT RIGHT --min-disp 0 --max-disp 64 --json
@@ -178,12 +179,15 @@ void run(const MatchArgs& a) {
 void add_stereo_match(CLI::App& app) {
   auto a = std::make_shared<MatchArgs>();
   auto* c = app.add_subcommand("stereo-match", "Epipolar-filtered, region-matched stereo pairs");
+  c->group("Vision");
   c->add_option("--calib", a->calib, "Stereo calibration YAML (images are rectified with it)");
   c->add_flag("--rectified", a->rectified, "The pair is already rectified (e.g. Middlebury)");
   c->add_option("LEFT", a->left, "Left image")->required();
   c->add_option("RIGHT", a->right, "Right image")->required();
-  c->add_option("--z-min", a->z_min, "Nearest working depth with unit (default 0.3m)");
-  c->add_option("--z-max", a->z_max, "Farthest working depth with unit (default 1.5m)");
+  c->add_option("--z-min", a->z_min,
+                "nearest working depth with its unit (mm, cm or m; default 0.3m)");
+  c->add_option("--z-max", a->z_max,
+                "farthest working depth with its unit (mm, cm or m; default 1.5m)");
   c->add_option("--min-disp", a->min_disp, "Smallest disparity (px) with --rectified");
   c->add_option("--max-disp", a->max_disp, "Largest disparity (px) with --rectified");
   c->add_option("--row-tol", a->row_tol, "Row difference allowed by the epipolar filter (px)");
@@ -194,7 +198,7 @@ void add_stereo_match(CLI::App& app) {
                 "Search radius around the feature disparity (px, default 3)");
   c->add_option("--detector", a->detector, "Feature detector (default surf)");
   c->add_option("--descriptor", a->descriptor, "Feature descriptor (default freak)");
-  c->add_option("--draw", a->draw, "Draw the matches before / after to this PNG");
+  c->add_option("-o,--draw", a->draw, "Draw the matches before / after to this PNG");
   c->add_flag("--json", a->json, "Print the result as JSON");
   c->callback([a] { run(*a); });
 }

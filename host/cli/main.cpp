@@ -25,9 +25,18 @@ int main(int argc, char** argv) {
   CLI::App app{"stereograsp — vision-guided grasping cell (host side)", "stereograsp"};
   app.set_version_flag("--version", std::string("stereograsp ") + SG_VERSION);
   app.require_subcommand(1);
+  // Options of a command are accepted after its subcommand too (`arm --port P status --json`),
+  // as git, cmake and docker do: every subcommand created below inherits this.
+  app.fallthrough();
   auto& reg = sg::cli::registry();
   std::sort(reg.begin(), reg.end());
   for (auto& [name, add] : reg) add(app);
+  // Set after the subcommands exist, so that they do not inherit it.
+  app.footer(
+      "Groups: Arm (the controller and its kinematics), Vision (features, models, locate, the\n"
+      "simulator), Calibration (cameras, hand-eye), Cell (cameras, the daemon, the demo),\n"
+      "Station (a robotic total station). `stereograsp <subcommand> --help` for each; every\n"
+      "subcommand prints JSON with --json.");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

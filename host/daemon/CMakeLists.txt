@@ -13,5 +13,5 @@ sg_host_library(sg_daemon
   cell_setup.cpp
   emulator_process.cpp
   annotate.cpp)
-target_link_libraries(sg_daemon PUBLIC sg_target sg_sim sg_camera sg_link sg_arm sg_calib
+target_link_libraries(sg_daemon PUBLIC sg_locate sg_sim_locate sg_camera sg_link sg_arm sg_calib
   armfw_core nlohmann_json::nlohmann_json ${OpenCV_LIBS} Threads::Threads)

@@ -67,8 +67,8 @@ CellConfig load_cell_config(const std::filesystem::path& file) {
 
   CellConfig c;
   c.file = file;
-  c.camera = camera::read_camera_config(fs["camera"], where);
   const std::filesystem::path dir = std::filesystem::absolute(file).parent_path();
+  c.camera = camera::read_camera_config(fs["camera"], where, dir);
   for (auto [key, out] :
        {std::pair{"arm_file", &c.arm_file}, std::pair{"calibration", &c.calibration},
         std::pair{"handeye", &c.handeye}, std::pair{"model", &c.model}}) {

@@ -4,8 +4,8 @@
 //   camera: { backend: sim, ... }        camera/camera_config.hpp; `sim` renders the demo cell
 //   arm_file: arms/desktop6.yaml         the arm's D-H file (reachability IK on the host)
 //   calibration: stereo_calibration.yaml calib/stereo_calibration.hpp
-//   handeye: handeye.yaml                target/hand_eye.hpp (T_base_cam)
-//   model: workpiece.yaml.gz             target/workpiece_model.hpp
+//   handeye: handeye.yaml                calib/hand_eye_file.hpp (T_base_cam)
+//   model: workpiece.yaml.gz             locate/workpiece_model.hpp
 //   link:   { port: /dev/ttyAMA0, baud: 115200, reconnect_max_s: 5 }
 //   cell:   { stable_frames: 3, stable_position_m: 0.004, stable_rotation_deg: 2.0,
 //             lost_frames: 15, approach_m: 0.05, retreat_m: 0.04, speed: 1.0,

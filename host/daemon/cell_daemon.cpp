@@ -164,12 +164,12 @@ struct CellDaemon::Impl {
     return q;
   }
 
-  void on_result(const camera::StereoFrame& f, const target::LocateResult& r) {
+  void on_result(const camera::StereoFrame& f, const locate::LocateResult& r) {
     if (state == CellState::idle || state == CellState::done) go(CellState::search);
     if (state == CellState::search) {
       if (!r.found) {
         if (misses++ % 30 == 0)
-          log.info("not_found", {{"reason", target::to_string(r.reason)},
+          log.info("not_found", {{"reason", locate::to_string(r.reason)},
                                  {"features", r.features},
                                  {"matches", r.matches},
                                  {"frame", f.index}});
@@ -187,7 +187,7 @@ struct CellDaemon::Impl {
         return;
       }
       lost = 0;
-      const target::Instance& in = r.instances[0];
+      const locate::Instance& in = r.instances[0];
       if (!stability.add(in.T_cam_obj)) {
         if (++unstable % (10 * cfg.cell.stable_frames) == 0)
           log.warn("pose_unstable", {{"frames", unstable},
@@ -356,7 +356,7 @@ RunReport CellDaemon::run(const std::atomic<bool>& stop) {
     if (!m.link.up()) m.link.get();
     std::optional<camera::StereoFrame> f = queue.pop(std::chrono::milliseconds(100));
     if (!f) continue;
-    target::LocateResult r;
+    locate::LocateResult r;
     const auto tl = Clock::now();
     try {
       r = m.deps.locator->locate(f->left, f->right, track);
@@ -365,7 +365,7 @@ RunReport CellDaemon::run(const std::atomic<bool>& stop) {
       continue;
     }
     m.metrics.add("locate", ms_since(tl));
-    const target::StageTimings& st = r.timings_ms;
+    const locate::StageTimings& st = r.timings_ms;
     for (auto [k, v] : {std::pair{"rectify", st.rectify}, std::pair{"features", st.features},
                         std::pair{"match", st.match}, std::pair{"homography", st.homography},
                         std::pair{"stereo", st.stereo}, std::pair{"centre", st.centre},
@@ -376,7 +376,7 @@ RunReport CellDaemon::run(const std::atomic<bool>& stop) {
     // brings back the whole image on the pair after).
     track = cv::Rect();
     if (m.cfg.daemon.track && r.found)
-      track = target::tracking_region(r.instances.front(), f->left.size());
+      track = locate::tracking_region(r.instances.front(), f->left.size());
     m.on_result(*f, r);
   }
   cap.stop();

@@ -32,7 +32,7 @@
 #include "daemon/cell_config.hpp"
 #include "daemon/json_log.hpp"
 #include "daemon/stage_metrics.hpp"
-#include "target/locator.hpp"
+#include "locate/locator.hpp"
 
 namespace sg::daemon {
 
@@ -41,7 +41,7 @@ const char* to_string(CellState s);
 
 struct CellDeps {
   std::function<std::unique_ptr<camera::StereoSource>()> open_camera;  // throws when missing
-  std::unique_ptr<target::Locator> locator;
+  std::unique_ptr<locate::Locator> locator;
   armfw::ArmConfig arm;
   cv::Affine3d T_base_cam = cv::Affine3d::Identity();
   cv::Mat K1, D1;  // left camera intrinsics (optional; for the drawing of GraspRecord::match_px)
@@ -62,8 +62,8 @@ struct GraspRecord {
   cv::Affine3d T_cam_obj;  // the stable (averaged) pose that was acted on
   cv::Affine3d T_base_obj;
   cv::Affine3d T_base_tcp;            // the grasp pose sent
-  target::Instance instance;          // the newest detection of the window
-  target::LocateResult locate;        // its full result
+  locate::Instance instance;          // the newest detection of the window
+  locate::LocateResult locate;        // its full result
   cv::Mat left, right;                // the frame it came from
   std::vector<cv::Point2f> match_px;  // model keypoints at the measured pose (left raw pixels)
   double stabilise_s = 0;             // first detection -> stable

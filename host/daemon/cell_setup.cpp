@@ -1,26 +1,29 @@
 #include "daemon/cell_setup.hpp"
 
+#include <algorithm>
 #include "arm/arm_yaml.hpp"
 #include "calib/stereo_calibration.hpp"
 #include "camera/make_source.hpp"
+
+#include "calib/hand_eye_file.hpp"
 #include "daemon/demo_cell.hpp"
+#include "locate/workpiece_model.hpp"
+#include "sim/sim_stereo_source.hpp"
 #include "sim/textures.hpp"
-#include "target/hand_eye.hpp"
-#include "target/workpiece_model.hpp"
 
 namespace sg::daemon {
 
 CellDeps load_cell(const CellConfig& cfg, const std::string& link_port) {
   CellDeps d;
   const calib::StereoCalibration calib = calib::load_stereo_calibration(cfg.calibration);
-  const target::HandEye he = target::load_hand_eye(cfg.handeye);
-  target::WorkpieceModel model = target::load_model(cfg.model);
+  const calib::HandEyeFile he = calib::load_hand_eye(cfg.handeye);
+  locate::WorkpieceModel model = locate::load_model(cfg.model);
   d.arm = arm::load_arm_yaml(cfg.arm_file);
   d.T_base_cam = he.T_base_cam;
   d.K1 = calib.K1;
   d.D1 = calib.D1;
   try {
-    d.locator = std::make_unique<target::Locator>(std::move(model), calib, he.T_base_cam);
+    d.locator = std::make_unique<locate::Locator>(std::move(model), calib, he.T_base_cam);
   } catch (const std::exception& e) {
     throw std::runtime_error(cfg.model + " with " + cfg.calibration + ": " + e.what());
   }
@@ -36,7 +39,9 @@ CellDeps load_cell(const CellConfig& cfg, const std::string& link_port) {
     cell.rig = calib;
     cell.T_base_cam = T_base_cam;
     sim::SimScene scene = demo_scene(cell, *textures, static_cast<uint64_t>(c.seed));
-    return std::make_unique<SceneSource>(calib, textures, std::move(scene), max_frames);
+    sim::SimSourceOptions o;
+    o.max_frames = static_cast<uint64_t>(std::max(0L, max_frames));
+    return std::make_unique<sim::SimStereoSource>(calib, textures, std::move(scene), o);
   };
   d.open_camera = [cam, extra]() { return camera::make_source(cam, extra); };
   return d;

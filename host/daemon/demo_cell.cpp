@@ -6,7 +6,7 @@
 #include <thread>
 
 #include "sim/default_rig.hpp"
-#include "target/sim_reference.hpp"
+#include "sim/workpiece_reference.hpp"
 
 namespace sg::daemon {
 namespace {
@@ -87,35 +87,10 @@ sim::SimScene demo_scene(const DemoCell& cell, const sim::TextureSet& textures, 
   return s;
 }
 
-target::WorkpieceModel demo_model(const DemoCell& cell,
+locate::WorkpieceModel demo_model(const DemoCell& cell,
                                   std::shared_ptr<const sim::TextureSet> textures) {
-  const target::ModelSpec spec = target::sim_model_spec(cell.part, cell.T_obj_grasp);
-  return target::build_sim_model(std::move(textures), cell.part, spec);
-}
-
-SceneSource::SceneSource(const calib::StereoCalibration& rig,
-                         std::shared_ptr<const sim::TextureSet> textures, sim::SimScene scene,
-                         long max_frames)
-    : renderer_(rig, std::move(textures)), scene_(std::move(scene)), max_frames_(max_frames) {}
-
-std::optional<camera::StereoFrame> SceneSource::next(std::chrono::milliseconds timeout) {
-  if (max_frames_ > 0 && index_ >= static_cast<uint64_t>(max_frames_)) {
-    std::this_thread::sleep_for(timeout);
-    return std::nullopt;
-  }
-  sim::RenderedPair p = renderer_.render(scene_, index_);
-  camera::StereoFrame f;
-  f.left = std::move(p.left);
-  f.right = std::move(p.right);
-  f.index = index_++;
-  f.t_left_ns = f.t_right_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                   std::chrono::steady_clock::now().time_since_epoch())
-                                   .count();
-  return f;
-}
-
-std::string SceneSource::describe() const {
-  return "sim demo cell seed=" + std::to_string(scene_.seed);
+  const locate::ModelSpec spec = sim::sim_model_spec(cell.part, cell.T_obj_grasp);
+  return sim::build_sim_model(std::move(textures), cell.part, spec);
 }
 
 }  // namespace sg::daemon

@@ -14,10 +14,8 @@
 #include <memory>
 
 #include "calib/stereo_calibration.hpp"
-#include "camera/stereo_source.hpp"
-#include "sim/renderer.hpp"
+#include "locate/workpiece_model.hpp"
 #include "sim/scene_generator.hpp"
-#include "target/workpiece_model.hpp"
 
 namespace sg::daemon {
 
@@ -34,25 +32,7 @@ DemoCell demo_cell();
 sim::SimScene demo_scene(const DemoCell& cell, const sim::TextureSet& textures, uint64_t seed);
 
 // The workpiece model of the part, built from the simulator's fronto-parallel render of its face.
-target::WorkpieceModel demo_model(const DemoCell& cell,
+locate::WorkpieceModel demo_model(const DemoCell& cell,
                                   std::shared_ptr<const sim::TextureSet> textures);
-
-// A camera that renders one fixed scene, new sensor noise every frame. After `max_frames`
-// frames (0 = never) it stops delivering: next() waits out its timeout and returns nullopt, as
-// a camera that has hung does.
-class SceneSource : public camera::StereoSource {
- public:
-  SceneSource(const calib::StereoCalibration& rig, std::shared_ptr<const sim::TextureSet> textures,
-              sim::SimScene scene, long max_frames = 0);
-  std::optional<camera::StereoFrame> next(std::chrono::milliseconds timeout) override;
-  std::string describe() const override;
-  const sim::SimScene& scene() const { return scene_; }
-
- private:
-  sim::StereoRenderer renderer_;
-  sim::SimScene scene_;
-  long max_frames_;
-  uint64_t index_ = 0;
-};
 
 }  // namespace sg::daemon

@@ -1,19 +1,15 @@
 #include "daemon/pose_stability.hpp"
+#include "geometry/rotation.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 namespace sg::daemon {
 
-double rotation_angle(const cv::Matx33d& R) {
-  const double c = std::clamp((R(0, 0) + R(1, 1) + R(2, 2) - 1.0) * 0.5, -1.0, 1.0);
-  return std::acos(c);
-}
-
 bool PoseStability::add(const cv::Affine3d& T) {
   auto agrees = [&](const cv::Affine3d& a, const cv::Affine3d& b) {
     return cv::norm(a.translation() - b.translation()) <= tol_.position_m &&
-           rotation_angle(a.rotation().t() * b.rotation()) <= tol_.rotation_rad;
+           geometry::rotation_angle_between(a.rotation(), b.rotation()) <= tol_.rotation_rad;
   };
   // Keep only the poses that agree with the newest one; a jump restarts the window.
   while (!poses_.empty() && !agrees(poses_.front(), T)) poses_.pop_front();

@@ -32,6 +32,4 @@ class PoseStability {
   std::deque<cv::Affine3d> poses_;
 };
 
-double rotation_angle(const cv::Matx33d& R);  // rad, of a rotation matrix
-
 }  // namespace sg::daemon

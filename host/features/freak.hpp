@@ -1,5 +1,5 @@
-// FREAK, after Alahi, Ortiz, Vandergheynst, "FREAK: Fast Retina Keypoint", CVPR 2012, and seed 000
-// sec. 3.2 (eqs. 3-5).
+// FREAK, after Alahi, Ortiz, Vandergheynst, "FREAK: Fast Retina Keypoint", CVPR 2012, and
+// "Workpiece Recognition and Grasping System Based on Binocular Stereo Vision" sec. 3.2 (eqs. 3-5).
 //
 //   freak_pattern()          the retina sampling pattern: 43 receptive fields on 7 rings of 6
 //                            (alternate rings turned by 30 degrees) plus the centre; the field

@@ -1,6 +1,7 @@
 // Fast-Hessian responses (Bay et al. 2008, sec. 3): box-filter approximations Dxx, Dyy, Dxy of the
 // Gaussian second derivatives, evaluated on the full-size integral image, and the approximated
-// determinant det(H) = Dxx*Dyy - (0.9*Dxy)^2 (seed 000, eq. 2).
+// determinant det(H) = Dxx*Dyy - (0.9*Dxy)^2 ("Workpiece Recognition and Grasping System Based on
+// Binocular Stereo Vision", eq. 2).
 #pragma once
 
 #include <opencv2/core.hpp>

@@ -2,7 +2,8 @@
 //
 //   binary (CV_8U) : brute-force Hamming with SIMD popcount (hamming_knn2), or LSH (OpenCV FLANN)
 //   float  (CV_32F): brute-force L2 (OpenCV BFMatcher), or a FLANN randomised kd-tree forest
-//                    searched best-bin-first (seed 001 sec. 2.3)
+//                    searched best-bin-first (Schwieger, Lerke, Kerekes, "Image-based Target
+//                    Detection and Tracking Using Image-assisted Robotic Total Stations", sec. 2.3)
 // A DMatch has queryIdx into the first set, trainIdx into the second, distance in the set's norm.
 #pragma once
 

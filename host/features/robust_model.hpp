@@ -2,7 +2,8 @@
 // then a least-squares refinement on the inliers.
 //
 //   homography: x2 ~ H x1 (8 dof, planar scene or pure rotation)
-//   affine:     x2 = A x1 + t (6 dof, seed 001 eq. 5)
+//   affine:     x2 = A x1 + t (6 dof, eq. 5 of Schwieger, Lerke, Kerekes, "Image-based Target
+//   Detection and Tracking Using Image-assisted Robotic Total Stations")
 #pragma once
 
 #include <opencv2/core.hpp>

@@ -3,6 +3,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace sg::stereo {
@@ -23,6 +24,29 @@ RectifiedPair Rectifier::rectify(const cv::Mat& left, const cv::Mat& right) cons
   RectifiedPair out;
   cv::remap(left, out.left, map1l_, map2l_, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
   cv::remap(right, out.right, map1r_, map2r_, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+  return out;
+}
+
+cv::Mat Rectifier::rectify_grey(Camera camera, const cv::Mat& image) const {
+  return rectify_grey(camera, image, cv::Range(0, map1l_.rows));
+}
+
+cv::Mat Rectifier::rectify_grey(Camera camera, const cv::Mat& image, const cv::Range& rows) const {
+  const cv::Mat& map1 = camera == Camera::left ? map1l_ : map1r_;
+  const cv::Mat& map2 = camera == Camera::left ? map2l_ : map2r_;
+  cv::Mat g = image;
+  if (image.channels() == 3) cv::cvtColor(image, g, cv::COLOR_BGR2GRAY);
+  const cv::Range r(std::clamp(rows.start, 0, map1.rows), std::clamp(rows.end, 0, map1.rows));
+  cv::Mat out;
+  if (r.start == 0 && r.end == map1.rows) {
+    cv::remap(g, out, map1, map2, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+    return out;
+  }
+  out = cv::Mat::zeros(map1.size(), CV_8UC1);
+  if (r.end > r.start) {
+    cv::Mat band = out.rowRange(r);  // remap writes into the band (same size and type)
+    cv::remap(g, band, map1.rowRange(r), map2.rowRange(r), cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+  }
   return out;
 }
 

@@ -23,6 +23,12 @@ class Rectifier {
   // calibration's image size.
   RectifiedPair rectify(const cv::Mat& left, const cv::Mat& right) const;
 
+  enum class Camera { left, right };
+  // One raw 8-bit BGR or grey image -> rectified CV_8UC1 (grey first: a third of the remap).
+  // With `rows`, only those output rows are filled (the rest 0): the rows a tracked part covers.
+  cv::Mat rectify_grey(Camera camera, const cv::Mat& image) const;
+  cv::Mat rectify_grey(Camera camera, const cv::Mat& image, const cv::Range& rows) const;
+
   // Raw (distorted) pixel coordinates -> rectified pixel coordinates, and back.
   std::vector<cv::Point2f> rectify_left_points(const std::vector<cv::Point2f>& raw) const;
   std::vector<cv::Point2f> rectify_right_points(const std::vector<cv::Point2f>& raw) const;

@@ -1,6 +1,7 @@
-// Feature matches -> stable stereo pairs (seed 000, 4.2): rectified left-right matches are kept by
-// the epipolar constraint, then each kept match is re-matched by ZNCC region matching along its
-// row (around the feature's disparity), refined to sub-pixel and left-right checked.
+// Feature matches -> stable stereo pairs ("Workpiece Recognition and Grasping System Based on
+// Binocular Stereo Vision", sec. 4.2): rectified left-right matches are kept by the epipolar
+// constraint, then each kept match is re-matched by ZNCC region matching along its row (around the
+// feature's disparity), refined to sub-pixel and left-right checked.
 #pragma once
 
 #include <vector>

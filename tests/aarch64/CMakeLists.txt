@@ -16,9 +16,9 @@ endif()
 
 # Not through sg_add_gtest: it runs only as the fixture-bound case below.
 if(TARGET sg_features)
-  add_executable(aarch64_neon_test neon_features_test.cpp)
-  target_link_libraries(aarch64_neon_test PRIVATE sg_test_common sg_features)
-  sg_warnings(aarch64_neon_test)
+  add_executable(test_aarch64_neon neon_features_test.cpp)
+  target_link_libraries(test_aarch64_neon PRIVATE sg_test_common sg_features)
+  sg_warnings(test_aarch64_neon)
 endif()
 
 # The native (x86) build whose sg-features-dump gives the reference; tools/test builds it first.
@@ -50,7 +50,7 @@ endfunction()
 
 option(SG_AARCH64_SUBSET_ONLY
        "cross build: of the test executables, build by default only those the aarch64 subset runs" ON)
-set(SG_AARCH64_NEEDED test_codec test_kinematics_ik camera_tests test_link_emu sg-fault-relay aarch64_neon_test
+set(SG_AARCH64_NEEDED test_proto test_kinematics test_camera test_link sg-fault-relay test_aarch64_neon
     CACHE INTERNAL "test executables the aarch64 subset runs")
 
 # Every other test executable leaves the default build (ctest reports it as <name>_NOT_BUILT,
@@ -74,20 +74,20 @@ function(sg_aarch64_register)
   if(SG_AARCH64_SUBSET_ONLY)
     sg_aarch64_trim(${PROJECT_SOURCE_DIR}/tests)
   endif()
-  sg_aarch64_case(codec TARGET test_codec FILTER "Crc32c.*:Cobs.*:Packet.*:McuSession.*:HostWindow.*")
-  sg_aarch64_case(kinematics TARGET test_kinematics_ik
+  sg_aarch64_case(codec TARGET test_proto FILTER "Crc32c.*:Cobs.*:Packet.*:McuSession.*:HostWindow.*")
+  sg_aarch64_case(kinematics TARGET test_kinematics
                   FILTER "IkSingular.*:Classify.*:ArmYaml.*")
-  sg_aarch64_case(camera TARGET camera_tests
+  sg_aarch64_case(camera TARGET test_camera
                   FILTER "CameraConfig.*:FramePairer.*:LibcameraSelection.*:LibcameraSource.*:FilesSource.FolderOfPairsInNameOrder")
-  sg_aarch64_case(link_emu TARGET test_link_emu
+  sg_aarch64_case(link_emu TARGET test_link
                   FILTER "LinkEmu.HandshakeReportsTheController:LinkEmu.JointMoveWithLiveTelemetry"
                   ENVIRONMENT "SG_BIN_DIR=${CMAKE_BINARY_DIR}/qemu-bin")
-  if(TARGET test_link_emu AND TARGET armfw-emu)
-    add_dependencies(test_link_emu armfw-emu)
+  if(TARGET test_link AND TARGET armfw-emu)
+    add_dependencies(test_link armfw-emu)
   endif()
 
   # NEON: the same image through the aarch64 feature code (under qemu) and the native build.
-  if(NOT TARGET aarch64_neon_test)
+  if(NOT TARGET test_aarch64_neon)
     message(STATUS "aarch64 subset: no sg_features (yet); NEON case not registered")
     return()
   endif()
@@ -96,7 +96,7 @@ function(sg_aarch64_register)
            COMMAND ${CMAKE_COMMAND} -DDUMP=${SG_NATIVE_BUILD_DIR}/bin/sg-features-dump -DOUT=${_ref}
                    -DIMAGE=middlebury/tsukuba/im2.png -P ${SG_AARCH64_DIR}/native_reference.cmake)
   set_tests_properties(aarch64.features_reference_native PROPERTIES LABELS aarch64 FIXTURES_SETUP neon_ref)
-  add_test(NAME aarch64.neon_features COMMAND aarch64_neon_test --gtest_brief=1)
+  add_test(NAME aarch64.neon_features COMMAND test_aarch64_neon --gtest_brief=1)
   set_tests_properties(aarch64.neon_features PROPERTIES LABELS aarch64 TIMEOUT 600 FIXTURES_REQUIRED neon_ref
                        ENVIRONMENT "SG_NEON_REFERENCE=${_ref};SG_NEON_IMAGE=middlebury/tsukuba/im2.png")
 endfunction()

@@ -1,9 +1,9 @@
 sg_add_gtest(test_calib
-  SOURCES test_calib_real.cpp test_calib_generated.cpp test_calibration_yaml.cpp test_handeye.cpp
+  SOURCES calib_real_test.cpp calib_generated_test.cpp calibration_yaml_test.cpp handeye_test.cpp
   LIBS sg_calib sg_sim
   LABELS unit)
 
 sg_add_gtest(test_calib_cli
-  SOURCES test_bad_input_cli.cpp
+  SOURCES bad_input_cli_test.cpp
   LIBS sg_calib sg_sim
   LABELS integration)

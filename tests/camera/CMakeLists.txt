@@ -1,4 +1,4 @@
-sg_add_gtest(camera_tests
+sg_add_gtest(test_camera
   SOURCES camera_config_test.cpp frame_pairer_test.cpp libcamera_source_test.cpp files_source_test.cpp
           make_source_test.cpp
   LIBS sg_camera

@@ -10,6 +10,7 @@
 namespace {
 
 using sg::camera::CameraInfo;
+using sg::camera::find_camera;
 
 const std::vector<CameraInfo> kTwo = {{"/base/soc/i2c0mux/i2c@1/imx219@10", "imx219", "back"},
                                       {"/base/soc/i2c0mux/i2c@0/imx708@1a", "imx708", ""}};
@@ -53,9 +54,50 @@ TEST(LibcameraSource, MissingCamerasGiveClearError) {
 TEST(LibcameraSource, RejectsSameCameraTwiceOrBadConfig) {
   sg::camera::CameraConfig c;
   c.backend = "libcamera";
-  c.left = "cam";
-  c.right = "";  // layout pair needs both
-  EXPECT_THROW(sg::camera::LibcameraSource{c}, std::runtime_error);
+  // The same camera by id twice, by index twice, and by index and id.
+  for (const auto& [l, r] : {std::pair<std::string, std::string>{kTwo[1].id, kTwo[1].id},
+                             {"0", "0"},
+                             {"1", kTwo[1].id}}) {
+    c.left = l;
+    c.right = r;
+    const std::string m = sg::camera::same_camera_message(c, kTwo);
+    EXPECT_NE(m.find("name the same camera '" + kTwo[find_camera(l, kTwo)].id + "'"),
+              std::string::npos)
+        << l << " / " << r << ": " << m;
+    EXPECT_EQ(m.find('\n'), std::string::npos);
+  }
+  // Two cameras, or a missing one (reported as missing instead), are not "the same".
+  c.left = "0";
+  c.right = kTwo[1].id;
+  EXPECT_EQ(sg::camera::same_camera_message(c, kTwo), "");
+  c.right = "7";
+  EXPECT_EQ(sg::camera::same_camera_message(c, kTwo), "");
+  // One stereo module delivering both eyes is not a pair.
+  c.layout = sg::camera::Layout::side_by_side;
+  c.left = c.right = "0";
+  EXPECT_EQ(sg::camera::same_camera_message(c, kTwo), "");
+
+  // A bad configuration is refused before any camera is touched, naming the key.
+  sg::camera::CameraConfig bad;
+  bad.backend = "libcamera";
+  bad.left = "cam";
+  bad.right = "";  // layout pair needs both
+  try {
+    sg::camera::LibcameraSource src{bad};
+    FAIL() << "opened " << src.describe();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("right is required with layout pair"), std::string::npos)
+        << e.what();
+  }
+  bad.right = "cam2";
+  bad.fps = -1;
+  try {
+    sg::camera::LibcameraSource src{bad};
+    FAIL() << "opened " << src.describe();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("fps must be in (0, 1000]"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

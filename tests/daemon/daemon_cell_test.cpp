@@ -3,6 +3,8 @@
 // mid-grasp and restored on the same device path is reconnected and the part grasped.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
 #include <atomic>
 #include <chrono>
 #include <filesystem>
@@ -14,6 +16,7 @@
 #include "daemon/cell_daemon.hpp"
 #include "daemon/demo_cell.hpp"
 #include "daemon/emulator_process.hpp"
+#include "sim/sim_stereo_source.hpp"
 #include "test_data.hpp"
 
 namespace fs = std::filesystem;
@@ -27,7 +30,7 @@ struct Cell {
   std::shared_ptr<const sg::sim::TextureSet> textures =
       std::make_shared<const sg::sim::TextureSet>();
   sg::sim::SimScene scene;
-  sg::target::WorkpieceModel model;
+  sg::locate::WorkpieceModel model;
   explicit Cell(uint64_t seed) {
     scene = demo_scene(cell, *textures, seed);
     model = demo_model(cell, textures);
@@ -40,9 +43,11 @@ struct Cell {
     d.T_base_cam = cell.T_base_cam;
     d.link_port = port;
     d.status_line = false;
-    d.locator = std::make_unique<sg::target::Locator>(model, cell.rig, cell.T_base_cam);
+    d.locator = std::make_unique<sg::locate::Locator>(model, cell.rig, cell.T_base_cam);
     d.open_camera = [this, max_frames]() {
-      return std::make_unique<SceneSource>(cell.rig, textures, scene, max_frames);
+      sg::sim::SimSourceOptions o;
+      o.max_frames = static_cast<uint64_t>(max_frames);
+      return std::make_unique<sg::sim::SimStereoSource>(cell.rig, textures, scene, o);
     };
     return d;
   }
@@ -161,27 +166,60 @@ TEST(DaemonCell, SerialLinkCutMidGraspAndRestoredIsReconnected) {
   fs::remove(logf);
 }
 
+// The last line of `text` (without its newline).
+std::string last_line(const std::string& text) {
+  std::string last = text.substr(0, text.size() - 1);
+  return last.substr(last.rfind('\n') + 1);
+}
+
+// The number after `label` in the demo's report ("   position error       0.197 mm ...").
+double reported(const std::string& text, const std::string& label) {
+  const size_t at = text.find(label);
+  if (at == std::string::npos) return -1;
+  return std::stod(text.substr(at + label.size()));
+}
+
 TEST(DaemonCell, DemoEndsWithTheGraspLineAndItsExitStatusAgrees) {
   const fs::path out = temp_file("demo");
   fs::remove_all(out);
   std::string text;
   const int st = sg::test::run_cli("demo --seed 2 --out " + out.string() + " 2>/dev/null", &text);
   ASSERT_FALSE(text.empty());
-  std::string last = text.substr(0, text.size() - 1);
-  last = last.substr(last.rfind('\n') + 1);
-  if (last == "grasp: succeeded") {
-    EXPECT_EQ(st, 0) << text;
-  } else {
-    EXPECT_EQ(last.rfind("grasp: failed (", 0), 0u) << text;
-    EXPECT_EQ(last.back(), ')') << text;
-    EXPECT_NE(st, 0) << text;
-  }
+  // Seed 2 puts the part in plain view: the grasp succeeds within the demo's own targets.
+  EXPECT_EQ(last_line(text), "grasp: succeeded") << text;
+  EXPECT_EQ(st, 0) << text;
   // The measured pose is printed next to the truth, with the errors, and the image is written.
   EXPECT_NE(text.find("   measured ("), std::string::npos) << text;
   EXPECT_NE(text.find("   truth    ("), std::string::npos) << text;
-  EXPECT_NE(text.find("position error"), std::string::npos) << text;
-  EXPECT_NE(text.find("orientation error"), std::string::npos) << text;
+  const double pos_mm = reported(text, "position error"),
+               rot_deg = reported(text, "orientation error");
+  EXPECT_GE(pos_mm, 0.0) << text;
+  EXPECT_LE(pos_mm, 1.0) << text;
+  EXPECT_GE(rot_deg, 0.0) << text;
+  EXPECT_LE(rot_deg, 0.5) << text;
   EXPECT_TRUE(fs::is_regular_file(out / "annotated.png"));
   EXPECT_NE(read_file(out / "demo-log.jsonl").find("\"event\":\"grasp_sent\""), std::string::npos);
   fs::remove_all(out);
+
+  // Without an armfw-emu next to the program there is no arm: the last line says why and the
+  // exit status is not 0.
+  const fs::path lonely = temp_file("demo-no-emu");
+  fs::remove_all(lonely);
+  fs::create_directories(lonely);
+  fs::copy_file(sg::test::bin_path("stereograsp"), lonely / "stereograsp");
+  std::string failed;
+  FILE* p = popen(((lonely / "stereograsp").string() + " demo --seed 2 --out " +
+                   (lonely / "out").string() + " 2>/dev/null")
+                      .c_str(),
+                  "r");
+  ASSERT_NE(p, nullptr);
+  char buf[512];
+  while (size_t n = fread(buf, 1, sizeof buf, p)) failed.append(buf, n);
+  const int fst = pclose(p);
+  ASSERT_FALSE(failed.empty());
+  const std::string fl = last_line(failed);
+  EXPECT_EQ(fl.rfind("grasp: failed (", 0), 0u) << failed;
+  EXPECT_EQ(fl.back(), ')') << failed;
+  EXPECT_TRUE(WIFEXITED(fst) && WEXITSTATUS(fst) != 0) << failed;
+  fs::remove_all(lonely);
 }

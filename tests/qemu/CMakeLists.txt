@@ -12,11 +12,11 @@ target_compile_definitions(sg_qemu_harness PRIVATE SG_FIRMWARE_ELF_DEFAULT="${SG
 target_link_libraries(sg_qemu_harness PUBLIC armlink_codec Threads::Threads)
 sg_warnings(sg_qemu_harness)
 
-sg_add_gtest(qemu_selftest_test SOURCES selftest_qemu_test.cpp LIBS sg_qemu_harness LABELS qemu)
-sg_add_gtest(qemu_firmware_test SOURCES firmware_qemu_test.cpp
+sg_add_gtest(test_qemu_selftest SOURCES selftest_qemu_test.cpp LIBS sg_qemu_harness LABELS qemu)
+sg_add_gtest(test_qemu_firmware SOURCES firmware_qemu_test.cpp
   LIBS sg_qemu_harness sg_link nlohmann_json::nlohmann_json LABELS qemu TIMEOUT 120)
-add_dependencies(qemu_firmware_test stereograsp)
-sg_add_gtest(qemu_stored_config_test SOURCES stored_config_qemu_test.cpp
+add_dependencies(test_qemu_firmware stereograsp)
+sg_add_gtest(test_qemu_stored_config SOURCES stored_config_qemu_test.cpp
   LIBS sg_qemu_harness armfw_core LABELS qemu)
-sg_add_gtest(qemu_fault_report_test SOURCES fault_report_qemu_test.cpp LIBS sg_qemu_harness sg_link LABELS qemu)
-sg_add_gtest(qemu_grasp_test SOURCES grasp_qemu_test.cpp LIBS sg_qemu_harness sg_link LABELS qemu TIMEOUT 120)
+sg_add_gtest(test_qemu_fault_report SOURCES fault_report_qemu_test.cpp LIBS sg_qemu_harness sg_link LABELS qemu)
+sg_add_gtest(test_qemu_grasp SOURCES grasp_qemu_test.cpp LIBS sg_qemu_harness sg_link LABELS qemu TIMEOUT 120)

@@ -1,14 +1,14 @@
-sg_add_gtest(test_stereo_core
-  SOURCES test_region_match.cpp test_triangulate.cpp test_epipolar_filter.cpp
+sg_add_gtest(test_stereo
+  SOURCES region_match_test.cpp triangulate_test.cpp epipolar_filter_test.cpp
   LIBS sg_stereo sg_calib
   LABELS unit)
 
 sg_add_gtest(test_stereo_middlebury
-  SOURCES test_middlebury.cpp
+  SOURCES middlebury_test.cpp
   LIBS sg_stereo sg_features
   LABELS unit)
 
 sg_add_gtest(test_stereo_sim
-  SOURCES test_sim_triangulation.cpp
+  SOURCES sim_triangulation_test.cpp
   LIBS sg_stereo sg_sim sg_features
   LABELS unit)

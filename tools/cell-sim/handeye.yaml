@@ -8,5 +8,6 @@ T_base_cam: !!opencv-matrix
        -9.3075149344034724e-01, 3.6565237242299353e-01,
        -2.2000000000000000e-01, 0., -3.6565237242299353e-01,
        -9.3075149344034724e-01, 5.6000000000000005e-01, 0., 0., 0., 1. ]
-rms_position: 0.
+rms_mm: 0.
+rms_deg: 0.
 method: "stereograsp demo: the simulated cell\'s camera placement"

@@ -10,12 +10,12 @@
 #include <memory>
 #include <sstream>
 
+#include "locate/locator.hpp"
 #include "sim/default_rig.hpp"
+#include "sim/locate_score.hpp"
 #include "sim/renderer.hpp"
 #include "sim/scene_generator.hpp"
-#include "target/evaluation.hpp"
-#include "target/locator.hpp"
-#include "target/sim_reference.hpp"
+#include "sim/workpiece_reference.hpp"
 
 namespace {
 
@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
   double zmin = 0.5, zmax = 0.8;
   std::string methods = "surf_freak,orb,sift";
   bool json = false, verbose = false;
-  sg::target::LocateOptions lo;
+  sg::locate::LocateOptions lo;
   app.add_option("--scenes", scenes, "scenes with the workpiece");
   app.add_option("--empty", empty, "scenes without it (false detections)");
   app.add_option("--seed", seed, "first scene seed");
@@ -82,14 +82,14 @@ int main(int argc, char** argv) {
   auto tex = std::make_shared<const sg::sim::TextureSet>();
   const sg::sim::StereoRenderer renderer(rig, tex);
   const sg::sim::WorkpieceSpec part;
-  std::vector<sg::target::Locator> locators;
+  std::vector<sg::locate::Locator> locators;
   for (const auto& m : ms) {
-    sg::target::ModelSpec spec = sg::target::sim_model_spec(part);
+    sg::locate::ModelSpec spec = sg::sim::sim_model_spec(part);
     spec.detector = m.det;
     spec.descriptor = m.des;
     spec.extractor = lo.extractor;
-    locators.emplace_back(sg::target::build_sim_model(tex, part, spec), rig,
-                          cv::Affine3d::Identity(), lo);
+    locators.emplace_back(sg::sim::build_sim_model(tex, part, spec), rig, cv::Affine3d::Identity(),
+                          lo);
   }
   std::vector<Tally> tally(ms.size());
   for (int i = 0; i < scenes + empty; ++i) {
@@ -105,8 +105,8 @@ int main(int argc, char** argv) {
     const sg::sim::SimScene scene = sg::sim::generate_scene(rig, *tex, so, s);
     const sg::sim::RenderedPair pair = renderer.render(scene, 0, supersample);
     for (size_t k = 0; k < ms.size(); ++k) {
-      const sg::target::LocateResult r = locators[k].locate(pair.left, pair.right);
-      const sg::target::SceneScore sc = sg::target::score_scene(r, scene);
+      const sg::locate::LocateResult r = locators[k].locate(pair.left, pair.right);
+      const sg::sim::SceneScore sc = sg::sim::score_scene(r, scene);
       Tally& t = tally[k];
       t.ms += r.timings_ms.total;
       if (is_empty) {
@@ -116,7 +116,7 @@ int main(int argc, char** argv) {
         ++t.scenes;
         t.false_in_scenes += sc.false_detections;
       }
-      if (!r.found) ++t.reasons[sg::target::to_string(r.reason)];
+      if (!r.found) ++t.reasons[sg::locate::to_string(r.reason)];
       t.workpieces += sc.workpieces;
       t.detected += sc.detected;
       for (const auto& e : sc.errors) {
@@ -132,7 +132,7 @@ int main(int argc, char** argv) {
         for (const auto& e : sc.errors)
           std::fprintf(stderr, "  [%.2f mm %.3f deg]", e.position_m * 1e3,
                        e.rotation_rad * 180 / CV_PI);
-        if (!r.found) std::fprintf(stderr, "  reason %s", sg::target::to_string(r.reason));
+        if (!r.found) std::fprintf(stderr, "  reason %s", sg::locate::to_string(r.reason));
         for (const auto& in : r.instances)
           std::fprintf(stderr, "  sigma %.2f mm %.3f deg", cv::norm(in.sigma_position) * 1e3,
                        cv::norm(in.sigma_rotation) * 180 / CV_PI);

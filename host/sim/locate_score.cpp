@@ -1,20 +1,20 @@
-#include "target/evaluation.hpp"
+#include "sim/locate_score.hpp"
+
+#include "geometry/rotation.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace sg::target {
+namespace sg::sim {
 
 PoseError pose_error(const cv::Affine3d& est, const cv::Affine3d& truth) {
   PoseError e;
   e.position_m = cv::norm(est.translation() - truth.translation());
-  const cv::Matx33d D = truth.rotation().t() * est.rotation();
-  const double c = std::clamp((cv::trace(D) - 1.0) / 2.0, -1.0, 1.0);
-  e.rotation_rad = std::acos(c);
+  e.rotation_rad = geometry::rotation_angle_between(truth.rotation(), est.rotation());
   return e;
 }
 
-SceneScore score_scene(const LocateResult& result, const sim::SimScene& truth,
+SceneScore score_scene(const locate::LocateResult& result, const sim::SimScene& truth,
                        double match_radius_m) {
   SceneScore s;
   std::vector<const sim::SimObject*> parts;
@@ -43,4 +43,4 @@ SceneScore score_scene(const LocateResult& result, const sim::SimScene& truth,
   return s;
 }
 
-}  // namespace sg::target
+}  // namespace sg::sim

@@ -7,9 +7,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "target/locate_stages.hpp"
+#include "locate/locate_stages.hpp"
 
-namespace sg::target {
+namespace sg::locate {
 namespace {
 
 cv::Point2d apply(const cv::Matx33d& H, double x, double y) {
@@ -118,4 +118,4 @@ cv::Matx33d right_homography(const cv::Matx33d& H_left,
   return cv::Matx33d(1 - abc[0], -abc[1], -abc[2], 0, 1, 0, 0, 0, 1) * H_left;
 }
 
-}  // namespace sg::target
+}  // namespace sg::locate

@@ -1,6 +1,6 @@
-// The stages of `locate` (seed 000, 3.3 and 4.3), one function each, in pipeline order:
+// The stages of `locate` ("Workpiece Recognition and Grasping System Based on Binocular Stereo
+// Vision", sec. 3.3 and 4.3), one function each, one file each, in pipeline order:
 //
-//   rectify_grey     raw pair -> rectified 8-bit grey pair
 //   match_to_model   left features -> model (k-NN, Lowe's ratio test)
 //   recognise        Hough voting (centre, scale, rotation) then a homography face -> image per
 //                    candidate, one per instance, with the region it bounds
@@ -23,37 +23,17 @@
 
 #include "calib/stereo_calibration.hpp"
 #include "features/extractor.hpp"
+#include "locate/workpiece_model.hpp"
 #include "stereo/region_match.hpp"
-#include "target/workpiece_model.hpp"
+#include "stereo/triangulate.hpp"
 
-namespace sg::target {
-
-// The rectified rig: both rectified cameras share K = [f 0 cx; 0 f cy; 0 0 1]; the right one sits
-// `baseline` metres along +x. R1 rotates left-camera coordinates into the rectified frame.
-struct RectifiedCamera {
-  double f = 0, cx = 0, cy = 0, baseline = 0;
-  cv::Matx33d R1 = cv::Matx33d::eye();
-  static RectifiedCamera from(const calib::StereoCalibration& calib);
-  cv::Point2d project(const cv::Vec3d& X) const {
-    return {f * X[0] / X[2] + cx, f * X[1] / X[2] + cy};
-  }
-};
-
-// Remap tables of one camera (cv::initUndistortRectifyMap, fixed point).
-struct RectifyMaps {
-  cv::Mat map1, map2;
-  static RectifyMaps from(const calib::StereoCalibration& calib, bool right_camera);
-};
-// Raw 8-bit BGR or grey image -> rectified CV_8UC1 (grey conversion first: a third of the remap).
-cv::Mat rectify_grey(const RectifyMaps& maps, const cv::Mat& image);
-// The same, only `rows` of the output filled (the rest 0): the rows a tracked part covers.
-cv::Mat rectify_grey(const RectifyMaps& maps, const cv::Mat& image, const cv::Range& rows);
+namespace sg::locate {
 
 struct RecogniseOptions {
   float ratio = 0.8f;            // Lowe's ratio test ...
   int knn = 6;                   // ... against the nearest of these k neighbours that lies
   double same_point_m = 0.003;   // farther than this from the best one on the face
-  double ransac_px = 3.0;        // MSAC inlier threshold (px)
+  double ransac_px = 3.0;        // RANSAC inlier threshold of a candidate's homography (px)
   int min_matches = 10;          // fewer ratio-test matches: no_match
   int min_inliers = 4;           // fewer homography inliers: too_few_inliers (ECC verifies)
   int max_instances = 4;         // instances searched for in one image
@@ -85,6 +65,15 @@ struct Detection {
   cv::Rect region;                     // bounding box of the outline, clipped to the image
   double transfer_rms_px = 0;          // homography transfer error over the inliers
 };
+
+// Generalised Hough transform (Lowe 2004, sec. 7.3): every match votes for the two nearest bins
+// in each of centre x, centre y, log scale and rotation, predicted from its model keypoint's
+// frame; bins with at least options.min_votes distinct image keypoints are candidate instances,
+// most votes first. Returns the indices into `matches` of each candidate's votes.
+std::vector<std::vector<int>> hough_clusters(const WorkpieceModel& model,
+                                             const features::Features& image,
+                                             const std::vector<cv::DMatch>& matches,
+                                             const RecogniseOptions& options);
 
 // Instances by a generalised Hough transform: each match predicts the face's centre, scale and
 // rotation from its keypoint frame; each well-voted bin gives a homography (RANSAC on its votes,
@@ -132,8 +121,9 @@ std::vector<StereoObservation> stereo_on_face_grid(const stereo::RegionMatcher& 
                                                    const Detection& detection,
                                                    const std::vector<StereoObservation>& guide);
 
-// Seed 000 sec. 3.3: Canny on the contrast-stretched region, an opening and a closing, then the
-// mean of the edge points inside the outline. nullopt when fewer than 20 edge points remain.
+// "Workpiece Recognition and Grasping System Based on Binocular Stereo Vision", sec. 3.3: Canny on
+// the contrast-stretched region, an opening and a closing, then the mean of the edge points inside
+// the outline. nullopt when fewer than 20 edge points remain.
 std::optional<cv::Point2f> edge_centre(const cv::Mat& grey_left, const Detection& detection);
 
 // Dense alignment of the model's face image (WorkpieceModel::face_image) with a rectified image.
@@ -177,14 +167,15 @@ struct PoseEstimate {
 PoseEstimate estimate_pose(const WorkpieceModel& model, const Detection& detection,
                            const std::vector<StereoObservation>& stereo,
                            const std::vector<cv::Point2f>& left_points,
-                           const std::vector<int>& left_model_index, const RectifiedCamera& cam);
+                           const std::vector<int>& left_model_index,
+                           const stereo::RectifiedRig& cam);
 
 // The pose that maps a grid over the face through both aligned homographies (left pixels and
 // disparities), Gauss-Newton from `initial`, with its covariance (the grid's misfit as the
 // homographies' noise, the information scaled to their 16 parameters); ok = false when the step
 // fails or the two homographies disagree with any rigid pose by more than `max_rms_px`.
 PoseEstimate refine_pose_dense(const WorkpieceModel& model, const cv::Matx33d& H_left,
-                               const cv::Matx33d& H_right, const RectifiedCamera& cam,
+                               const cv::Matx33d& H_right, const stereo::RectifiedRig& cam,
                                const PoseEstimate& initial, double max_rms_px = 0.5);
 
-}  // namespace sg::target
+}  // namespace sg::locate

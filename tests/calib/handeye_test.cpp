@@ -8,6 +8,7 @@
 #include <random>
 
 #include "calib/handeye.hpp"
+#include "geometry/rotation.hpp"
 
 namespace sg::calib {
 namespace {
@@ -19,9 +20,7 @@ cv::Affine3d pose(const cv::Vec3d& rv, const cv::Vec3d& t) {
 }
 
 double angle_deg(const cv::Matx33d& R) {
-  cv::Vec3d rv;
-  cv::Rodrigues(R, rv);
-  return cv::norm(rv) * 180 / CV_PI;
+  return geometry::rotation_angle(R) * 180 / CV_PI;
 }
 
 struct Data {
@@ -92,8 +91,16 @@ TEST(HandEye, FilesRoundTripAndBadInputIsRejected) {
   ASSERT_EQ(back.size(), d.arm.size());
   EXPECT_LT(cv::norm(cv::Mat(back[5].matrix), cv::Mat(d.arm[5].matrix)), 1e-12);
   const HandEyeResult r = solve_eye_to_hand(back, d.board);
-  save_hand_eye(out, r);
-  EXPECT_LT(cv::norm(load_hand_eye(out).translation() - d.T_base_cam.translation()), 1e-4);
+  save_hand_eye(out, hand_eye_file(r));
+  const HandEyeFile back_he = load_hand_eye(out);
+  EXPECT_LT(cv::norm(back_he.T_base_cam.translation() - d.T_base_cam.translation()), 1e-4);
+  ASSERT_TRUE(back_he.T_gripper_board.has_value());
+  EXPECT_LT(cv::norm(back_he.T_gripper_board->translation() - d.T_gripper_board.translation()),
+            1e-4);
+  EXPECT_EQ(back_he.method, r.chosen().method);
+  EXPECT_DOUBLE_EQ(back_he.rms_mm, r.chosen().rms_mm);
+  EXPECT_DOUBLE_EQ(back_he.rms_deg, r.chosen().rms_deg);
+  EXPECT_EQ(back_he.methods.size(), r.solutions.size());
   EXPECT_THROW(
       solve_eye_to_hand(d.arm, std::vector<cv::Affine3d>(d.board.begin(), d.board.end() - 1)),
       std::invalid_argument);

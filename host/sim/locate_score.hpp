@@ -4,10 +4,10 @@
 
 #include <vector>
 
+#include "locate/locator.hpp"
 #include "sim/scene.hpp"
-#include "target/locator.hpp"
 
-namespace sg::target {
+namespace sg::sim {
 
 struct PoseError {
   double position_m = 0;    // |t_est - t_true|
@@ -23,7 +23,7 @@ struct SceneScore {
 };
 
 // A detection counts for the nearest workpiece whose origin is within match_radius_m.
-SceneScore score_scene(const LocateResult& result, const sim::SimScene& truth,
+SceneScore score_scene(const locate::LocateResult& result, const sim::SimScene& truth,
                        double match_radius_m = 0.03);
 
-}  // namespace sg::target
+}  // namespace sg::sim

@@ -1,13 +1,13 @@
 # Workpiece model and locate: YAML round trip and bad files, locate on generated scenes against
 # the simulator's ground truth, and the CLI's handling of bad model / calibration / hand-eye files.
-sg_add_gtest(target_tests
+sg_add_gtest(test_locate
   SOURCES model_test.cpp locate_scenes_test.cpp
-  LIBS sg_target
+  LIBS sg_sim_locate
   LABELS unit)
 
 find_package(nlohmann_json 3.10 REQUIRED)
-sg_add_gtest(target_cli_tests
+sg_add_gtest(test_locate_cli
   SOURCES cli_test.cpp
-  LIBS sg_target nlohmann_json::nlohmann_json
+  LIBS sg_sim_locate nlohmann_json::nlohmann_json
   LABELS unit)
-add_dependencies(target_cli_tests stereograsp)
+add_dependencies(test_locate_cli stereograsp)

@@ -1,4 +1,4 @@
-#include "target/sim_reference.hpp"
+#include "sim/workpiece_reference.hpp"
 
 #include <opencv2/imgproc.hpp>
 
@@ -7,10 +7,10 @@
 
 #include "sim/renderer.hpp"
 
-namespace sg::target {
+namespace sg::sim {
 
-ReferenceView render_reference_view(std::shared_ptr<const sim::TextureSet> textures,
-                                    const sim::WorkpieceSpec& part, double px_per_m) {
+locate::ReferenceView render_reference_view(std::shared_ptr<const sim::TextureSet> textures,
+                                            const sim::WorkpieceSpec& part, double px_per_m) {
   if (!(px_per_m > 0)) throw std::invalid_argument("reference view: px_per_m must be > 0");
   const double w = part.size[0], h = part.shape == sim::Shape::box ? part.size[1] : part.size[0];
   const cv::Size size(static_cast<int>(std::lround(w * px_per_m)),
@@ -44,7 +44,7 @@ ReferenceView render_reference_view(std::shared_ptr<const sim::TextureSet> textu
   scene.objects.push_back(o);
   scene.T_cam_table = cv::Affine3d(R_co, cv::Vec3d(0, 0, Z + part.size[2] + 1.0));
   const sim::StereoRenderer renderer(rig, std::move(textures));
-  ReferenceView view;
+  locate::ReferenceView view;
   view.image = renderer.render(scene, 0, 3).left;
   if (part.shape == sim::Shape::cylinder) {
     view.mask = cv::Mat::zeros(size, CV_8U);
@@ -54,8 +54,8 @@ ReferenceView render_reference_view(std::shared_ptr<const sim::TextureSet> textu
   return view;
 }
 
-ModelSpec sim_model_spec(const sim::WorkpieceSpec& part, const cv::Affine3d& T_obj_grasp) {
-  ModelSpec s;
+locate::ModelSpec sim_model_spec(const sim::WorkpieceSpec& part, const cv::Affine3d& T_obj_grasp) {
+  locate::ModelSpec s;
   s.name = part.texture + (part.shape == sim::Shape::box ? "-box" : "-cylinder");
   s.face_width = part.size[0];
   s.face_height = part.shape == sim::Shape::box ? part.size[1] : part.size[0];
@@ -64,10 +64,10 @@ ModelSpec sim_model_spec(const sim::WorkpieceSpec& part, const cv::Affine3d& T_o
   return s;
 }
 
-WorkpieceModel build_sim_model(std::shared_ptr<const sim::TextureSet> textures,
-                               const sim::WorkpieceSpec& part, const ModelSpec& spec,
-                               double px_per_m) {
-  return build_model({render_reference_view(std::move(textures), part, px_per_m)}, spec);
+locate::WorkpieceModel build_sim_model(std::shared_ptr<const sim::TextureSet> textures,
+                                       const sim::WorkpieceSpec& part,
+                                       const locate::ModelSpec& spec, double px_per_m) {
+  return locate::build_model({render_reference_view(std::move(textures), part, px_per_m)}, spec);
 }
 
-}  // namespace sg::target
+}  // namespace sg::sim

@@ -1,4 +1,4 @@
-#include "target/locator.hpp"
+#include "locate/locator.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -11,7 +11,7 @@
 #include "stereo/epipolar_filter.hpp"
 #include "stereo/rectifier.hpp"
 
-namespace sg::target {
+namespace sg::locate {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -35,8 +35,7 @@ struct Locator::Impl {
   calib::StereoCalibration calib;
   cv::Affine3d T_base_cam;
   LocateOptions opt;
-  RectifiedCamera cam;
-  RectifyMaps maps_left, maps_right;
+  stereo::RectifiedRig cam;
   stereo::Rectifier rectifier;
   features::Extractor extractor;
   stereo::RegionMatchOptions region;
@@ -47,13 +46,11 @@ struct Locator::Impl {
         calib(c),
         T_base_cam(T),
         opt(std::move(o)),
-        cam(RectifiedCamera::from(c)),
-        maps_left(RectifyMaps::from(c, false)),
-        maps_right(RectifyMaps::from(c, true)),
+        cam(c),
         rectifier(c),
         extractor(features::make_extractor(model.detector, model.descriptor, opt.extractor)) {
     const stereo::EpipolarLimits lim =
-        stereo::limits_for_depth_range(cam.f, cam.baseline, opt.z_min, opt.z_max);
+        stereo::limits_for_depth_range(cam.focal(), cam.baseline(), opt.z_min, opt.z_max);
     region = opt.region;
     region.min_disparity = std::max(1.0, lim.min_disparity);
     region.max_disparity = lim.max_disparity;
@@ -135,7 +132,7 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv
   double right_ms = 0;
   auto prepare_right = [&]() {
     const auto t0 = Clock::now();
-    cv::Mat r = rectify_grey(s.maps_right, right, rows);
+    cv::Mat r = s.rectifier.rectify_grey(stereo::Rectifier::Camera::right, right, rows);
     right_ms = ms_since(t0);
     return r;
   };
@@ -144,7 +141,7 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv
   if (o.threads >= 2) right_future = std::async(std::launch::async, prepare_right);
 
   auto t0 = Clock::now();
-  const cv::Mat left_rect = rectify_grey(s.maps_left, left, rows);
+  const cv::Mat left_rect = s.rectifier.rectify_grey(stereo::Rectifier::Camera::left, left, rows);
   tm.rectify = ms_since(t0);
   t0 = Clock::now();
   res.searched = area;
@@ -216,7 +213,8 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv
       }
       t0 = Clock::now();
       StereoCounts counts;
-      std::vector<StereoObservation> st = stereo_in_region(matcher, f, d, &counts, s.cam.baseline);
+      std::vector<StereoObservation> st =
+          stereo_in_region(matcher, f, d, &counts, s.cam.baseline());
       if (dense) {
         // The aligned face also gives points between the keypoints to match along the rows.
         const std::vector<StereoObservation> g = stereo_on_face_grid(matcher, s.model, d, st);
@@ -291,7 +289,7 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv
         continue;
       }
       Instance in;
-      const cv::Affine3d T_cam_rect(s.cam.R1.t(), cv::Vec3d(0, 0, 0));
+      const cv::Affine3d T_cam_rect(s.cam.R1().t(), cv::Vec3d(0, 0, 0));
       in.T_cam_obj = T_cam_rect * pe.T_rect_obj;
       in.T_base_obj = s.T_base_cam * in.T_cam_obj;
       in.T_base_grasp = in.T_base_obj * s.model.T_obj_grasp;
@@ -310,8 +308,8 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv
       // The origin moves by -[t]x w + v under the perturbation (w, v).
       const cv::Matx33d A = -skew(pe.T_rect_obj.translation());
       const cv::Matx33d St = A * Sw * A.t() + A * Swv + Swv.t() * A.t() + Sv;
-      in.sigma_position = sqrt_diag(s.cam.R1.t() * St * s.cam.R1);
-      in.sigma_rotation = sqrt_diag(s.cam.R1.t() * Sw * s.cam.R1);
+      in.sigma_position = sqrt_diag(s.cam.R1().t() * St * s.cam.R1());
+      in.sigma_rotation = sqrt_diag(s.cam.R1().t() * Sw * s.cam.R1());
       const cv::Point2f c =
           centre ? *centre : cv::Point2f(static_cast<float>(fc.x), static_cast<float>(fc.y));
       in.centre_px = s.rectifier.unrectify_left_points({c})[0];
@@ -329,4 +327,4 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv
   return res;
 }
 
-}  // namespace sg::target
+}  // namespace sg::locate

@@ -94,20 +94,32 @@ TEST(GroundTruth, RoundTripsThroughYaml) {
   std::filesystem::remove(path);
 }
 
-TEST(SimStereoSource, DeliversNumberedTimestampedFramesAndEnds) {
+TEST(SimStereoSource, DeliversNumberedTimestampedFramesThenHangs) {
+  const calib::StereoCalibration rig = default_rig();
+  auto textures = std::make_shared<const TextureSet>();
   SimSourceOptions o;
-  o.seed = 2;
   o.max_frames = 3;
-  SimStereoSource src(default_rig(), o);
+  SimStereoSource src(rig, textures, generate_scene(rig, *textures, {}, 2), o);
   EXPECT_NE(src.describe().find("sim seed=2"), std::string::npos);
+  int64_t last_ns = 0;
+  cv::Mat first_left;
   for (uint64_t i = 0; i < 3; ++i) {
     const auto f = src.next(std::chrono::milliseconds(100));
     ASSERT_TRUE(f.has_value());
     EXPECT_EQ(f->index, i);
-    EXPECT_EQ(f->t_left_ns, static_cast<int64_t>(i) * o.frame_period_ns);
+    EXPECT_GT(f->t_left_ns, last_ns);
+    EXPECT_EQ(f->t_left_ns, f->t_right_ns);
+    last_ns = f->t_left_ns;
     EXPECT_EQ(f->left.size(), cv::Size(640, 480));
+    if (i == 0)
+      first_left = f->left;
+    else
+      EXPECT_GT(cv::norm(f->left, first_left, cv::NORM_L1), 0.0) << "new sensor noise per frame";
   }
+  // A camera that has hung: the caller's timeout is waited out, then nothing.
+  const auto t0 = std::chrono::steady_clock::now();
   EXPECT_FALSE(src.next(std::chrono::milliseconds(100)).has_value());
+  EXPECT_GE(std::chrono::steady_clock::now() - t0, std::chrono::milliseconds(100));
   EXPECT_TRUE(src.scene().objects[0].workpiece);
 }
 

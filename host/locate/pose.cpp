@@ -6,21 +6,19 @@
 #include <algorithm>
 #include <cmath>
 
-#include "target/locate_stages.hpp"
+#include "locate/locate_stages.hpp"
 
-namespace sg::target {
+namespace sg::locate {
 namespace {
 
-cv::Vec3d triangulate(const RectifiedCamera& c, cv::Point2f l, double xr) {
-  const double d = l.x - xr;
-  const double z = c.f * c.baseline / d;
-  return {(l.x - c.cx) * z / c.f, (l.y - c.cy) * z / c.f, z};
+cv::Vec3d triangulate(const stereo::RectifiedRig& c, cv::Point2f l, double xr) {
+  return c.triangulate_rectified(l.x, l.y, l.x - xr);
 }
 
 // The point where the ray through pixel p meets the plane n.X = n.c.
-cv::Vec3d on_plane(const RectifiedCamera& c, cv::Point2d p, const cv::Vec3d& n,
+cv::Vec3d on_plane(const stereo::RectifiedRig& c, cv::Point2d p, const cv::Vec3d& n,
                    const cv::Vec3d& c0) {
-  const cv::Vec3d ray((p.x - c.cx) / c.f, (p.y - c.cy) / c.f, 1.0);
+  const cv::Vec3d ray = c.ray(p);
   return ray * (n.dot(c0) / n.dot(ray));
 }
 
@@ -32,7 +30,7 @@ struct Obs {
 };
 
 // Residuals (left u, v in px / sigma_px; disparity / sigma_d) of pose (R, t).
-void residuals(const std::vector<Obs>& obs, const RectifiedCamera& c, const cv::Matx33d& R,
+void residuals(const std::vector<Obs>& obs, const stereo::RectifiedRig& c, const cv::Matx33d& R,
                const cv::Vec3d& t, double sigma_px, Eigen::VectorXd& r) {
   int k = 0;
   for (const auto& o : obs) {
@@ -40,7 +38,7 @@ void residuals(const std::vector<Obs>& obs, const RectifiedCamera& c, const cv::
     const cv::Point2d p = c.project(X);
     r[k++] = (p.x - o.left.x) / sigma_px;
     r[k++] = (p.y - o.left.y) / sigma_px;
-    if (o.disparity > 0) r[k++] = (c.f * c.baseline / X[2] - o.disparity) / o.sigma_d;
+    if (o.disparity > 0) r[k++] = (c.disparity(X[2]) - o.disparity) / o.sigma_d;
   }
 }
 
@@ -54,7 +52,7 @@ void perturb(const cv::Matx33d& R, const cv::Vec3d& t, const Eigen::Matrix<doubl
 
 // Gauss-Newton with Huber weights (k = 2 sigma) on the residuals of `obs`; leaves the last
 // residuals, weights and Jacobian in r, w, J. False when a step is not finite.
-bool gauss_newton(const std::vector<Obs>& obs, const RectifiedCamera& cam, double sigma_px,
+bool gauss_newton(const std::vector<Obs>& obs, const stereo::RectifiedRig& cam, double sigma_px,
                   cv::Matx33d& R, cv::Vec3d& t, Eigen::VectorXd& r, Eigen::VectorXd& w,
                   Eigen::MatrixXd& J) {
   const Eigen::Index m = r.size();
@@ -88,7 +86,8 @@ bool gauss_newton(const std::vector<Obs>& obs, const RectifiedCamera& cam, doubl
 PoseEstimate estimate_pose(const WorkpieceModel& model, const Detection& det,
                            const std::vector<StereoObservation>& stereo,
                            const std::vector<cv::Point2f>& left_points,
-                           const std::vector<int>& left_model_index, const RectifiedCamera& cam) {
+                           const std::vector<int>& left_model_index,
+                           const stereo::RectifiedRig& cam) {
   PoseEstimate pe;
   if (stereo.size() < 4) return pe;
   // Face normal: plane through the triangulated points (smallest principal axis).
@@ -175,7 +174,7 @@ PoseEstimate estimate_pose(const WorkpieceModel& model, const Detection& det,
 }
 
 PoseEstimate refine_pose_dense(const WorkpieceModel& model, const cv::Matx33d& H_left,
-                               const cv::Matx33d& H_right, const RectifiedCamera& cam,
+                               const cv::Matx33d& H_right, const stereo::RectifiedRig& cam,
                                const PoseEstimate& initial, double max_rms_px) {
   PoseEstimate pe = initial;
   pe.ok = false;
@@ -216,4 +215,4 @@ PoseEstimate refine_pose_dense(const WorkpieceModel& model, const cv::Matx33d& H
   return pe;
 }
 
-}  // namespace sg::target
+}  // namespace sg::locate

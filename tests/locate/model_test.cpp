@@ -8,22 +8,22 @@
 #include <fstream>
 #include <memory>
 
-#include "target/hand_eye.hpp"
-#include "target/sim_reference.hpp"
-#include "target/workpiece_model.hpp"
+#include "calib/hand_eye_file.hpp"
+#include "locate/workpiece_model.hpp"
+#include "sim/workpiece_reference.hpp"
 
 namespace {
 
 std::string tmp(const std::string& name) {
   return (std::filesystem::temp_directory_path() /
-          ("sg_target_" + std::to_string(getpid()) + "_" + name))
+          ("sg_locate_" + std::to_string(getpid()) + "_" + name))
       .string();
 }
 
-sg::target::WorkpieceModel sim_model() {
+sg::locate::WorkpieceModel sim_model() {
   auto tex = std::make_shared<const sg::sim::TextureSet>();
   const sg::sim::WorkpieceSpec part;
-  return sg::target::build_sim_model(tex, part, sg::target::sim_model_spec(part));
+  return sg::sim::build_sim_model(tex, part, sg::sim::sim_model_spec(part));
 }
 
 TEST(WorkpieceModel, KeypointsLieOnTheFaceInMetres) {
@@ -46,11 +46,11 @@ TEST(WorkpieceModel, CropMapsToTheGivenSize) {
   for (int i = 0; i < 300; ++i)
     cv::circle(img, {rng.uniform(110, 290), rng.uniform(60, 240)}, rng.uniform(2, 9),
                cv::Scalar::all(rng.uniform(0, 255)), cv::FILLED);
-  sg::target::ReferenceView v{img, cv::Rect(100, 50, 200, 200), {}};
-  sg::target::ModelSpec spec;
+  sg::locate::ReferenceView v{img, cv::Rect(100, 50, 200, 200), {}};
+  sg::locate::ModelSpec spec;
   spec.face_width = spec.face_height = 0.1;
   spec.tilts_deg.clear();
-  const auto m = sg::target::build_model({v}, spec);
+  const auto m = sg::locate::build_model({v}, spec);
   ASSERT_GE(m.size(), 8);
   for (const auto& p : m.object_points) {
     EXPECT_LE(std::abs(p.x), 0.05 + 1e-6);
@@ -62,8 +62,8 @@ TEST(WorkpieceModel, YamlRoundTrip) {
   auto m = sim_model();
   m.T_obj_grasp = cv::Affine3d(cv::Vec3d(CV_PI, 0, 0), cv::Vec3d(0, 0, 0.01));
   const std::string path = tmp("model.yaml");
-  sg::target::save_model(path, m);
-  const auto r = sg::target::load_model(path);
+  sg::locate::save_model(path, m);
+  const auto r = sg::locate::load_model(path);
   ASSERT_EQ(r.size(), m.size());
   EXPECT_EQ(r.detector, m.detector);
   EXPECT_EQ(r.descriptor, m.descriptor);
@@ -83,35 +83,35 @@ TEST(WorkpieceModel, BadFilesNameFileAndKey) {
     f << "%YAML:1.0\n---\nformat: stereograsp-workpiece-1\nname: x\n";
   }
   try {
-    sg::target::load_model(path);
+    sg::locate::load_model(path);
     FAIL() << "no error";
   } catch (const std::runtime_error& e) {
     const std::string w = e.what();
     EXPECT_NE(w.find(path), std::string::npos) << w;
     EXPECT_NE(w.find("detector"), std::string::npos) << w;
   }
-  EXPECT_THROW(sg::target::load_model(tmp("does_not_exist.yaml")), std::runtime_error);
+  EXPECT_THROW(sg::locate::load_model(tmp("does_not_exist.yaml")), std::runtime_error);
   {
     std::ofstream f(path);
     f << "this is : : not yaml [\n";
   }
-  EXPECT_THROW(sg::target::load_model(path), std::runtime_error);
+  EXPECT_THROW(sg::locate::load_model(path), std::runtime_error);
 }
 
 TEST(WorkpieceModel, RejectsBadSpec) {
-  sg::target::ModelSpec spec;  // no size
+  sg::locate::ModelSpec spec;  // no size
   cv::Mat img(100, 100, CV_8UC1, cv::Scalar(0));
-  EXPECT_THROW(sg::target::build_model({{img, {}, {}}}, spec), std::invalid_argument);
+  EXPECT_THROW(sg::locate::build_model({{img, {}, {}}}, spec), std::invalid_argument);
   spec.face_width = spec.face_height = 0.05;  // a blank image has no keypoints
-  EXPECT_THROW(sg::target::build_model({{img, {}, {}}}, spec), std::invalid_argument);
+  EXPECT_THROW(sg::locate::build_model({{img, {}, {}}}, spec), std::invalid_argument);
 }
 
 TEST(HandEye, RoundTripAndRigidCheck) {
-  sg::target::HandEye he;
+  sg::calib::HandEyeFile he;
   he.T_base_cam = cv::Affine3d(cv::Vec3d(0.1, -2.0, 0.3), cv::Vec3d(0.2, 0.0, 0.9));
   const std::string path = tmp("handeye.yaml");
-  sg::target::save_hand_eye(path, he);
-  const auto r = sg::target::load_hand_eye(path);
+  sg::calib::save_hand_eye(path, he);
+  const auto r = sg::calib::load_hand_eye(path);
   EXPECT_LT(cv::norm(cv::Mat(r.T_base_cam.matrix), cv::Mat(he.T_base_cam.matrix)), 1e-12);
   {
     std::ofstream f(path);
@@ -119,7 +119,7 @@ TEST(HandEye, RoundTripAndRigidCheck) {
          "  data: [ 2, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 ]\n";
   }
   try {
-    sg::target::load_hand_eye(path);
+    sg::calib::load_hand_eye(path);
     FAIL() << "no error";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("rigid"), std::string::npos) << e.what();

@@ -1,11 +1,11 @@
-#include "target/workpiece_model.hpp"
+#include "locate/workpiece_model.hpp"
 
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
 #include <stdexcept>
 
-namespace sg::target {
+namespace sg::locate {
 namespace {
 
 constexpr const char* kFormat = "stereograsp-workpiece-1";
@@ -299,4 +299,4 @@ WorkpieceModel load_model(const std::string& path) {
   return m;
 }
 
-}  // namespace sg::target
+}  // namespace sg::locate

@@ -1,7 +1,7 @@
 // Locate a known workpiece in a calibrated stereo pair and give its grasp pose in the robot base.
 //
-//   sg::target::Locator loc(model, calib, hand_eye.T_base_cam);
-//   sg::target::LocateResult r = loc.locate(left_bgr, right_bgr);
+//   sg::locate::Locator loc(model, calib, hand_eye.T_base_cam);
+//   sg::locate::LocateResult r = loc.locate(left_bgr, right_bgr);
 //   if (r.found) send(r.instances[0].T_base_grasp);   // else r.reason says why
 //
 // The stages are the functions of locate_stages.hpp; Locator holds what they reuse (remap
@@ -16,11 +16,11 @@
 #include <vector>
 
 #include "calib/stereo_calibration.hpp"
+#include "locate/locate_stages.hpp"
+#include "locate/workpiece_model.hpp"
 #include "stereo/region_match.hpp"
-#include "target/locate_stages.hpp"
-#include "target/workpiece_model.hpp"
 
-namespace sg::target {
+namespace sg::locate {
 
 struct LocateOptions {
   double z_min = 0.4, z_max = 1.2;  // working depth range (m): disparity search + final check
@@ -47,7 +47,7 @@ struct Instance {
   double plane_rms_m = 0;      // flatness of the triangulated face points
   cv::Vec3d sigma_position;    // 1-sigma of the object origin (m, left camera axes)
   cv::Vec3d sigma_rotation;    // 1-sigma of the rotation (rad, about the left camera axes)
-  cv::Point2f centre_px;       // edge centre (seed 3.3), raw left image pixels
+  cv::Point2f centre_px;       // edge centre (the grasping paper, sec. 3.3), raw left image pixels
   double centre_check_px = 0;  // distance edge centre - projected feature centroid (rectified px)
   std::vector<cv::Point2f> outline_px;  // face corners, raw left image pixels
 };
@@ -98,4 +98,4 @@ class Locator {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace sg::target
+}  // namespace sg::locate

@@ -4,9 +4,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "target/locate_stages.hpp"
+#include "locate/locate_stages.hpp"
 
-namespace sg::target {
+namespace sg::locate {
 namespace {
 
 // fit_disparity_plane on left points and their disparities.
@@ -164,4 +164,4 @@ std::optional<cv::Point2f> edge_centre(const cv::Mat& grey_left, const Detection
                      static_cast<float>(mo.m01 / mo.m00 + roi.y));
 }
 
-}  // namespace sg::target
+}  // namespace sg::locate

@@ -10,20 +10,20 @@
 #include <stdexcept>
 
 #include "features/extractor.hpp"
+#include "locate/locator.hpp"
 #include "sim/default_rig.hpp"
+#include "sim/locate_score.hpp"
 #include "sim/renderer.hpp"
 #include "sim/scene_generator.hpp"
-#include "target/evaluation.hpp"
-#include "target/locator.hpp"
-#include "target/sim_reference.hpp"
+#include "sim/workpiece_reference.hpp"
 
 namespace {
 
 struct Fixture {
   std::shared_ptr<const sg::sim::TextureSet> tex = std::make_shared<const sg::sim::TextureSet>();
   sg::sim::WorkpieceSpec part;
-  sg::target::WorkpieceModel model =
-      sg::target::build_sim_model(tex, part, sg::target::sim_model_spec(part));
+  sg::locate::WorkpieceModel model =
+      sg::sim::build_sim_model(tex, part, sg::sim::sim_model_spec(part));
 };
 
 const Fixture& fixture() {
@@ -37,14 +37,14 @@ TEST(Recognise, NothingInNoise) {
   cv::randu(img, 0, 255);
   cv::GaussianBlur(img, img, {0, 0}, 1.5);
   auto ex = sg::features::make_extractor(fx.model.detector, fx.model.descriptor,
-                                         sg::target::locate_extractor_options());
+                                         sg::locate::locate_extractor_options());
   const auto f = ex.extract(img);
-  sg::target::RecogniseOptions ro;
-  sg::target::Reason why = sg::target::Reason::none;
-  const auto dets = sg::target::recognise(
-      fx.model, f, sg::target::match_to_model(fx.model, f, ex.norm(), ro), img.size(), ro, &why);
+  sg::locate::RecogniseOptions ro;
+  sg::locate::Reason why = sg::locate::Reason::none;
+  const auto dets = sg::locate::recognise(
+      fx.model, f, sg::locate::match_to_model(fx.model, f, ex.norm(), ro), img.size(), ro, &why);
   EXPECT_TRUE(dets.empty());
-  EXPECT_NE(why, sg::target::Reason::none);
+  EXPECT_NE(why, sg::locate::Reason::none);
 }
 
 // Generated scenes at 0.45-0.65 m. Checked: no false detection anywhere (with and without the
@@ -55,7 +55,7 @@ TEST(LocateScenes, GroundTruthOnGeneratedScenes) {
   const Fixture& fx = fixture();
   const auto rig = sg::sim::default_rig();
   const sg::sim::StereoRenderer renderer(rig, fx.tex);
-  sg::target::Locator loc(fx.model, rig);
+  sg::locate::Locator loc(fx.model, rig);
   int parts = 0, detected = 0;
   double pos_sq = 0, rot_sq = 0;
   int made = 0;
@@ -74,10 +74,10 @@ TEST(LocateScenes, GroundTruthOnGeneratedScenes) {
     ++made;
     const auto pair = renderer.render(scene, 0, 2);
     const auto r = loc.locate(pair.left, pair.right);
-    const auto s = sg::target::score_scene(r, scene);
+    const auto s = sg::sim::score_scene(r, scene);
     EXPECT_EQ(s.false_detections, 0) << "seed " << seed;
     if (!r.found) {
-      EXPECT_NE(r.reason, sg::target::Reason::none);
+      EXPECT_NE(r.reason, sg::locate::Reason::none);
     }
     for (const auto& e : s.errors) {
       EXPECT_LT(e.position_m, 0.002) << "seed " << seed;
@@ -101,7 +101,7 @@ TEST(LocateScenes, SearchRegionTracksThePart) {
   const Fixture& fx = fixture();
   const auto rig = sg::sim::default_rig();
   const sg::sim::StereoRenderer renderer(rig, fx.tex);
-  sg::target::Locator loc(fx.model, rig);
+  sg::locate::Locator loc(fx.model, rig);
   sg::sim::SceneOptions so;
   so.min_distance = 0.45;
   so.max_distance = 0.6;
@@ -116,7 +116,7 @@ TEST(LocateScenes, SearchRegionTracksThePart) {
   ASSERT_TRUE(tracked.found);
   EXPECT_LT(tracked.searched.area(), whole.searched.area() / 4);
   EXPECT_LT(tracked.features, whole.features);
-  const auto e = sg::target::score_scene(tracked, scene);
+  const auto e = sg::sim::score_scene(tracked, scene);
   ASSERT_EQ(e.detected, 1);
   EXPECT_LT(e.errors[0].position_m, 0.002);
   EXPECT_LT(e.errors[0].rotation_rad * 180 / CV_PI, 1.0);
@@ -126,7 +126,7 @@ TEST(LocateScenes, SearchRegionTracksThePart) {
   const int y = centre.y < pair.left.rows / 2 ? pair.left.rows - around.height - 1 : 0;
   const auto away = loc.locate(pair.left, pair.right, cv::Rect(x, y, around.width, around.height));
   EXPECT_FALSE(away.found);
-  EXPECT_NE(away.reason, sg::target::Reason::none);
+  EXPECT_NE(away.reason, sg::locate::Reason::none);
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// bench_target: Locator::locate on one generated stereo pair (640x480, workpiece at ~0.5 m),
+// bench_locate: Locator::locate on one generated stereo pair (640x480, workpiece at ~0.5 m),
 // per method (surf_freak, orb_orb, sift_sift), thread count (1, 2) and mode (0: the whole image,
 // 1: tracking, features only around the instance a first full locate found, as the daemon does).
 // Counters: mean ms per stage (rectify, features, match, homography, stereo, centre, pose, align)
@@ -7,15 +7,14 @@
 
 #include <opencv2/core.hpp>
 
-
 #include <map>
 #include <memory>
 
+#include "locate/locator.hpp"
 #include "sim/default_rig.hpp"
 #include "sim/renderer.hpp"
 #include "sim/scene_generator.hpp"
-#include "target/locator.hpp"
-#include "target/sim_reference.hpp"
+#include "sim/workpiece_reference.hpp"
 
 namespace {
 
@@ -42,20 +41,20 @@ void locate(benchmark::State& state, sg::features::Detector det, sg::features::D
   const Scene& s = scene();
   const int threads = static_cast<int>(state.range(0));
   cv::setNumThreads(threads);
-  sg::target::ModelSpec spec = sg::target::sim_model_spec(s.part);
+  sg::locate::ModelSpec spec = sg::sim::sim_model_spec(s.part);
   spec.detector = det;
   spec.descriptor = des;
-  sg::target::LocateOptions opt;
+  sg::locate::LocateOptions opt;
   opt.threads = threads;
-  sg::target::Locator loc(sg::target::build_sim_model(s.tex, s.part, spec), s.rig,
+  sg::locate::Locator loc(sg::sim::build_sim_model(s.tex, s.part, spec), s.rig,
                           cv::Affine3d::Identity(), opt);
   cv::Rect region;
   if (state.range(1) == 1) {
     const auto first = loc.locate(s.pair.left, s.pair.right);
     if (first.found)
-      region = sg::target::tracking_region(first.instances.front(), s.pair.left.size());
+      region = sg::locate::tracking_region(first.instances.front(), s.pair.left.size());
   }
-  sg::target::StageTimings sum;
+  sg::locate::StageTimings sum;
   int found = 0;
   for (auto _ : state) {
     const auto r = loc.locate(s.pair.left, s.pair.right, region);

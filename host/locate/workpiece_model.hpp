@@ -28,7 +28,7 @@
 
 #include "features/extractor.hpp"
 
-namespace sg::target {
+namespace sg::locate {
 
 struct ReferenceView {
   cv::Mat image;  // 8-bit grey or BGR, fronto-parallel view of the face
@@ -90,4 +90,4 @@ WorkpieceModel build_model(const std::vector<ReferenceView>& views, const ModelS
 void save_model(const std::string& path, const WorkpieceModel& model);
 WorkpieceModel load_model(const std::string& path);
 
-}  // namespace sg::target
+}  // namespace sg::locate

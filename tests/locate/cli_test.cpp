@@ -1,5 +1,7 @@
-// `stereograsp model create` and `stereograsp locate` end to end: JSON keys on a generated pair,
-// and bad model / calibration / hand-eye files: one clear line, non-zero exit, no crash.
+// `stereograsp handeye`, `stereograsp model create` and `stereograsp locate` end to end: the
+// hand-eye file `handeye` writes is the one `locate` reads, the pose on a generated pair against
+// its ground truth in both frames, and bad model / calibration / hand-eye files: one clear line,
+// non-zero exit, no crash.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -16,10 +18,12 @@
 #include <memory>
 #include <string>
 
+#include "calib/hand_eye_file.hpp"
+#include "calib/handeye.hpp"
+#include "geometry/rotation.hpp"
 #include "sim/default_rig.hpp"
 #include "sim/renderer.hpp"
 #include "sim/scene_generator.hpp"
-#include "target/hand_eye.hpp"
 #include "test_data.hpp"
 
 namespace {
@@ -47,29 +51,64 @@ class LocateCli : public ::testing::Test {
   static void SetUpTestSuite() {
     // One folder per process: ctest runs each test in its own process, possibly in parallel.
     dir_ = new std::filesystem::path(std::filesystem::temp_directory_path() /
-                                     ("sg_target_cli_" + std::to_string(getpid())));
+                                     ("sg_locate_cli_" + std::to_string(getpid())));
     std::filesystem::create_directories(*dir_);
     const auto rig = sg::sim::default_rig();
     sg::calib::save_stereo_calibration(path("calib.yaml"), rig);
-    sg::target::HandEye he;
-    he.T_base_cam = cv::Affine3d(cv::Vec3d(CV_PI, 0, 0), cv::Vec3d(0.3, 0, 0.8));
-    sg::target::save_hand_eye(path("handeye.yaml"), he);
+    // Arm poses and the board poses the camera would measure for them (the board 0.1 mm / 0.01
+    // deg noisy), through `stereograsp handeye` into the file locate reads.
+    *T_base_cam_ = cv::Affine3d(cv::Vec3d(CV_PI, 0, 0), cv::Vec3d(0.3, 0, 0.8));
+    const cv::Affine3d T_gripper_board(cv::Vec3d(0, 0, 0.3), cv::Vec3d(0.01, -0.02, 0.05));
+    std::vector<cv::Affine3d> arm, boards;
+    cv::RNG rng(11);
+    for (int i = 0; i < 12; ++i) {
+      const cv::Affine3d T_base_gripper(
+          cv::Vec3d(rng.uniform(-0.6, 0.6), rng.uniform(-0.6, 0.6), rng.uniform(-0.6, 0.6)),
+          cv::Vec3d(rng.uniform(0.2, 0.4), rng.uniform(-0.1, 0.1), rng.uniform(0.05, 0.2)));
+      const cv::Affine3d noise(
+          cv::Vec3d(rng.gaussian(1.7e-4), rng.gaussian(1.7e-4), rng.gaussian(1.7e-4)),
+          cv::Vec3d(rng.gaussian(1e-4), rng.gaussian(1e-4), rng.gaussian(1e-4)));
+      arm.push_back(T_base_gripper);
+      boards.push_back(T_base_cam_->inv() * T_base_gripper * T_gripper_board * noise);
+    }
+    sg::calib::save_poses(path("arm_poses.yaml"), arm);
+    sg::calib::save_poses(path("board_poses.yaml"), boards);
+    const auto he = run("handeye --poses " + path("arm_poses.yaml") + " --board-poses " +
+                        path("board_poses.yaml") + " -o " + path("handeye.yaml"));
+    ASSERT_EQ(he.status, 0) << he.out;
     auto tex = std::make_shared<const sg::sim::TextureSet>();
     sg::sim::SceneOptions so;
     so.min_distance = 0.45;
     so.max_distance = 0.55;
     const auto scene = sg::sim::generate_scene(rig, *tex, so, 7001);
+    for (const auto& o : scene.objects)
+      if (o.workpiece) {
+        *T_cam_obj_ = o.T_cam_obj;
+        break;
+      }
     const auto pair = sg::sim::StereoRenderer(rig, tex).render(scene, 0, 2);
     cv::imwrite(path("left.png"), pair.left);
     cv::imwrite(path("right.png"), pair.right);
   }
   static std::string path(const std::string& f) { return (*dir_ / f).string(); }
   static std::filesystem::path* dir_;
+  static cv::Affine3d* T_base_cam_;  // the truth the hand-eye poses were made from
+  static cv::Affine3d* T_cam_obj_;   // the scene's workpiece
 };
 std::filesystem::path* LocateCli::dir_ = nullptr;
+cv::Affine3d* LocateCli::T_base_cam_ = new cv::Affine3d();
+cv::Affine3d* LocateCli::T_cam_obj_ = new cv::Affine3d();
+
+cv::Vec3d vec3(const nlohmann::json& j) {
+  return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
+}
+cv::Matx33d rotation(const nlohmann::json& q) {
+  return sg::geometry::rotation_from_wxyz(
+      {q[0].get<double>(), q[1].get<double>(), q[2].get<double>(), q[3].get<double>()});
+}
 
 TEST_F(LocateCli, ModelCreateThenLocateJson) {
-  const auto m = run("model create --sim-part --out " + path("model.yaml") + " --json", false);
+  const auto m = run("model create --sim-part -o " + path("model.yaml") + " --json", false);
   ASSERT_EQ(m.status, 0) << m.out;
   EXPECT_GT(nlohmann::json::parse(m.out)["keypoints"].get<int>(), 30);
   const auto r = run("locate --calib " + path("calib.yaml") + " --handeye " + path("handeye.yaml") +
@@ -78,23 +117,32 @@ TEST_F(LocateCli, ModelCreateThenLocateJson) {
                      false);
   ASSERT_EQ(r.status, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
-  ASSERT_TRUE(j.contains("found"));
   for (const char* k : {"rectify", "features", "match", "homography", "stereo", "pose", "total"})
     EXPECT_TRUE(j["timings_ms"].contains(k)) << k;
-  if (j["found"].get<bool>()) {
-    for (const char* k : {"position_cam", "quaternion_cam", "position_base", "quaternion_base",
-                          "grasp_base", "inliers", "reprojection_px"})
-      EXPECT_TRUE(j.contains(k)) << k;
-    EXPECT_EQ(j["quaternion_cam"].size(), 4u);
-    const double z = j["position_cam"][2].get<double>();
-    EXPECT_GT(z, 0.4);
-    EXPECT_LT(z, 0.7);
-  } else {
-    const std::string reason = j["reason"].get<std::string>();
-    EXPECT_TRUE(reason == "no_match" || reason == "too_few_inliers" || reason == "ambiguous" ||
-                reason == "out_of_depth_range")
-        << reason;
-  }
+  // The part lies in plain view at 0.45-0.55 m: locate must find it, where it is.
+  ASSERT_TRUE(j["found"].get<bool>()) << r.out;
+  for (const char* k : {"position_cam", "quaternion_cam", "position_base", "quaternion_base",
+                        "grasp_base", "inliers", "reprojection_px"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  const cv::Vec3d p_cam = vec3(j["position_cam"]);
+  const cv::Matx33d R_cam = rotation(j["quaternion_cam"]);
+  EXPECT_LT(cv::norm(p_cam - T_cam_obj_->translation()), 0.002) << r.out;
+  EXPECT_LT(sg::geometry::rotation_angle_between(R_cam, T_cam_obj_->rotation()) * 180 / CV_PI, 1.0);
+  // The base frame is the camera frame through the hand-eye file `handeye` wrote ...
+  const sg::calib::HandEyeFile he = sg::calib::load_hand_eye(path("handeye.yaml"));
+  const cv::Affine3d T_base_obj = he.T_base_cam * cv::Affine3d(R_cam, p_cam);
+  EXPECT_LT(cv::norm(vec3(j["position_base"]) - T_base_obj.translation()), 1e-6);
+  EXPECT_LT(
+      sg::geometry::rotation_angle_between(rotation(j["quaternion_base"]), T_base_obj.rotation()),
+      1e-6);
+  // ... which is the true camera placement within the calibration's noise.
+  EXPECT_LT(cv::norm(he.T_base_cam.translation() - T_base_cam_->translation()), 5e-4);
+  EXPECT_LT(
+      sg::geometry::rotation_angle_between(he.T_base_cam.rotation(), T_base_cam_->rotation()) *
+          180 / CV_PI,
+      0.05);
+  EXPECT_GT(he.rms_mm, 0.0);
+  EXPECT_FALSE(he.method.empty());
 }
 
 TEST_F(LocateCli, BadFilesGiveOneClearLine) {
