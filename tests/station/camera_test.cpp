@@ -1,0 +1,98 @@
+// The overview camera channel: frames from station-emu over its Unix socket show exactly what
+// the telescope points at, at the time stamped in the frame (the same render made here from
+// the frame's own pointing and time is identical), and the target appears where it should.
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <numbers>
+
+#include "emu_config.hpp"
+#include "emu_scene.hpp"
+#include "overview_camera.hpp"
+#include "station/camera_client.hpp"
+#include "station/station_error.hpp"
+#include "station_emu_fixture.hpp"
+
+namespace {
+
+using namespace sg::station;
+constexpr double kPi = std::numbers::pi;
+
+TEST(EmuCamera, FramesShowWhereTheTelescopePointsWhenItPointsThere) {
+  sg::test::StationEmu emu({}, true);
+  TotalStation ts(emu.port);
+  CameraClient cam(emu.camera_socket);
+  const double hz = std::atan2(-2.0, 10.0) + 2 * kPi;  // at the default scene's target
+  const double v = std::acos(-1.45 / std::sqrt(100 + 4 + 1.45 * 1.45));
+  ASSERT_EQ(ts.make_positioning(hz, v), 0);
+  const CameraFrame f = cam.grab();
+  EXPECT_EQ(f.image.cols, 640);
+  EXPECT_EQ(f.image.rows, 480);
+  EXPECT_NEAR(f.header.hz_true, hz, 1e-9);
+  EXPECT_NEAR(f.header.v_true, v, 1e-9);
+  EXPECT_NEAR(f.header.hz, hz, 30e-6);  // the reading carries 0.3 mgon noise
+  EXPECT_GT(f.header.t, 0.0);
+
+  // Rendered here from the frame's own time and pointing: the same image, pixel for pixel.
+  const sg::station_emu::EmuConfig cfg;
+  const sg::station_emu::EmuScene scene(cfg);
+  const sg::station_emu::OverviewCamera local(scene);
+  const cv::Mat again = local.render(f.header.t, f.header.hz_true, f.header.v_true, f.header.index);
+  EXPECT_EQ(cv::norm(f.image, again, cv::NORM_INF), 0.0);
+
+  // The target (25 cm at 10 m: ~58 px wide) sits near the centre, offset by the camera's
+  // 4.5 cm eccentricity (~10 px up... the camera is above the axis, so the target appears lower).
+  cv::Mat grey;
+  cv::cvtColor(f.image, grey, cv::COLOR_BGR2GRAY);
+  cv::Scalar m_c, sd_c, m_e, sd_e;
+  cv::meanStdDev(grey(cv::Rect(300, 230, 40, 40)), m_c, sd_c);  // the textured target
+  EXPECT_GT(sd_c[0], 10.0);
+
+  // Pointed at the sky, the frame shows something else.
+  ASSERT_EQ(ts.make_positioning(hz, 1.2), 0);
+  const CameraFrame sky = cam.grab();
+  EXPECT_GT(sky.header.index, f.header.index);
+  EXPECT_GT(sky.header.t, f.header.t);
+  EXPECT_GT(cv::norm(sky.image, f.image, cv::NORM_L1) / double(f.image.total()), 10.0);
+}
+
+TEST(EmuCamera, MissingSocketIsAClearError) {
+  try {
+    CameraClient c("/tmp/sg-no-such-camera.sock");
+    FAIL();
+  } catch (const StationError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot connect"), std::string::npos);
+  }
+}
+
+TEST(CameraFrame, HeaderRoundTripAndValidation) {
+  CameraFrameHeader h;
+  h.index = 42;
+  h.t = 1.5;
+  h.hz = 0.25;
+  h.v = 1.5;
+  h.hz_true = 0.2500001;
+  h.v_true = 1.4999;
+  h.width = 64;
+  h.height = 48;
+  h.payload_bytes = 64 * 48 * 3;
+  auto b = encode_camera_header(h);
+  const auto d = decode_camera_header(b.data(), nullptr);
+  ASSERT_TRUE(d);
+  EXPECT_EQ(d->index, 42u);
+  EXPECT_DOUBLE_EQ(d->hz_true, 0.2500001);
+  EXPECT_EQ(d->payload_bytes, h.payload_bytes);
+  h.payload_bytes += 1;
+  b = encode_camera_header(h);
+  std::string why;
+  EXPECT_FALSE(decode_camera_header(b.data(), &why));
+  EXPECT_NE(why.find("payload"), std::string::npos);
+  b[0] = 'X';
+  EXPECT_FALSE(decode_camera_header(b.data(), &why));
+  const auto rq = encode_camera_request();
+  EXPECT_TRUE(is_camera_request(rq.data()));
+}
+
+}  // namespace
