@@ -8,12 +8,15 @@
 // per byte); 0 = the unpaced pty. items_per_second of TMC_GetAngle5 is the angle readings per
 // second a tracking loop can get, TrackingStep (TMC_GetAngle5 + MOT_SetVelocity) the rate of
 // a velocity-steering loop; wire_ms is the time the call's bytes alone occupy the line.
+// CameraGrab is a frame of the emulated overview camera over its socket.
 #include <benchmark/benchmark.h>
+#include <unistd.h>
 
 #include <memory>
 #include <string>
 
 #include "child_process.hpp"
+#include "station/camera_client.hpp"
 #include "station/geocom_reply.hpp"
 #include "station/geocom_request.hpp"
 #include "station/total_station.hpp"
@@ -119,6 +122,19 @@ SG_STATION_BENCH(TMC_GetSimpleMea, Call::simple_mea);
 SG_STATION_BENCH(TMC_QuickDist, Call::quick_dist);
 SG_STATION_BENCH(MOT_SetVelocity, Call::set_velocity);
 SG_STATION_BENCH(TrackingStep_GetAngle5_SetVelocity, Call::step);
+
+// The overview camera: one 640 x 480 frame requested, rendered by station-emu (host/sim ray
+// caster) at the current pointing and received over the Unix socket.
+void BM_CameraGrab(benchmark::State& st) {
+  const std::string sock = "/tmp/sg-bench-station-" + std::to_string(::getpid()) + ".sock";
+  sg::test::ChildProcess emu({std::string(SG_BIN_DIR) + "/station-emu", "--camera-socket", sock});
+  TotalStation ts(emu.read_line());
+  ts.make_positioning(6.0864, 1.7135);
+  CameraClient cam(sock);
+  for (auto _ : st) benchmark::DoNotOptimize(cam.grab().header.index);
+  st.SetItemsProcessed(st.iterations());
+}
+BENCHMARK(BM_CameraGrab)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 void BM_ParseReply(benchmark::State& st) {
   const std::string line = "%R1P,0,3:0,4.7123889804,1.5707963268";
