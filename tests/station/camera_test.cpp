@@ -42,11 +42,11 @@ TEST(EmuCamera, FramesShowWhereTheTelescopePointsWhenItPointsThere) {
   const cv::Mat again = local.render(f.header.t, f.header.hz_true, f.header.v_true, f.header.index);
   EXPECT_EQ(cv::norm(f.image, again, cv::NORM_INF), 0.0);
 
-  // The target (25 cm at 10 m: ~58 px wide) sits near the centre, offset by the camera's
-  // 4.5 cm eccentricity (~10 px up... the camera is above the axis, so the target appears lower).
+  // The target (25 cm at 10.2 m: ~57 px wide) sits at the centre, ~10 px low: the camera is
+  // 4.5 cm above the line of sight.
   cv::Mat grey;
   cv::cvtColor(f.image, grey, cv::COLOR_BGR2GRAY);
-  cv::Scalar m_c, sd_c, m_e, sd_e;
+  cv::Scalar m_c, sd_c;
   cv::meanStdDev(grey(cv::Rect(300, 230, 40, 40)), m_c, sd_c);  // the textured target
   EXPECT_GT(sd_c[0], 10.0);
 

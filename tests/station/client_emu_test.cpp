@@ -2,8 +2,11 @@
 // apart from errors, and the emulator's answers to out-of-range values sent raw.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <chrono>
+
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <thread>
 
@@ -129,6 +132,36 @@ TEST(EmuClient, EmulatorRefusesOutOfRangeValuesSentRaw) {
   EXPECT_EQ(c.call(calls::kMakePositioning, {"6.3", "1.0", "0", "0", "0"}).rc, grc::kIvParam);
   EXPECT_EQ(c.call(calls::kSetEdmMode, {"99"}).rc, grc::kIvParam);
   EXPECT_EQ(c.call({"NoSuchCall", 4242, 1000}).rc, grc::kComProcUnavail);
+}
+
+TEST(EmuClient, SeedMakesTheNoiseRepeatable) {
+  auto readings = [](const std::string& seed) {
+    StationEmu emu({"--seed", seed});
+    TotalStation ts(emu.port);
+    std::vector<double> v;
+    for (int i = 0; i < 5; ++i) v.push_back(ts.get_angle5().value.v);
+    return v;
+  };
+  const auto a = readings("11"), b = readings("11"), c = readings("12");
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+  EXPECT_NE(a[0], a[1]);  // the noise varies from reading to reading
+}
+
+TEST(EmuClient, BadEmulatorArgumentsAreOneLineErrors) {
+  const std::string bad_scene = "/tmp/sg-station-bad-scene-" + std::to_string(::getpid()) + ".yaml";
+  {
+    std::FILE* f = std::fopen(bad_scene.c_str(), "w");
+    std::fputs("%YAML:1.0\nmotors: { max_speed: -1.0 }\n", f);
+    std::fclose(f);
+  }
+  sg::test::ChildProcess p({sg::test::bin_path("station-emu").string(), "--scene", bad_scene},
+                           false);
+  EXPECT_EQ(p.read_line(std::chrono::seconds(5)), "") << "no pty path on a bad scene";
+  EXPECT_EQ(p.wait(), 1);
+  ::unlink(bad_scene.c_str());
+  sg::test::ChildProcess q({sg::test::bin_path("station-emu").string(), "--inject", "9027"});
+  EXPECT_EQ(q.wait(), 2);
 }
 
 TEST(EmuClient, PacedLineStillAnswersAt19200Baud) {
