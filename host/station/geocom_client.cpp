@@ -60,7 +60,8 @@ int GeoComClient::next_trid() {
 void GeoComClient::drain() {
   uint8_t buf[256];
   try {
-    for (size_t n; (n = io_->read(buf, sizeof buf, 0)) > 0;)
+    // 1 ms, not 0: libserialport reads with timeout 0 wait forever.
+    for (size_t n; (n = io_->read(buf, sizeof buf, 1)) > 0;)
       for (const Line& l : lines_.push(buf, n)) discard(l.text, "arrived between calls");
   } catch (const link::LinkError& e) {
     throw StationError(e.what());

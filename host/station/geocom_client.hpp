@@ -2,7 +2,8 @@
 // libserialport, or termios on a pseudo-terminal).
 //
 // One call at a time:
-//   1. whatever is waiting on the line (late replies, noise) is read, discarded and logged;
+//   1. whatever is waiting on the line (late replies, noise) is read, discarded and logged
+//      (this costs up to 1 ms per call: SerialTransport has no non-blocking read);
 //   2. the request is sent with the next transaction id (1, 2, ... 7, 1, ...);
 //   3. lines are read until the reply with that id arrives or the call's timeout expires.
 //      A line that is not a reply, or a reply with another id, is discarded and logged, never
