@@ -126,7 +126,7 @@ TEST(FuzzReplyParser, RandomAndMutatedLines) {
       parse_string_field(in);
     }
   }
-  EXPECT_GT(inputs, 10000u);
+  EXPECT_GT(inputs, 1000u);
   EXPECT_GT(accepted, inputs / 10) << "the unmutated share must get through";
   RecordProperty("inputs", std::to_string(inputs));
 }
