@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <stdexcept>
 
@@ -60,7 +61,11 @@ void CameraServer::run() {
     if (::poll(&p, 1, 100) <= 0) continue;
     const int fd = ::accept4(listen_fd_, nullptr, nullptr, SOCK_CLOEXEC);
     if (fd < 0) continue;
-    serve(fd);
+    try {
+      serve(fd);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "station-emu: camera: %s\n", e.what());
+    }
     ::close(fd);
   }
 }

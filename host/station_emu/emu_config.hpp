@@ -15,7 +15,7 @@
 //                                                 # (x right, y down, z along the sight), m
 //   ground_z: -1.6                                # the ground plane below the axes, m
 //   rail: { start: [10.0, -2.0, -1.45], end: [10.0, 2.0, -1.45] }   # target centre's path
-//   target: { size: [0.25, 0.25, 0.02], texture: "graffiti", texel_m: 0.0004 }
+//   target: { size: [0.25, 0.25, 0.02], texture: "baboon", texel_m: 0.00066 }
 //   script: [ 0.0, 0.0,   2.0, 0.0,   10.0, 4.0 ] # pairs: time (s), distance along the rail
 //                                                 # (m from start), linear in between
 //   loop: 0                                       # 1: repeat the script
@@ -61,7 +61,7 @@ struct EmuConfig {
   cv::Vec3d rail_start{10.0, -2.0, -1.45}, rail_end{10.0, 2.0, -1.45};
   cv::Vec3d target_size{0.25, 0.25, 0.02};
   std::string target_texture = "baboon";
-  double target_texel_m = 0.0004;
+  double target_texel_m = 0.00066;  // one 384 px texture across the 25 cm face
   RailScript script;
 };
 

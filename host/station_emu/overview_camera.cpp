@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 namespace sg::station_emu {
 
@@ -22,7 +24,16 @@ OverviewCamera::OverviewCamera(const EmuScene& scene) : scene_(scene) {
   const cv::Mat T = (cv::Mat_<double>(3, 1) << -0.01, 0, 0);
   const calib::StereoCalibration rig =
       calib::make_stereo_calibration(cv::Size(s.width, s.height), K, D, K, D, R, T);
-  renderer_ = std::make_unique<sim::StereoRenderer>(rig, std::make_shared<sim::TextureSet>());
+  auto textures = std::make_shared<sim::TextureSet>();
+  for (const std::string& t :
+       {scene.config().target_texture, std::string("home"), std::string("starry_night")}) {
+    if (!textures->has(t)) {
+      std::string known;
+      for (const std::string& n : textures->names()) known += (known.empty() ? "" : ", ") + n;
+      throw std::runtime_error("scene: texture '" + t + "' not found (known: " + known + ")");
+    }
+  }
+  renderer_ = std::make_unique<sim::StereoRenderer>(rig, textures);
 }
 
 cv::Mat OverviewCamera::render(double t, double hz, double v, uint64_t frame) const {

@@ -3,8 +3,10 @@
 // scene, motor speed and acceleration limits, and the return codes of bad requests. Statistical
 // checks use thousands of samples; the tolerances are several standard errors wide.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <random>
 
@@ -14,6 +16,7 @@
 #include "instrument.hpp"
 #include "station/geocom_fields.hpp"
 #include "station/return_codes.hpp"
+#include "test_data.hpp"
 
 namespace {
 
@@ -280,6 +283,60 @@ TEST(InstrumentModel, InjectedCodesKeepValuesOnlyForWarnings) {
   r = b.call("%R1Q,5004,1:");
   EXPECT_EQ(r.rc, grc::kFatal);
   EXPECT_TRUE(r.values.empty());
+}
+
+}  // namespace
+
+namespace {
+
+TEST(SceneFile, ExampleRailSceneLoadsWithEveryKey) {
+  const EmuConfig c =
+      load_emu_config(sg::test::source_path("host/station_emu/rail_scene.yaml").string());
+  EXPECT_EQ(c.identity.name, "TS16");
+  EXPECT_EQ(c.identity.serial, 3012345);
+  EXPECT_NEAR(c.start_hz, 6.0864, 1e-12);
+  EXPECT_NEAR(c.motors.max_accel, 6.2832, 1e-12);
+  EXPECT_NEAR(c.edm.tracking_const_m, 3e-3, 1e-15);
+  EXPECT_NEAR(c.edm.angle_sigma_rad, 0.3e-3 * kPi / 200, 1e-15);
+  EXPECT_EQ(c.camera.width, 640);
+  EXPECT_NEAR(c.camera.offset[1], -0.045, 1e-12);
+  EXPECT_NEAR(c.rail_end[1], 2.0, 1e-12);
+  EXPECT_EQ(c.target_texture, "baboon");
+  ASSERT_EQ(c.script.keys.size(), 7u);
+  EXPECT_TRUE(c.script.loop);
+  EXPECT_NEAR(c.script.at(10.0), 2.0, 1e-12);         // halfway between (8, 1) and (12, 3)
+  EXPECT_NEAR(c.script.at(20.5 + 10.0), 2.0, 1e-12);  // looped
+}
+
+TEST(SceneFile, BadKeysNameFileAndKey) {
+  auto message = [](const std::string& text) {
+    const std::string f = "/tmp/sg-station-scene-" + std::to_string(::getpid()) + ".yaml";
+    {
+      std::FILE* fp = std::fopen(f.c_str(), "w");
+      std::fputs(text.c_str(), fp);
+      std::fclose(fp);
+    }
+    std::string what;
+    try {
+      load_emu_config(f);
+    } catch (const std::runtime_error& e) {
+      what = e.what();
+    }
+    ::unlink(f.c_str());
+    return what;
+  };
+  EXPECT_NE(message("%YAML:1.0\nscript: [ 0.0, 1.0, 2.0 ]\n").find("'script': must hold pairs"),
+            std::string::npos);
+  EXPECT_NE(message("%YAML:1.0\nscript: [ 2.0, 1.0, 1.0, 0.0 ]\n").find("must not decrease"),
+            std::string::npos);
+  EXPECT_NE(message("%YAML:1.0\nrail: { start: [ 1, 2 ] }\n").find("'rail.start'"),
+            std::string::npos);
+  EXPECT_NE(message("%YAML:1.0\ncamera: { width: 8 }\n").find("'camera'"), std::string::npos);
+  EXPECT_NE(message("%YAML:1.0\nedm: { static_mm: \"one\" }\n").find("'edm.static_mm'"),
+            std::string::npos);
+  EXPECT_NE(message("%YAML:1.0\ninstrument: { name: 7 }\n").find("'instrument.name'"),
+            std::string::npos);
+  EXPECT_THROW(load_emu_config("/nonexistent/scene.yaml"), std::runtime_error);
 }
 
 }  // namespace
