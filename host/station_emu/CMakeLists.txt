@@ -2,6 +2,10 @@
 # axes, angle and EDM noise, a scripted scene and an overview camera rendered by host/sim.
 # The instrument model is a library of its own so that tests can check it against its
 # specification without a process in between. Not a production dependency (uses host/sim).
+if(NOT TARGET sg_sim OR NOT TARGET sg_station)
+  message(STATUS "station-emu: skipped (needs the sim and station host modules)")
+  return()
+endif()
 add_library(sg_station_emu STATIC
   axis.cpp
   edm_model.cpp

@@ -4,6 +4,10 @@
 #   Emu*, FakeInstrument*  integration (a pseudo-terminal or a process)
 #   Fuzz*                  fuzz
 #   everything else        unit
+if(NOT TARGET sg_station_emu)
+  message(STATUS "test_station: skipped (needs station-emu, i.e. the sim, station, station_emu modules)")
+  return()
+endif()
 add_executable(test_station
   reply_parser_test.cpp
   return_codes_test.cpp
