@@ -126,6 +126,7 @@ int main(int argc, char** argv) {
   armfw::emu::LinePacer rx_line(baud), tx_line(baud);
   sg::station::LineSplitter lines(512);
   std::deque<std::string> queue;  // requests waiting while a call is being answered
+  constexpr size_t kMaxQueued = 64;
   const int64_t t0 = now_ns();
   auto seconds = [&] { return double(now_ns() - t0) * 1e-9; };
   auto send = [&](const std::string& reply) {
@@ -142,6 +143,10 @@ int main(int argc, char** argv) {
       // A bare LF (the request's leading one) only clears the input: what came before it was
       // an unfinished line and is dropped, as on the instrument.
       if (!l.had_cr || l.overlong || l.text.empty()) continue;
+      if (queue.size() >= kMaxQueued) {  // a flood while a call is under way: drop, like a UART
+        if (log) std::fprintf(stderr, "station-emu: input queue full, dropped a request\n");
+        continue;
+      }
       queue.push_back(l.text);
     }
   };

@@ -31,6 +31,12 @@ struct StationEmu {
     port = proc->read_line();
     if (port.empty()) throw std::runtime_error("station-emu printed no pty path");
   }
+  ~StationEmu() {
+    proc.reset();  // SIGKILL: the emulator cannot remove its socket itself
+    if (!camera_socket.empty()) ::unlink(camera_socket.c_str());
+  }
+  StationEmu(const StationEmu&) = delete;
+  StationEmu& operator=(const StationEmu&) = delete;
   static int& counter() {
     static int n = 0;
     return n;

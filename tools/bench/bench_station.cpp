@@ -133,6 +133,7 @@ void BM_CameraGrab(benchmark::State& st) {
   CameraClient cam(sock);
   for (auto _ : st) benchmark::DoNotOptimize(cam.grab().header.index);
   st.SetItemsProcessed(st.iterations());
+  ::unlink(sock.c_str());
 }
 BENCHMARK(BM_CameraGrab)->UseRealTime()->Unit(benchmark::kMillisecond);
 
