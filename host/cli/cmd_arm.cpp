@@ -10,11 +10,11 @@
 #include <string>
 #include <vector>
 
+#include "angle_arg.hpp"
 #include "arm/arm_yaml.hpp"
 #include "command.hpp"
 #include "length_arg.hpp"
 #include "link/arm_client.hpp"
-#include "number_arg.hpp"
 
 namespace {
 
@@ -40,20 +40,7 @@ struct ArmOptions {
 
 // "0.5" is radians; "30deg" degrees; "0.5rad" radians. Units spelled, never guessed.
 float parse_angle(const std::string& s, size_t index) {
-  std::string num = s, unit;
-  for (const char* u : {"deg", "rad"}) {
-    const std::string us(u);
-    if (s.size() > us.size() && s.compare(s.size() - us.size(), us.size(), us) == 0) {
-      num = s.substr(0, s.size() - us.size());
-      unit = us;
-    }
-  }
-  const auto v = sg::cli::whole_number(num);
-  if (!v)
-    throw Failure("joint value " + std::to_string(index + 1) + " '" + s +
-                      "' is not a number (radians, or with a unit: 30deg)",
-                  2);
-  return float(unit == "deg" ? *v * M_PI / 180.0 : *v);
+  return float(sg::cli::angle_arg(s, "joint value " + std::to_string(index + 1), false, false));
 }
 
 json telemetry_json(const armlink_Telemetry& t) {

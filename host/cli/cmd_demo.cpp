@@ -239,8 +239,8 @@ int demo(const DemoArgs& a) {
 void add_demo(CLI::App& app) {
   auto a = std::make_shared<DemoArgs>();
   auto* c = app.add_subcommand("demo",
-                               "the whole cell with no hardware: sim camera, locate, "
-                               "grasp on the emulated arm");
+                               "The whole cell with no hardware: sim camera, locate, grasp on the "
+                               "emulated arm");
   c->group("Cell");
   c->add_option("--seed", a->seed, "scene seed (the workpiece's pose)");
   c->add_option("-o,--out", a->out, "folder for annotated.png and demo-log.jsonl");

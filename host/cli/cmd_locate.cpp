@@ -130,7 +130,7 @@ void run(const LocateArgs& a) {
 
 void add_locate(CLI::App& app) {
   auto args = std::make_shared<LocateArgs>();
-  auto* c = app.add_subcommand("locate", "the workpiece's 6-D pose and grasp in a stereo pair");
+  auto* c = app.add_subcommand("locate", "The workpiece's 6-D pose and grasp in a stereo pair");
   c->group("Vision");
   c->add_option("--calib", args->calib, "stereo calibration YAML")->required();
   c->add_option("--handeye", args->handeye, "hand-eye YAML (T_base_cam)")->required();

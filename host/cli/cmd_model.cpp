@@ -130,7 +130,7 @@ void run(const ModelArgs& a) {
 }
 
 void add_model(CLI::App& app) {
-  auto* m = app.add_subcommand("model", "workpiece models");
+  auto* m = app.add_subcommand("model", "Workpiece models: create one from photos of its face");
   m->group("Vision");
   m->require_subcommand(1);
   auto args = std::make_shared<ModelArgs>();

@@ -113,7 +113,7 @@ void run(const RunArgs& a) {
 
 void add_run(CLI::App& app) {
   auto a = std::make_shared<RunArgs>();
-  auto* c = app.add_subcommand("run", "run the vision daemon on a cell config (cameras -> grasps)");
+  auto* c = app.add_subcommand("run", "Run the vision daemon on a cell config (cameras -> grasps)");
   c->group("Cell");
   c->footer(
       "Camera backends (cell.yaml `camera:`; every relative path is taken from the folder of the "

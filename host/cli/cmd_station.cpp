@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "angle_arg.hpp"
 #include "command.hpp"
 #include "station/polar.hpp"
 #include "station/return_codes.hpp"
@@ -37,25 +38,8 @@ struct StationOptions {
   std::string station_file;       // measure
 };
 
-// "1.25", "1.25rad", "100gon", "90 deg" -> rad. `per_second` expects "/s" after the unit.
 double parse_unit_value(const std::string& text, const char* what, bool per_second) {
-  size_t used = 0;
-  double x = 0;
-  try {
-    x = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  std::string unit = text.substr(used);
-  while (!unit.empty() && unit.front() == ' ') unit.erase(0, 1);
-  const std::string suffix = per_second ? "/s" : "";
-  const char* units = per_second ? "rad/s, deg/s or gon/s" : "rad, deg or gon";
-  if (used == 0 || !std::isfinite(x))
-    throw Failure(std::string(what) + ": '" + text + "' is not a number (with " + units + ")", 2);
-  if (unit.empty() || unit == "rad" + suffix) return x;
-  if (unit == "deg" + suffix) return x * std::numbers::pi / 180.0;
-  if (unit == "gon" + suffix) return x * std::numbers::pi / 200.0;
-  throw Failure(std::string(what) + ": unknown unit '" + unit + "' (use " + units + ")", 2);
+  return sg::cli::angle_arg(text, what, per_second);
 }
 
 struct Printer {

@@ -33,10 +33,8 @@ int main(int argc, char** argv) {
   for (auto& [name, add] : reg) add(app);
   // Set after the subcommands exist, so that they do not inherit it.
   app.footer(
-      "Groups: Arm (the controller and its kinematics), Vision (features, models, locate, the\n"
-      "simulator), Calibration (cameras, hand-eye), Cell (cameras, the daemon, the demo),\n"
-      "Station (a robotic total station). `stereograsp <subcommand> --help` for each; every\n"
-      "subcommand prints JSON with --json.");
+      "`stereograsp <subcommand> --help` documents each. Every subcommand prints JSON with\n"
+      "--json; options are accepted after a subcommand too (arm --port P status --json).");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
