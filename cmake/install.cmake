@@ -1,11 +1,11 @@
 # `cmake --install` layout (FHS, GNUInstallDirs; default prefix /usr/local):
-#   bin/stereograsp, bin/armfw-emu                  (install(TARGETS) beside each target)
+#   bin/stereograsp, bin/armfw-emu, bin/station-emu (install(TARGETS) beside each target)
 #   etc/stereograsp/cell.yaml                       default cell configuration (tools/cell.yaml)
 #   share/stereograsp/arms/*.yaml                   arm files (firmware/arms/)
 #   share/stereograsp/tools/flash                   flashing the arm controller (tools/flash)
 #   share/stereograsp/firmware/armfw.{bin,elf,hex}  when an stm32f4 build exists (SG_FIRMWARE_DIR)
 #   lib/systemd/system/stereograsp.service          the daemon as a systemd service
-#   share/doc/stereograsp/                          README, hardware and Raspberry Pi notes
+#   share/doc/stereograsp/                          README, protocol, GeoCOM, hardware, Raspberry Pi
 # With prefix /usr the configuration goes to /etc/stereograsp (GNUInstallDirs' rule for /usr).
 if(SG_MCU)
   return()  # the firmware build installs nothing; tools/flash writes its image
@@ -33,7 +33,7 @@ install(CODE "
 ")
 
 set(_sg_docs ${PROJECT_SOURCE_DIR}/README.md)
-foreach(d hardware.md raspberry-pi.md protocol.md)
+foreach(d hardware.md raspberry-pi.md protocol.md geocom.md)
   if(EXISTS ${PROJECT_SOURCE_DIR}/docs/${d})
     list(APPEND _sg_docs ${PROJECT_SOURCE_DIR}/docs/${d})
   endif()
