@@ -10,12 +10,6 @@
 namespace armfw {
 namespace {
 
-bool finite_all(const float* v, int n) {
-  for (int i = 0; i < n; ++i)
-    if (!std::isfinite(v[i])) return false;
-  return true;
-}
-
 float clampf(float v, float lo, float hi) {
   return v < lo ? lo : (v > hi ? hi : v);
 }
@@ -29,22 +23,47 @@ Arm::Arm() {
 void Arm::configure(const ArmConfig& cfg) {
   cfg_ = cfg;
   model_.load(cfg_);
-  grasp_active_ = false;
+  end_grasp();
+  // At power-up the servos are driven to home. Later (SetConfig) the commanded position is kept
+  // as it is: the caller has checked that it lies inside the new limits, so no output moves.
+  const bool power_up =
+      state_ == armlink_ArmState_STATE_DISCONNECTED && phase_ == armlink_MotionPhase_PHASE_NONE;
   for (int i = 0; i < cfg_.joint_count; ++i) {
-    if (state_ == armlink_ArmState_STATE_DISCONNECTED && phase_ == armlink_MotionPhase_PHASE_NONE)
-      q_[i] = cfg_.joints[i].home;  // at power-up the servos are driven to home
-    q_[i] = clampf(q_[i], cfg_.joints[i].q_min, cfg_.joints[i].q_max);
+    if (power_up) q_[i] = cfg_.joints[i].home;
     v_[i] = a_[i] = 0;
   }
 }
 
-void Arm::on_connect() {
+uint32_t Arm::on_connect(bool new_session, uint32_t heartbeat_timeout_ms) {
   if (state_ == armlink_ArmState_STATE_DISCONNECTED ||
       (state_ == armlink_ArmState_STATE_STOPPED &&
        fault_ == armlink_FaultCode_FAULT_HOST_TIMEOUT)) {
     state_ = armlink_ArmState_STATE_IDLE;
   }
-  if (fault_ == armlink_FaultCode_FAULT_HOST_TIMEOUT) fault_ = armlink_FaultCode_FAULT_NONE;
+  clear_transient_fault();
+  // The host's watchdog request holds for its session; 0 keeps the configured one. Out-of-range
+  // requests are clamped, not refused: a host asking for 10 ms still gets a watchdog (50 ms),
+  // and the HelloReply tells it which one.
+  if (new_session) {
+    uint32_t t = heartbeat_timeout_ms;
+    if (t != 0 && t < kMinHeartbeatTimeoutMs) t = kMinHeartbeatTimeoutMs;
+    if (t > kMaxHeartbeatTimeoutMs) t = kMaxHeartbeatTimeoutMs;
+    session_timeout_ms_ = t;
+  }
+  return heartbeat_timeout_ms_applied();
+}
+
+void Arm::clear_transient_fault() {
+  if (fault_ == armlink_FaultCode_FAULT_HOST_TIMEOUT ||
+      fault_ == armlink_FaultCode_FAULT_RX_OVERFLOW)
+    fault_ = armlink_FaultCode_FAULT_NONE;
+}
+
+void Arm::note_rx_overflow(uint32_t bytes_lost) {
+  rx_overruns_ += bytes_lost;
+  // Lost bytes cost a frame (the host resends it), not the arm's safety: reported, the arm keeps
+  // going. A fault that stops the arm is more important and is not overwritten.
+  if (fault_ == armlink_FaultCode_FAULT_NONE) fault_ = armlink_FaultCode_FAULT_RX_OVERFLOW;
 }
 
 void Arm::nack(armlink_Reply* r, uint32_t seq, armlink_NackReason why, const char* detail) const {
@@ -59,30 +78,83 @@ static void ack(armlink_Reply* r, uint32_t seq) {
   r->body.ack.seq = seq;
 }
 
+// speed_scale on the wire: 0 means "not set" (= 1), otherwise it must lie in (0, 1]. Anything
+// else (negative, NaN, infinite, above 1) is refused, never replaced by full speed.
+bool Arm::check_speed_scale(float s, uint32_t seq, armlink_Reply* reply, float* out) const {
+  if (s == 0.0f) {
+    *out = 1.0f;
+    return true;
+  }
+  if (std::isfinite(s) && s > 0.0f && s <= 1.0f) {
+    *out = s;
+    return true;
+  }
+  char d[48];
+  std::snprintf(d, sizeof d, "speed_scale=%.3f outside (0, 1]", double(s));
+  nack(reply, seq, armlink_NackReason_NACK_MALFORMED, d);
+  return false;
+}
+
 void Arm::start_grasp(uint32_t seq, const armlink_MoveToPose& m, armlink_Reply* reply) {
   if (!m.has_target || !m.target.has_position || !m.target.has_orientation) {
     nack(reply, seq, armlink_NackReason_NACK_MALFORMED, "target pose missing");
     return;
   }
+  if (m.has_place && (!m.place.has_position || !m.place.has_orientation)) {
+    nack(reply, seq, armlink_NackReason_NACK_MALFORMED, "place pose incomplete");
+    return;
+  }
+  // Every numeric field, in wire order, before any planning: the detail names the first bad one.
+  auto position_ok = [](const armlink_Vec3& v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z) &&
+           std::fabs(v.x) <= kMaxPositionM && std::fabs(v.y) <= kMaxPositionM &&
+           std::fabs(v.z) <= kMaxPositionM;
+  };
+  auto unit = [](const armlink_Quat& q) {
+    const float n2 = q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z;
+    return std::isfinite(n2) && std::fabs(n2 - 1.0f) <= 1e-3f;
+  };
+  char d[48];
+  if (!position_ok(m.target.position)) {
+    nack(reply, seq, armlink_NackReason_NACK_MALFORMED, "target.position not finite or > 10 m");
+    return;
+  }
+  if (!unit(m.target.orientation)) {
+    nack(reply, seq, armlink_NackReason_NACK_BAD_QUATERNION, "target.orientation not unit");
+    return;
+  }
+  if (!(m.approach >= 0.0f && m.approach <= kMaxOffsetM)) {  // false for NaN too
+    std::snprintf(d, sizeof d, "approach=%.3f outside [0, %.1f] m", double(m.approach),
+                  double(kMaxOffsetM));
+    nack(reply, seq, armlink_NackReason_NACK_MALFORMED, d);
+    return;
+  }
+  if (!(m.retreat >= 0.0f && m.retreat <= kMaxOffsetM)) {
+    std::snprintf(d, sizeof d, "retreat=%.3f outside [0, %.1f] m", double(m.retreat),
+                  double(kMaxOffsetM));
+    nack(reply, seq, armlink_NackReason_NACK_MALFORMED, d);
+    return;
+  }
+  if (m.has_place && !position_ok(m.place.position)) {
+    nack(reply, seq, armlink_NackReason_NACK_MALFORMED, "place.position not finite or > 10 m");
+    return;
+  }
+  if (m.has_place && !unit(m.place.orientation)) {
+    nack(reply, seq, armlink_NackReason_NACK_BAD_QUATERNION, "place.orientation not unit");
+    return;
+  }
+  GraspRequest<float> req;
+  if (!check_speed_scale(m.speed_scale, seq, reply, &req.speed_scale)) return;
   auto to_pose = [](const armlink_Pose& w, Pose<float>* out) {
-    const float n2 = w.orientation.w * w.orientation.w + w.orientation.x * w.orientation.x +
-                     w.orientation.y * w.orientation.y + w.orientation.z * w.orientation.z;
-    if (!std::isfinite(n2) || std::fabs(n2 - 1.0f) > 1e-3f) return false;
     out->R =
         to_matrix(Quat<float>{w.orientation.w, w.orientation.x, w.orientation.y, w.orientation.z});
     out->p = {w.position.x, w.position.y, w.position.z};
-    return true;
   };
-  GraspRequest<float> req;
-  if (!to_pose(m.target, &req.target) || (m.has_place && !to_pose(m.place, &req.place))) {
-    nack(reply, seq, armlink_NackReason_NACK_BAD_QUATERNION,
-         "quaternion not unit length (w,x,y,z)");
-    return;
-  }
+  to_pose(m.target, &req.target);
+  if (m.has_place) to_pose(m.place, &req.place);
   req.approach = m.approach;
   req.retreat = m.retreat;
   req.has_place = m.has_place;
-  req.speed_scale = m.speed_scale > 0.0f ? m.speed_scale : 1.0f;
   // A new grasp starts from rest: blend only joint moves (a line needs a standing start).
   if (state_ == armlink_ArmState_STATE_MOVING || state_ == armlink_ArmState_STATE_STOPPING) {
     nack(reply, seq, armlink_NackReason_NACK_BUSY, "arm is moving: stop it first");
@@ -109,7 +181,7 @@ void Arm::start_grasp(uint32_t seq, const armlink_MoveToPose& m, armlink_Reply* 
   grasp_grips_ = m.grip;
   state_ = armlink_ArmState_STATE_MOVING;
   phase_ = armlink_MotionPhase_PHASE_TO_PREGRASP;
-  if (fault_ == armlink_FaultCode_FAULT_HOST_TIMEOUT) fault_ = armlink_FaultCode_FAULT_NONE;
+  clear_transient_fault();
   ack(reply, seq);
 }
 
@@ -117,9 +189,12 @@ bool Arm::start_joint_move(const float* target, float speed_scale, armlink_Motio
                            uint32_t seq, armlink_Reply* reply) {
   const int n = cfg_.joint_count;
   char detail[48];
-  if (!finite_all(target, n)) {
-    nack(reply, seq, armlink_NackReason_NACK_MALFORMED, "joint target not finite");
-    return false;
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(target[i])) {
+      std::snprintf(detail, sizeof detail, "q%d not finite", i + 1);
+      nack(reply, seq, armlink_NackReason_NACK_MALFORMED, detail);
+      return false;
+    }
   }
   for (int i = 0; i < n; ++i) {
     const JointConfig& j = cfg_.joints[i];
@@ -130,27 +205,40 @@ bool Arm::start_joint_move(const float* target, float speed_scale, armlink_Motio
       return false;
     }
   }
-  if (!(speed_scale > 0.0f) || speed_scale > 1.0f) speed_scale = 1.0f;
+  float scale = 1.0f;
+  if (!check_speed_scale(speed_scale, seq, reply, &scale)) return false;
   JointLimits<float> lim[kMaxJoints];
   for (int i = 0; i < n; ++i)
     lim[i] = {cfg_.joints[i].v_max, cfg_.joints[i].a_max, cfg_.joints[i].j_max};
-  if (!traj_.plan(n, q_, v_, a_, target, lim, speed_scale)) {
+  // Planned into a scratch trajectory: a refusal leaves the running motion untouched.
+  if (!plan_.plan(n, q_, v_, a_, target, lim, scale)) {
     nack(reply, seq, armlink_NackReason_NACK_MALFORMED, "trajectory could not be planned");
     return false;
   }
+  traj_ = plan_;
   traj_t_ = 0;
+  end_grasp();  // a new motion command ends a running grasp sequence
   state_ = armlink_ArmState_STATE_MOVING;
   phase_ = phase;
-  if (fault_ == armlink_FaultCode_FAULT_HOST_TIMEOUT) fault_ = armlink_FaultCode_FAULT_NONE;
+  clear_transient_fault();
   ack(reply, seq);
   return true;
 }
 
+void Arm::end_grasp() {
+  grasp_active_ = false;
+}
+
 void Arm::begin_stop() {
+  // Whatever ran is over: a grasp does not resume after a stop, and no grasp phase is reported
+  // while the arm decelerates.
+  end_grasp();
   if (state_ == armlink_ArmState_STATE_MOVING || state_ == armlink_ArmState_STATE_STOPPING) {
     state_ = armlink_ArmState_STATE_STOPPING;
+    phase_ = armlink_MotionPhase_PHASE_NONE;
   } else if (state_ == armlink_ArmState_STATE_IDLE) {
     state_ = armlink_ArmState_STATE_STOPPED;
+    phase_ = armlink_MotionPhase_PHASE_NONE;
   }
 }
 
@@ -189,10 +277,13 @@ void Arm::execute(uint32_t seq, const armlink_Command& cmd, uint32_t now_ms, arm
     case armlink_Command_home_tag: {
       float home[kMaxJoints];
       for (int i = 0; i < cfg_.joint_count; ++i) home[i] = cfg_.joints[i].home;
-      start_joint_move(home, 1.0f, armlink_MotionPhase_PHASE_HOMING, seq, reply);
+      start_joint_move(home, 0.0f, armlink_MotionPhase_PHASE_HOMING, seq, reply);
       return;
     }
     case armlink_Command_grip_tag:
+      // The grasp sequence owns the gripper while it runs: a Grip ends it (controlled stop), so
+      // the gripper does what this command says and the arm does not carry on with the grasp.
+      if (grasp_active_) begin_stop();
       gripper_closed_ = cmd.body.grip.close;
       gripper_timer_ = cfg_.gripper_time_s;
       ack(reply, seq);
@@ -201,13 +292,12 @@ void Arm::execute(uint32_t seq, const armlink_Command& cmd, uint32_t now_ms, arm
       start_grasp(seq, cmd.body.move_to_pose, reply);
       return;
     case armlink_Command_stop_tag:
-      grasp_active_ = false;
       begin_stop();
       ack(reply, seq);
       return;
     case armlink_Command_estop_tag:
       // Immediate hold: the command freezes where it is, no deceleration.
-      grasp_active_ = false;
+      end_grasp();
       for (int i = 0; i < kMaxJoints; ++i) v_[i] = a_[i] = 0;
       state_ = armlink_ArmState_STATE_ESTOP;
       phase_ = armlink_MotionPhase_PHASE_NONE;
@@ -219,6 +309,7 @@ void Arm::execute(uint32_t seq, const armlink_Command& cmd, uint32_t now_ms, arm
         state_ = armlink_ArmState_STATE_IDLE;
         fault_ = armlink_FaultCode_FAULT_NONE;
       }
+      clear_transient_fault();
       ack(reply, seq);
       return;
     case armlink_Command_set_config_tag: {
@@ -238,6 +329,17 @@ void Arm::execute(uint32_t seq, const armlink_Command& cmd, uint32_t now_ms, arm
       if (classify(c, why, sizeof why) != KinematicClass::kOrthoParallelSphericalWrist) {
         nack(reply, seq, armlink_NackReason_NACK_UNSUPPORTED_ARM, why);
         return;
+      }
+      // A configuration change never moves an output: the commanded position must already lie
+      // inside the new limits (clamping it would make the servo jump in one tick).
+      for (int i = 0; i < cfg_.joint_count; ++i) {
+        if (q_[i] < c.joints[i].q_min || q_[i] > c.joints[i].q_max) {
+          char d[48];
+          std::snprintf(d, sizeof d, "q%d=%.3f outside new [%.3f, %.3f] rad", i + 1, double(q_[i]),
+                        double(c.joints[i].q_min), double(c.joints[i].q_max));
+          nack(reply, seq, armlink_NackReason_NACK_OUT_OF_LIMITS, d);
+          return;
+        }
       }
       configure(c);
       ack(reply, seq);
@@ -262,10 +364,14 @@ bool Arm::tick(float dt, uint32_t now_ms) {
   const armlink_MotionPhase phase_before = phase_;
   const int n = cfg_.joint_count;
 
-  // Supervisor: the host watchdog. A silent host means nobody watches the arm: stop it.
+  const armlink_FaultCode fault_before = fault_;
+
+  // Supervisor: the host watchdog. A silent host means nobody watches the arm: stop it. ESTOP and
+  // FAULT already hold the outputs, and their fault code must not be overwritten.
+  const uint32_t timeout = heartbeat_timeout_ms_applied();
   if (state_ != armlink_ArmState_STATE_DISCONNECTED && state_ != armlink_ArmState_STATE_ESTOP &&
-      cfg_.heartbeat_timeout_ms > 0 &&
-      uint32_t(now_ms - last_host_ms_) > cfg_.heartbeat_timeout_ms &&
+      state_ != armlink_ArmState_STATE_FAULT && timeout > 0 &&
+      uint32_t(now_ms - last_host_ms_) > timeout &&
       fault_ != armlink_FaultCode_FAULT_HOST_TIMEOUT) {
     fault_ = armlink_FaultCode_FAULT_HOST_TIMEOUT;
     begin_stop();
@@ -335,11 +441,13 @@ bool Arm::tick(float dt, uint32_t now_ms) {
     if (q_[i] < j.q_min - 1e-4f || q_[i] > j.q_max + 1e-4f) {
       q_[i] = clampf(q_[i], j.q_min, j.q_max);
       v_[i] = a_[i] = 0;
+      end_grasp();
       state_ = armlink_ArmState_STATE_FAULT;
+      phase_ = armlink_MotionPhase_PHASE_NONE;
       fault_ = armlink_FaultCode_FAULT_LIMIT;
     }
   }
-  return state_ != before || phase_ != phase_before;
+  return state_ != before || phase_ != phase_before || fault_ != fault_before;
 }
 
 void Arm::servo_pulses(float out[kServoChannels]) const {
@@ -373,6 +481,7 @@ void Arm::telemetry(uint32_t now_ms, armlink_Telemetry* t) const {
   t->tcp.position = {tcp.p.x, tcp.p.y, tcp.p.z};
   t->tcp.has_orientation = true;
   t->tcp.orientation = {tq.w, tq.x, tq.y, tq.z};
+  t->rx_overruns = rx_overruns_;
   t->motion_remaining_s =
       state_ == armlink_ArmState_STATE_MOVING ? traj_.duration() - traj_t_ : 0.0f;
 }

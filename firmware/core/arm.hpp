@@ -10,6 +10,11 @@
 // joint move while MOVING retargets from the current state (position, velocity, acceleration).
 // MoveToPose runs the grasp sequence (core/motion/grasp_sequence.hpp); every IK and both
 // straight lines are checked before the arm moves, so a refusal leaves it where it is.
+// Every numeric field of a command is range-checked before anything else happens; a refused
+// command changes nothing. An accepted command ends the one before it: a stop, an e-stop, a
+// fault, a watchdog stop, a new joint move, Home or Grip ends a running grasp sequence for good.
+// SetConfig never moves an output: refused while moving and when the commanded position lies
+// outside the new limits.
 #pragma once
 
 #include <cstdint>
@@ -30,8 +35,19 @@ class Arm {
   void configure(const ArmConfig& cfg);
   const ArmConfig& config() const { return cfg_; }
 
-  // A new session started (Hello): leaves DISCONNECTED, clears a host-timeout stop.
-  void on_connect();
+  // A Hello (new_session: a new session_id): leaves DISCONNECTED, clears a host-timeout stop.
+  // A new session applies the host's watchdog request (0 = the configured heartbeat_timeout_ms,
+  // else clamped to [kMinHeartbeatTimeoutMs, kMaxHeartbeatTimeoutMs]); a repeated Hello keeps
+  // the session's. Returns the watchdog now in force, ms.
+  uint32_t on_connect(bool new_session, uint32_t heartbeat_timeout_ms);
+  // The host watchdog in force: this session's request, else the configuration's.
+  uint32_t heartbeat_timeout_ms_applied() const {
+    return session_timeout_ms_ != 0 ? session_timeout_ms_ : cfg_.heartbeat_timeout_ms;
+  }
+  // The receiver lost bytes (UART overrun, full ring): counted, and FAULT_RX_OVERFLOW reported
+  // unless a more serious fault is pending. Cleared like HOST_TIMEOUT.
+  void note_rx_overflow(uint32_t bytes_lost);
+  uint32_t rx_overruns() const { return rx_overruns_; }
   // Any valid frame from the host keeps the watchdog fed.
   void feed_watchdog(uint32_t now_ms) { last_host_ms_ = now_ms; }
 
@@ -65,6 +81,14 @@ class Arm {
   bool start_joint_move(const float* target, float speed_scale, armlink_MotionPhase phase,
                         uint32_t seq, armlink_Reply* reply);
   void begin_stop();
+  void end_grasp();
+  void clear_transient_fault();
+  bool check_speed_scale(float s, uint32_t seq, armlink_Reply* reply, float* out) const;
+
+  // Bounds on MoveToPose fields (the grasp check rejects most of these anyway; the bounds keep
+  // float arithmetic away from values that cannot be a real request).
+  static constexpr float kMaxPositionM = 10.0f;
+  static constexpr float kMaxOffsetM = 1.0f;  // approach / retreat
 
   ArmConfig cfg_;
   armlink_ArmState state_ = armlink_ArmState_STATE_DISCONNECTED;
@@ -73,6 +97,8 @@ class Arm {
   uint32_t boot_fault_ = 0;
   uint32_t last_host_ms_ = 0;
   uint32_t last_seq_ = 0;
+  uint32_t session_timeout_ms_ = 0;  // Hello.heartbeat_timeout_ms as applied (0 = configured)
+  uint32_t rx_overruns_ = 0;
 
   float q_[kMaxJoints] = {};  // commanded position
   float v_[kMaxJoints] = {};  // commanded velocity
@@ -85,6 +111,7 @@ class Arm {
   bool grasp_active_ = false;
   bool grasp_grips_ = true;  // MoveToPose.grip: false = the GRIP phase leaves the gripper alone
   JointTrajectory<float> traj_;
+  JointTrajectory<float> plan_;  // a new move is planned here first: a refusal keeps traj_
   float traj_t_ = 0;
   bool gripper_closed_ = false;
   float gripper_timer_ = 0;

@@ -18,6 +18,10 @@ ConfigError fail(const char* reason, const char* field, int index = -1) {
   return e;
 }
 
+// Servo pulse range any hobby servo accepts; the frame offsets bound a desk-sized cell.
+constexpr float kMinPulseUs = 200.0f, kMaxPulseUs = 3000.0f;
+constexpr float kMaxFrameOffsetM = 10.0f;
+
 bool finite(float v) {
   return std::isfinite(v);
 }
@@ -33,23 +37,28 @@ ConfigError validate(const ArmConfig& cfg) {
   if (cfg.joint_count != kMaxJoints) return fail("joint count must be 6", "joints");
   for (int i = 0; i < cfg.joint_count; ++i) {
     const JointConfig& j = cfg.joints[i];
-    const float all[] = {j.dh.a,
-                         j.dh.alpha,
-                         j.dh.d,
-                         j.dh.theta_offset,
-                         j.q_min,
-                         j.q_max,
-                         j.v_max,
-                         j.a_max,
-                         j.j_max,
-                         j.home,
-                         j.servo_zero,
-                         j.servo_center_us,
-                         j.servo_us_per_rad,
-                         j.servo_min_us,
-                         j.servo_max_us};
-    for (float v : all)
-      if (!finite(v)) return fail("not a finite number", "value", i);
+    // Each value by name, so the refusal says which one is not a number.
+    const struct {
+      const char* name;
+      float v;
+    } all[] = {{"dh.a", j.dh.a},
+               {"dh.alpha", j.dh.alpha},
+               {"dh.d", j.dh.d},
+               {"dh.theta_offset", j.dh.theta_offset},
+               {"q_min", j.q_min},
+               {"q_max", j.q_max},
+               {"v_max", j.v_max},
+               {"a_max", j.a_max},
+               {"j_max", j.j_max},
+               {"direction", j.direction},
+               {"home", j.home},
+               {"servo_zero", j.servo_zero},
+               {"servo_center_us", j.servo_center_us},
+               {"servo_us_per_rad", j.servo_us_per_rad},
+               {"servo_min_us", j.servo_min_us},
+               {"servo_max_us", j.servo_max_us}};
+    for (const auto& f : all)
+      if (!finite(f.v)) return fail("not a finite number", f.name, i);
     if (!(j.q_min < j.q_max)) return fail("q_min must be below q_max", "q_min", i);
     if (j.q_max - j.q_min > 4.0f * 3.14159265f) return fail("range wider than 4*pi", "q_max", i);
     if (j.home < j.q_min || j.home > j.q_max) return fail("home outside the limits", "home", i);
@@ -59,14 +68,30 @@ ConfigError validate(const ArmConfig& cfg) {
     if (j.direction != 1.0f && j.direction != -1.0f)
       return fail("must be +1 or -1", "direction", i);
     if (!(j.servo_us_per_rad > 0)) return fail("must be > 0", "servo_us_per_rad", i);
-    if (!(j.servo_min_us >= 200 && j.servo_min_us < j.servo_max_us && j.servo_max_us <= 3000))
+    if (!(j.servo_min_us >= kMinPulseUs && j.servo_min_us < j.servo_max_us &&
+          j.servo_max_us <= kMaxPulseUs))
       return fail("need 200 <= min < max <= 3000 us", "servo_min_us", i);
+    if (!(j.servo_center_us >= j.servo_min_us && j.servo_center_us <= j.servo_max_us))
+      return fail("outside [servo_min_us, servo_max_us]", "servo_center_us", i);
+    if (std::fabs(j.servo_zero) > 4.0f * 3.14159265f)
+      return fail("must be within +-4*pi rad", "servo_zero", i);
   }
-  if (!unit_quat(cfg.base.q)) return fail("quaternion not unit length", "base");
-  if (!unit_quat(cfg.tool.q)) return fail("quaternion not unit length", "tool");
+  for (int k = 0; k < 3; ++k) {
+    if (!finite(cfg.base.p[k]) || std::fabs(cfg.base.p[k]) > kMaxFrameOffsetM)
+      return fail("not finite or beyond 10 m", "base.position");
+    if (!finite(cfg.tool.p[k]) || std::fabs(cfg.tool.p[k]) > kMaxFrameOffsetM)
+      return fail("not finite or beyond 10 m", "tool.position");
+  }
+  if (!unit_quat(cfg.base.q)) return fail("quaternion not unit length", "base.orientation");
+  if (!unit_quat(cfg.tool.q)) return fail("quaternion not unit length", "tool.orientation");
+  if (!(cfg.gripper_open_us >= kMinPulseUs && cfg.gripper_open_us <= kMaxPulseUs))
+    return fail("must be 200..3000 us", "gripper_open_us");
+  if (!(cfg.gripper_closed_us >= kMinPulseUs && cfg.gripper_closed_us <= kMaxPulseUs))
+    return fail("must be 200..3000 us", "gripper_closed_us");
   if (cfg.servo_rate_hz < 50 || cfg.servo_rate_hz > 333)
     return fail("must be 50..333 Hz", "servo_rate_hz");
-  if (cfg.heartbeat_timeout_ms < 50 || cfg.heartbeat_timeout_ms > 10000)
+  if (cfg.heartbeat_timeout_ms < kMinHeartbeatTimeoutMs ||
+      cfg.heartbeat_timeout_ms > kMaxHeartbeatTimeoutMs)
     return fail("must be 50..10000 ms", "heartbeat_timeout_ms");
   if (cfg.telemetry_period_ms > 10000) return fail("must be <= 10000 ms", "telemetry_period_ms");
   if (!(cfg.gripper_time_s >= 0 && cfg.gripper_time_s <= 10))

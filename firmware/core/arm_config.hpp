@@ -14,6 +14,11 @@
 namespace armfw {
 
 constexpr int kMaxJoints = 6;
+// Bounds of the host watchdog (heartbeat_timeout_ms, in the configuration and in Hello). 50 ms
+// is two frames at 115200 baud plus a tick: anything shorter trips on a single long frame.
+// 10 s is the longest a silent host may leave a moving arm unwatched.
+constexpr uint32_t kMinHeartbeatTimeoutMs = 50;
+constexpr uint32_t kMaxHeartbeatTimeoutMs = 10000;
 
 struct DhRow {
   float a = 0, alpha = 0, d = 0, theta_offset = 0;

@@ -25,7 +25,14 @@ void Firmware::tick() {
   ++uptime_ms_;
   float q[kMaxJoints];
   if (hal_.read_joint_positions(q)) arm_.set_measured(q);
-  const bool changed = arm_.tick(0.001f, uptime_ms_);
+  const armlink_FaultCode fault_before = arm_.fault();
+  const uint32_t overruns = hal_.rx_overruns();
+  if (overruns != rx_overruns_seen_) {
+    arm_.note_rx_overflow(overruns - rx_overruns_seen_);
+    rx_overruns_seen_ = overruns;
+  }
+  // A state, phase or fault change is told at once.
+  const bool changed = arm_.tick(0.001f, uptime_ms_) || arm_.fault() != fault_before;
 
   const ArmConfig& cfg = arm_.config();
   // Servo outputs at the servo frame rate, sampled from the 1 kHz interpolation.

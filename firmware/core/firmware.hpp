@@ -43,6 +43,7 @@ class Firmware {
   Protocol protocol_;
   ServoClock servo_clock_;
   uint32_t uptime_ms_ = 0;
+  uint32_t rx_overruns_seen_ = 0;  // the HAL's count at the last tick
 };
 
 }  // namespace armfw

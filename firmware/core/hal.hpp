@@ -28,6 +28,10 @@ class Hal {
     return false;
   }
 
+  // Bytes the serial receiver has lost since boot (hardware overrun, full receive ring), a
+  // running count. The core turns an increase into FAULT_RX_OVERFLOW.
+  virtual uint32_t rx_overruns() { return 0; }
+
   // Persist a configuration blob (already CRC-protected by the core). false = write failed.
   virtual bool persist_config(const uint8_t* blob, size_t n) {
     (void)blob;

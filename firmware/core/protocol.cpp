@@ -36,6 +36,7 @@ void Protocol::send_hello_reply(const Arm& arm, uint32_t session_id, uint32_t no
   h.joint_count = arm.config().joint_count;
   h.last_fault = boot_fault_;
   h.max_payload = armlink::kMaxPayload;
+  h.heartbeat_timeout_ms = arm.heartbeat_timeout_ms_applied();
   send(tx_packet_, now_ms);
 }
 
@@ -64,9 +65,10 @@ void Protocol::handle(const armlink_Packet& p, Arm& arm, uint32_t now_ms) {
         send_ready(arm, boot_fault_, now_ms);
         return;
       }
-      if (session_.on_hello(hello.session_id)) executed_ = digest_ = 0;
+      const bool fresh = session_.on_hello(hello.session_id);
+      if (fresh) executed_ = digest_ = 0;
       arm.feed_watchdog(now_ms);
-      arm.on_connect();
+      arm.on_connect(fresh, hello.heartbeat_timeout_ms);
       send_hello_reply(arm, hello.session_id, now_ms);
       return;
     }

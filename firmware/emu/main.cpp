@@ -5,6 +5,8 @@
 //   armfw-emu --port /dev/X   uses an existing serial device instead
 //   armfw-emu --speed 5       runs emulated time 5x faster than real time (tests)
 //   armfw-emu --baud 115200   paces both directions as a UART at that rate would
+//   armfw-emu --rx-ring 64    receive ring of 64 bytes (default 1024, the board's): bytes that
+//                             do not fit are lost and reported (FAULT_RX_OVERFLOW)
 #include <CLI/CLI.hpp>
 
 #include <csignal>
@@ -15,6 +17,7 @@
 #include "line_pacer.hpp"
 #include "serial_port.hpp"
 #include "sim_servo.hpp"
+#include "uart_rx.hpp"
 
 namespace {
 
@@ -27,8 +30,9 @@ int64_t now_ns();
 
 class EmuHal final : public armfw::Hal {
  public:
-  EmuHal(armfw::emu::SerialEnd& port, armfw::emu::SimServos& servos, armfw::emu::LinePacer& tx)
-      : port_(port), servos_(servos), tx_(tx) {}
+  EmuHal(armfw::emu::SerialEnd& port, armfw::emu::SimServos& servos, armfw::emu::LinePacer& tx,
+         const armfw::emu::UartRx& rx)
+      : port_(port), servos_(servos), tx_(tx), rx_(rx) {}
   size_t serial_write(const uint8_t* data, size_t n) override {
     if (!tx_.enabled()) return port_.write_all(data, n);
     tx_.push(data, n, now_ns());
@@ -41,11 +45,13 @@ class EmuHal final : public armfw::Hal {
     return true;
   }
   bool persist_config(const uint8_t*, size_t) override { return true; }
+  uint32_t rx_overruns() override { return rx_.overruns(); }
 
  private:
   armfw::emu::SerialEnd& port_;
   armfw::emu::SimServos& servos_;
   armfw::emu::LinePacer& tx_;
+  const armfw::emu::UartRx& rx_;
 };
 
 int64_t now_ns() {
@@ -69,12 +75,16 @@ int main(int argc, char** argv) {
   bool log = false;
   double run_for = 0;
   int baud = 0;
+  int rx_ring = 1024;
   app.add_option("--port", port, "serial device to use instead of a new pseudo-terminal");
   app.add_option("--speed", speed, "emulated time per real time (1 = real time)")
       ->check(CLI::Range(0.1, 100.0));
   app.add_option("--baud", baud,
                  "pace the line like a UART at this baud rate (0 = as fast as the pty)")
       ->check(CLI::Range(0, 4000000));
+  app.add_option("--rx-ring", rx_ring,
+                 "receive ring in bytes; bytes that do not fit are lost and reported")
+      ->check(CLI::Range(1, int(armfw::emu::UartRx::kMaxRing)));
   app.add_flag("--log", log, "log state changes to stderr");
   app.add_option("--run-for", run_for,
                  "exit after this many emulated seconds (0 = run until signalled)");
@@ -94,7 +104,8 @@ int main(int argc, char** argv) {
 
   static armfw::emu::SimServos servos;
   static armfw::emu::LinePacer tx_line(baud), rx_line(baud);
-  static EmuHal hal(serial, servos, tx_line);
+  static armfw::emu::UartRx uart_rx{static_cast<size_t>(rx_ring)};
+  static EmuHal hal(serial, servos, tx_line, uart_rx);
   static armfw::Firmware fw(hal);
   servos.configure(fw.arm().config());
   fw.boot(nullptr, 0);
@@ -102,17 +113,23 @@ int main(int argc, char** argv) {
   const int64_t period_ns = int64_t(1e6 / speed);
   int64_t next = now_ns();
   uint8_t buf[512];
-  // Everything read from the port passes the RX pacer; everything written, the TX pacer.
+  // Everything read from the port passes the RX pacer and the receive ring; everything
+  // written, the TX pacer.
+  uint8_t ring_out[512];
+  auto receive = [&](const uint8_t* data, size_t n) {
+    uart_rx.receive(data, n);
+    for (size_t k; (k = uart_rx.drain(ring_out, sizeof ring_out)) > 0;) fw.on_rx(ring_out, k);
+  };
   auto pump = [&] {
     for (size_t n; (n = serial.read_some(buf, sizeof buf)) > 0;) {
       if (!rx_line.enabled()) {
-        fw.on_rx(buf, n);
+        receive(buf, n);
       } else {
         rx_line.push(buf, n, now_ns());
       }
     }
     if (rx_line.enabled()) {
-      for (size_t n; (n = rx_line.pop(now_ns(), buf, sizeof buf)) > 0;) fw.on_rx(buf, n);
+      for (size_t n; (n = rx_line.pop(now_ns(), buf, sizeof buf)) > 0;) receive(buf, n);
       for (size_t n; (n = tx_line.pop(now_ns(), buf, sizeof buf)) > 0;) serial.write_all(buf, n);
     }
   };

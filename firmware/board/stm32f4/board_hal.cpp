@@ -27,6 +27,10 @@ bool BoardHal::persist_config(const uint8_t* blob, size_t n) {
   return config_store_save(blob, n);
 }
 
+uint32_t BoardHal::rx_overruns() {
+  return usart1_stats().rx_overruns;
+}
+
 void BoardHal::set_servo_rate(uint32_t rate_hz) {
   rate_hz_ = rate_hz;
 }

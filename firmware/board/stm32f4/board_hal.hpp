@@ -12,6 +12,8 @@ class BoardHal final : public armfw::Hal {
   size_t serial_write(const uint8_t* data, size_t n) override;
   void set_servo_pulses(const float pulse_us[armfw::kServoChannels]) override;
   bool persist_config(const uint8_t* blob, size_t n) override;
+  // USART1's lost bytes (hardware overrun or full RX ring), counted by its interrupt.
+  uint32_t rx_overruns() override;
 
   // Follows the configured servo frame rate (applied with the next pulse update).
   void set_servo_rate(uint32_t rate_hz);

@@ -1,0 +1,7 @@
+# Firmware core tests: the core driven through its real input path (frames in, ticks, frames
+# out) with test HALs; no pty, no process. Label: unit.
+sg_add_gtest(test_firmware
+  SOURCES stale_grasp_test.cpp set_config_test.cpp field_ranges_test.cpp
+          heartbeat_timeout_test.cpp rx_overflow_test.cpp
+  LIBS armfw_core
+  LABELS unit)
