@@ -11,11 +11,15 @@
 // back to rest. The slowest joint's minimum time sets the duration; every other joint lowers
 // its peak velocity until its profile lasts exactly as long, so all arrive together. A new
 // target can be planned from a sampled mid-motion state: position, velocity and acceleration
-// stay continuous. speed_scale in (0, 1] slows time uniformly (v * s, a * s^2, j * s^3).
+// stay continuous. speed_scale in (0, 1] slows time uniformly (v * s, a * s^2, j * s^3) for a
+// joint that starts at rest. A joint that starts moving keeps its full acceleration and jerk
+// (only its velocity is scaled): braking a 2 rad/s joint at a 0.1-scaled 0.08 rad/s^2 would
+// carry it 25 rad past its target.
 //
-// Limits are respected whenever the start state allows it: a start with |a0| > a_max keeps
-// its acceleration until the jerk can bring it down, and a start whose velocity cannot avoid
-// passing v_max overshoots it only as long as the jerk limit forces.
+// The velocity limit is never passed: a start whose acceleration would carry the velocity
+// beyond max(scaled v_max, |v0|) while the jerk brings it to zero gets a higher jerk for that
+// joint (the velocity limit protects the servo; the jerk limit only the smoothness). A start
+// with |a0| > a_max keeps its acceleration until the jerk can bring it down.
 #pragma once
 
 #include <cmath>
@@ -187,10 +191,22 @@ class JointTrajectory {
           !std::isfinite(J.a0) || !std::isfinite(J.D))
         return false;
       if (!(lim[i].v_max > 0) || !(lim[i].a_max > 0) || !(lim[i].j_max > 0)) return false;
+      const bool at_rest = J.v0 == T(0) && J.a0 == T(0);
       J.V = lim[i].v_max * speed_scale;
-      J.A = lim[i].a_max * speed_scale * speed_scale;
-      J.Jm = lim[i].j_max * speed_scale * speed_scale * speed_scale;
+      J.A = at_rest ? lim[i].a_max * speed_scale * speed_scale : lim[i].a_max;
+      J.Jm = at_rest ? lim[i].j_max * speed_scale * speed_scale * speed_scale : lim[i].j_max;
       if (std::fabs(J.a0) > J.A) J.A = std::fabs(J.a0);
+      // Blending from a start with acceleration a0: at jerk j the velocity keeps changing by
+      // a0^2 / (2 j) (in a0's direction) while the acceleration is brought to zero. With a low
+      // speed_scale (small j) or a start close to v_max that passes the velocity limit, by far
+      // (a0 = -8, j = 1.2: 27 rad/s). The velocity limit protects the servo, the jerk limit only
+      // the smoothness: raise this joint's jerk just enough that the velocity stays within
+      // max(scaled v_max, |v0|), which is never above the joint's v_max.
+      if (J.a0 != T(0)) {
+        const T vcap = std::fmax(J.V, std::fabs(J.v0));
+        const T room = std::fmax(vcap - (J.a0 > 0 ? J.v0 : -J.v0), lim[i].v_max * T(1e-4));
+        if (J.a0 * J.a0 / (2 * J.Jm) > room) J.Jm = J.a0 * J.a0 / (2 * room);
+      }
       min_time(J);
       if (J.time > tmax) tmax = J.time;
     }
