@@ -1,5 +1,6 @@
 // The configuration sector at boot: armfw.elf on QEMU with a record preloaded into flash
-// sector 11 (0x080E0000), in the format of firmware/board/stm32f4/config_store.hpp.
+// sector 11 (0x080E0000, the store's second slot), in format 1 of core/config_record.hpp
+// (what earlier firmware wrote; still read).
 #include <gtest/gtest.h>
 #include <pb_encode.h>
 
@@ -85,10 +86,10 @@ TEST_F(StoredConfigOnQemu, RecordOfAnotherFormatVersionIsIgnored) {
   armfw::ArmConfig cfg = armfw::default_arm_config();
   std::snprintf(cfg.arm_model, sizeof cfg.arm_model, "%s", "stored-in-sector11");
   std::vector<uint8_t> rec = config_record(cfg);
-  rec[4] = 2;  // format version 2, with a consistent check word: still refused
+  rec[4] = 3;  // format version 3 (the firmware reads 1 and 2), consistent check word: refused
   uint32_t w[4];
   std::memcpy(w, rec.data(), sizeof w);
-  w[3] = ~(w[0] ^ (2u << 16) ^ (w[1] >> 16) ^ w[2]);
+  w[3] = ~(w[0] ^ (3u << 16) ^ (w[1] >> 16) ^ w[2]);
   std::memcpy(rec.data(), w, sizeof w);
   const armlink_HelloReply b = boot_with(rec);
   EXPECT_STREQ(b.arm_model, armfw::default_arm_config().arm_model);

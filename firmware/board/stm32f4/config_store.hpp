@@ -1,10 +1,7 @@
-// The persistent configuration block: flash sector 11 (0x080E0000, 128 KB; RM0090 table 5),
-// outside the program image so that reflashing keeps it. Written only on an explicit command.
-//
-//   record = header { magic "ACFG", format version, payload length, CRC-32C of the payload }
-//            + payload (the core's configuration blob), padded to a word.
-// The payload is programmed first and the header last, so a write torn by a reset leaves no
-// valid header: the next boot uses the defaults instead of half a configuration.
+// The persistent configuration on the STM32F4: flash sectors 10 and 11 (0x080C0000 and
+// 0x080E0000, 128 KB each; RM0090 table 5), outside the program image so that reflashing keeps
+// them. Two slots of the core's store (core/config_record.hpp): a write torn by a reset leaves
+// the old or the new configuration, never a mix. Written only on an explicit command.
 //
 //   ConfigBlob b = config_store_load();   if (b.data) ... b.size bytes
 //   bool ok = config_store_save(blob, n); // erase + program + read-back verify
@@ -13,32 +10,20 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "core/config_record.hpp"
+
 namespace armfw_board {
 
-constexpr uint32_t kConfigMagic = 0x47464341u;  // "ACFG" little-endian
-constexpr uint16_t kConfigFormatVersion = 1;
-constexpr size_t kConfigMaxPayload = 2048;
-constexpr uint32_t kConfigSector = 11;
+using armfw::config_record_check;
+using armfw::config_record_header;
+using armfw::ConfigBlob;
+using armfw::ConfigRecordHeader;
+using armfw::kConfigFormatVersion;
+using armfw::kConfigMagic;
+using armfw::kConfigMaxPayload;
 
-struct ConfigRecordHeader {
-  uint32_t magic;
-  uint16_t version;
-  uint16_t length;  // payload bytes
-  uint32_t crc;     // CRC-32C of the payload
-  uint32_t check;   // ~(magic ^ version<<16 ^ length ^ crc): guards the header itself
-};
-static_assert(sizeof(ConfigRecordHeader) == 16);
-
-// Fills a header for `payload` of n bytes.
-ConfigRecordHeader config_record_header(const uint8_t* payload, size_t n);
-
-// Checks a record in memory; returns the payload length, or -1 if the record is not valid.
-int config_record_check(const uint8_t* record, size_t available);
-
-struct ConfigBlob {
-  const uint8_t* data = nullptr;  // points into flash; nullptr if there is no valid record
-  size_t size = 0;
-};
+constexpr uint32_t kConfigSectorA = 10;  // slot 0; slot 1 is the next sector
+constexpr uint32_t kConfigSlotBytes = 128 * 1024;
 
 ConfigBlob config_store_load();
 

@@ -1,14 +1,15 @@
 /* STM32F405/407 memory map (RM0090 §2.3, §3.3): 1 MB flash in 12 sectors, 128 KB SRAM1+SRAM2.
- * Sector 11 (0x080E0000, 128 KB) is reserved for the persistent configuration block, so a
- * reflash of the image never erases it. The 64 KB CCM RAM is not used.
+ * Sectors 10 and 11 (0x080C0000 and 0x080E0000, 128 KB each) are reserved for the persistent
+ * configuration (two slots, board/stm32f4/config_store.hpp), so a reflash of the image never
+ * erases it. The 64 KB CCM RAM is not used.
  * .bss and .noinit are NOLOAD: they occupy RAM only, never the image, and .noinit is not zeroed
  * at reset (it carries the fault record across a reset). */
 ENTRY(Reset_Handler)
 
 MEMORY
 {
-  FLASH  (rx)  : ORIGIN = 0x08000000, LENGTH = 896K
-  CONFIG (r)   : ORIGIN = 0x080E0000, LENGTH = 128K
+  FLASH  (rx)  : ORIGIN = 0x08000000, LENGTH = 768K
+  CONFIG (r)   : ORIGIN = 0x080C0000, LENGTH = 256K
   RAM    (rwx) : ORIGIN = 0x20000000, LENGTH = 128K
 }
 
