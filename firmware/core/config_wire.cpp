@@ -1,5 +1,7 @@
 #include "core/config_wire.hpp"
 
+#include <pb_decode.h>
+
 #include <cstdio>
 #include <cstring>
 
@@ -63,6 +65,14 @@ void config_to_wire(const ArmConfig& in, armlink_ArmConfig* out) {
   out->servo_rate_hz = in.servo_rate_hz;
   out->telemetry_period_ms = in.telemetry_period_ms;
   out->heartbeat_timeout_ms = in.heartbeat_timeout_ms;
+}
+
+bool config_from_blob(const uint8_t* blob, size_t n, ArmConfig* out) {
+  static armlink_ArmConfig wire;
+  wire = armlink_ArmConfig_init_zero;
+  pb_istream_t in = pb_istream_from_buffer(blob, n);
+  if (!pb_decode(&in, armlink_ArmConfig_fields, &wire)) return false;
+  return config_from_wire(wire, out).ok;
 }
 
 ConfigError config_from_wire(const armlink_ArmConfig& in, ArmConfig* out) {

@@ -5,15 +5,20 @@
 //   armfw-emu --port /dev/X   uses an existing serial device instead
 //   armfw-emu --speed 5       runs emulated time 5x faster than real time (tests)
 //   armfw-emu --baud 115200   paces both directions as a UART at that rate would
+//   armfw-emu --config-store F  keeps the persisted configuration in file F (two flash slots,
+//                             the board's store); boots with it. Default: memory only
 //   armfw-emu --rx-ring 64    receive ring of 64 bytes (default 1024, the board's): bytes that
 //                             do not fit are lost and reported (FAULT_RX_OVERFLOW)
 #include <CLI/CLI.hpp>
 
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <ctime>
 
+#include "core/config_wire.hpp"
 #include "core/firmware.hpp"
+#include "file_flash.hpp"
 #include "line_pacer.hpp"
 #include "serial_port.hpp"
 #include "sim_servo.hpp"
@@ -31,8 +36,8 @@ int64_t now_ns();
 class EmuHal final : public armfw::Hal {
  public:
   EmuHal(armfw::emu::SerialEnd& port, armfw::emu::SimServos& servos, armfw::emu::LinePacer& tx,
-         const armfw::emu::UartRx& rx)
-      : port_(port), servos_(servos), tx_(tx), rx_(rx) {}
+         const armfw::emu::UartRx& rx, armfw::emu::FileFlash& flash)
+      : port_(port), servos_(servos), tx_(tx), rx_(rx), flash_(flash) {}
   size_t serial_write(const uint8_t* data, size_t n) override {
     if (!tx_.enabled()) return port_.write_all(data, n);
     tx_.push(data, n, now_ns());
@@ -44,7 +49,12 @@ class EmuHal final : public armfw::Hal {
     for (int i = 0; i < armfw::kMaxJoints; ++i) q[i] = servos_.positions()[i];
     return true;
   }
-  bool persist_config(const uint8_t*, size_t) override { return true; }
+  // The board's store: written, then read back (what a reset would boot with).
+  bool persist_config(const uint8_t* blob, size_t n) override {
+    if (!armfw::config_store_save(flash_, blob, n)) return false;
+    const armfw::ConfigBlob back = armfw::config_store_load(flash_);
+    return back.size == n && std::memcmp(back.data, blob, n) == 0;
+  }
   uint32_t rx_overruns() override { return rx_.overruns(); }
 
  private:
@@ -52,6 +62,7 @@ class EmuHal final : public armfw::Hal {
   armfw::emu::SimServos& servos_;
   armfw::emu::LinePacer& tx_;
   const armfw::emu::UartRx& rx_;
+  armfw::emu::FileFlash& flash_;
 };
 
 int64_t now_ns() {
@@ -76,6 +87,7 @@ int main(int argc, char** argv) {
   double run_for = 0;
   int baud = 0;
   int rx_ring = 1024;
+  std::string config_store;
   app.add_option("--port", port, "serial device to use instead of a new pseudo-terminal");
   app.add_option("--speed", speed, "emulated time per real time (1 = real time)")
       ->check(CLI::Range(0.1, 100.0));
@@ -85,6 +97,8 @@ int main(int argc, char** argv) {
   app.add_option("--rx-ring", rx_ring,
                  "receive ring in bytes; bytes that do not fit are lost and reported")
       ->check(CLI::Range(1, int(armfw::emu::UartRx::kMaxRing)));
+  app.add_option("--config-store", config_store,
+                 "file for the persisted configuration (default: memory only)");
   app.add_flag("--log", log, "log state changes to stderr");
   app.add_option("--run-for", run_for,
                  "exit after this many emulated seconds (0 = run until signalled)");
@@ -105,10 +119,16 @@ int main(int argc, char** argv) {
   static armfw::emu::SimServos servos;
   static armfw::emu::LinePacer tx_line(baud), rx_line(baud);
   static armfw::emu::UartRx uart_rx{static_cast<size_t>(rx_ring)};
-  static EmuHal hal(serial, servos, tx_line, uart_rx);
+  static armfw::emu::FileFlash flash(config_store);
+  static EmuHal hal(serial, servos, tx_line, uart_rx, flash);
   static armfw::Firmware fw(hal);
+  // The stored configuration, as the board boots with it (invalid or none: the defaults).
+  static armfw::ArmConfig stored;
+  const armfw::ConfigBlob blob = armfw::config_store_load(flash);
+  const bool have = blob.data && armfw::config_from_blob(blob.data, blob.size, &stored);
+  servos.configure(have && armfw::validate(stored).ok ? stored : fw.arm().config());
+  fw.boot(have ? &stored : nullptr, 0);
   servos.configure(fw.arm().config());
-  fw.boot(nullptr, 0);
 
   const int64_t period_ns = int64_t(1e6 / speed);
   int64_t next = now_ns();

@@ -4,10 +4,13 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <mutex>
 #include <random>
 #include <thread>
 #include <vector>
+
+#include <unistd.h>
 
 #include "arm/arm_yaml.hpp"
 #include "codec/frame.hpp"
@@ -344,37 +347,79 @@ TEST(ArmFiles, FirmwareDefaultIsTheShippedDesktopArm) {
 
 namespace {
 
+// The emulator persists through the board's two-slot store into a file (--config-store): a
+// persisted configuration is what a restarted controller boots with, a store that cannot be
+// written is reported (NACK_FLASH, applied but not stored), refused tables change nothing.
 TEST(LinkEmu, ConfigurationSetGetAndRefusals) {
-  sg::test::EmuRig rig;
-  ArmClient arm(rig.host_port);
-  arm.connect();
+  const std::filesystem::path store = std::filesystem::temp_directory_path() /
+                                      ("sg-emu-config-" + std::to_string(::getpid()) + ".bin");
+  std::filesystem::remove(store);
+  auto start_emu = [](const std::string& store_path) {
+    return std::make_unique<sg::test::ChildProcess>(std::vector<std::string>{
+        sg::test::bin_path("armfw-emu").string(), "--config-store", store_path});
+  };
   armfw::ArmConfig cfg =
       sg::arm::load_arm_yaml(sg::test::source_path("firmware/arms/puma560.yaml"));
-  const auto ok = arm.set_config(cfg, true);
-  ASSERT_TRUE(ok.ok) << ok.error_text();
-  const auto got = arm.get_config();
-  ASSERT_TRUE(got);
-  EXPECT_STREQ(got->arm_model, cfg.arm_model);
-  for (int i = 0; i < 6; ++i) {
-    EXPECT_FLOAT_EQ(got->joints[i].dh.a, cfg.joints[i].dh.a);
-    EXPECT_FLOAT_EQ(got->joints[i].dh.d, cfg.joints[i].dh.d);
-    EXPECT_FLOAT_EQ(got->joints[i].q_max, cfg.joints[i].q_max);
+  {
+    auto emu = start_emu(store.string());
+    ArmClient arm(emu->read_line());
+    arm.connect();
+    const auto before = arm.get_config();
+    ASSERT_TRUE(before);
+    ASSERT_STRNE(before->arm_model, cfg.arm_model) << "a fresh store boots with the defaults";
+    const auto ok = arm.set_config(cfg, true);
+    ASSERT_TRUE(ok.ok) << ok.error_text();
+    const auto got = arm.get_config();
+    ASSERT_TRUE(got);
+    EXPECT_STREQ(got->arm_model, cfg.arm_model);
+    for (int i = 0; i < 6; ++i) {
+      EXPECT_FLOAT_EQ(got->joints[i].dh.a, cfg.joints[i].dh.a);
+      EXPECT_FLOAT_EQ(got->joints[i].dh.d, cfg.joints[i].dh.d);
+      EXPECT_FLOAT_EQ(got->joints[i].q_max, cfg.joints[i].q_max);
+    }
+    armfw::ArmConfig bad = cfg;
+    bad.joints[2].q_min = 1.0f;
+    bad.joints[2].q_max = -1.0f;
+    const auto r1 = arm.set_config(bad, true);
+    EXPECT_EQ(r1.reason, armlink_NackReason_NACK_BAD_CONFIG);
+    EXPECT_NE(r1.detail.find("joints[2]"), std::string::npos) << r1.detail;
+    armfw::ArmConfig odd = cfg;
+    odd.joints[1].dh.alpha = 0.7f;  // joints 2 and 3 no longer parallel: no closed form
+    const auto r2 = arm.set_config(odd, true);
+    EXPECT_EQ(r2.reason, armlink_NackReason_NACK_UNSUPPORTED_ARM) << r2.error_text();
+    // The refused tables changed nothing.
+    const auto still = arm.get_config();
+    ASSERT_TRUE(still);
+    EXPECT_FLOAT_EQ(still->joints[1].dh.alpha, cfg.joints[1].dh.alpha);
+    EXPECT_FLOAT_EQ(still->joints[2].q_min, cfg.joints[2].q_min);
   }
-  armfw::ArmConfig bad = cfg;
-  bad.joints[2].q_min = 1.0f;
-  bad.joints[2].q_max = -1.0f;
-  const auto r1 = arm.set_config(bad);
-  EXPECT_EQ(r1.reason, armlink_NackReason_NACK_BAD_CONFIG);
-  EXPECT_NE(r1.detail.find("joints[2]"), std::string::npos) << r1.detail;
-  armfw::ArmConfig odd = cfg;
-  odd.joints[1].dh.alpha = 0.7f;  // joints 2 and 3 no longer parallel: no closed form
-  const auto r2 = arm.set_config(odd);
-  EXPECT_EQ(r2.reason, armlink_NackReason_NACK_UNSUPPORTED_ARM) << r2.error_text();
-  // The refused tables changed nothing.
-  const auto still = arm.get_config();
-  ASSERT_TRUE(still);
-  EXPECT_FLOAT_EQ(still->joints[1].dh.alpha, cfg.joints[1].dh.alpha);
-  EXPECT_FLOAT_EQ(still->joints[2].q_min, cfg.joints[2].q_min);
+  {
+    // A restart boots with what was persisted, not with the defaults nor a refused table.
+    auto emu = start_emu(store.string());
+    ArmClient arm(emu->read_line());
+    arm.connect();
+    const auto got = arm.get_config();
+    ASSERT_TRUE(got);
+    EXPECT_STREQ(got->arm_model, cfg.arm_model);
+    for (int i = 0; i < 6; ++i) {
+      EXPECT_FLOAT_EQ(got->joints[i].dh.alpha, cfg.joints[i].dh.alpha);
+      EXPECT_FLOAT_EQ(got->joints[i].q_min, cfg.joints[i].q_min);
+      EXPECT_FLOAT_EQ(got->joints[i].home, cfg.joints[i].home);
+    }
+  }
+  {
+    // A store that cannot be written: the configuration is applied, the NACK says not stored.
+    auto emu = start_emu((store.parent_path() / "no-such-dir" / "config.bin").string());
+    ArmClient arm(emu->read_line());
+    arm.connect();
+    const auto r = arm.set_config(cfg, true);
+    EXPECT_FALSE(r.ok);
+    EXPECT_EQ(r.reason, armlink_NackReason_NACK_FLASH) << r.error_text();
+    const auto got = arm.get_config();
+    ASSERT_TRUE(got);
+    EXPECT_STREQ(got->arm_model, cfg.arm_model);
+  }
+  std::filesystem::remove(store);
 }
 
 }  // namespace

@@ -38,6 +38,52 @@ double budget_s() {
   return e ? std::atof(e) : 15.0;
 }
 
+// An independent receiver written from docs/protocol.md §2 (bitwise CRC-32C, plain COBS), fed
+// the same bytes as the Deframer: the payloads it accepts are the only ones the Deframer may
+// hand out, in the same order. Counts the frames it refuses for their CRC.
+class ReferenceReceiver {
+ public:
+  // Returns true when `b` completes a frame that passes every check; payload() is then valid.
+  bool push(uint8_t b) {
+    if (b != 0) {
+      raw_.push_back(b);
+      return false;
+    }
+    Bytes raw;
+    raw.swap(raw_);
+    if (raw.empty() || raw.size() > armlink::kMaxFrame) return false;
+    Bytes dec;
+    for (size_t i = 0; i < raw.size();) {
+      const size_t code = raw[i++];
+      if (code == 0 || i + code - 1 > raw.size()) return false;
+      for (size_t k = 1; k < code; ++k) dec.push_back(raw[i++]);
+      if (code != 0xFF && i < raw.size()) dec.push_back(0);
+    }
+    if (dec.size() > armlink::kMaxPayload + armlink::kCrcBytes || dec.size() <= 4) return false;
+    const size_t n = dec.size() - 4;
+    uint32_t crc = 0xFFFFFFFFu;
+    for (size_t i = 0; i < n; ++i) {
+      crc ^= dec[i];
+      for (int k = 0; k < 8; ++k) crc = (crc >> 1) ^ (crc & 1 ? 0x82F63B78u : 0u);
+    }
+    crc = ~crc;
+    const uint32_t stored = uint32_t(dec[n]) | uint32_t(dec[n + 1]) << 8 |
+                            uint32_t(dec[n + 2]) << 16 | uint32_t(dec[n + 3]) << 24;
+    if (crc != stored) {
+      ++crc_rejects;
+      return false;
+    }
+    dec.resize(n);
+    payload_.swap(dec);
+    return true;
+  }
+  const Bytes& payload() const { return payload_; }
+  uint64_t crc_rejects = 0;
+
+ private:
+  Bytes raw_, payload_;
+};
+
 Bytes mutate(Bytes f, std::mt19937& rng) {
   switch (rng() % 5) {
     case 0:
@@ -66,6 +112,8 @@ TEST(Fuzz, FrameAndMessageDecoders) {
   sg::test::PacketGen gen(99);
   std::mt19937& rng = gen.rng();
   armlink::Deframer d;
+  ReferenceReceiver ref;
+  uint64_t ref_frames = 0, crc_failed_seen = 0;
   const auto t_end =
       std::chrono::steady_clock::now() + std::chrono::duration<double>(budget_s() / 2);
   uint64_t inputs = 0, decoded = 0;
@@ -82,7 +130,18 @@ TEST(Fuzz, FrameAndMessageDecoders) {
         in = mutate(Bytes(frame, frame + n), rng);
       }
       for (uint8_t b : in) {
-        if (!d.push(b)) continue;
+        const uint32_t crc_before = d.stats().crc_errors;
+        const bool got = d.push(b);
+        const bool want = ref.push(b);
+        if (d.stats().crc_errors != crc_before) ++crc_failed_seen;
+        // No frame that fails its CRC (or its framing) is ever decoded, and every good one is.
+        ASSERT_EQ(got, want) << "input " << inputs << ": the deframer "
+                             << (got ? "accepted a frame the reference refused"
+                                     : "refused a frame that passes every check");
+        if (!got) continue;
+        ++ref_frames;
+        ASSERT_EQ(Bytes(d.payload(), d.payload() + d.size()), ref.payload())
+            << "input " << inputs << ": the payload differs from the frame's";
         armlink_Packet q;
         if (armlink::packet_from_payload(d.payload(), d.size(), &q)) ++decoded;
       }
@@ -93,6 +152,10 @@ TEST(Fuzz, FrameAndMessageDecoders) {
   }
   EXPECT_GT(inputs, 1000u);
   EXPECT_GT(decoded, 0u);  // the unmutated share must get through
+  // The run fed frames that fail their CRC, and the deframer counted each one the reference did.
+  EXPECT_GT(ref.crc_rejects, 100u);
+  EXPECT_EQ(crc_failed_seen, ref.crc_rejects);
+  EXPECT_EQ(d.stats().frames_ok, ref_frames);
   RecordProperty("inputs", std::to_string(inputs));
 }
 

@@ -1,8 +1,5 @@
 #include "board/stm32f4/board_hal.hpp"
 
-#include <pb_decode.h>
-
-#include "armlink.pb.h"
 #include "board/stm32f4/config_store.hpp"
 #include "board/stm32f4/pwm.hpp"
 #include "board/stm32f4/usart.hpp"
@@ -39,12 +36,7 @@ void BoardHal::set_servo_rate(uint32_t rate_hz) {
 // so the board decodes it with the very code that accepts SetConfig.
 bool load_stored_config(armfw::ArmConfig* out) {
   const ConfigBlob blob = config_store_load();
-  if (blob.data == nullptr) return false;
-  static armlink_ArmConfig wire;  // too large for the stack
-  wire = armlink_ArmConfig_init_zero;
-  pb_istream_t in = pb_istream_from_buffer(blob.data, blob.size);
-  if (!pb_decode(&in, armlink_ArmConfig_fields, &wire)) return false;
-  return armfw::config_from_wire(wire, out).ok;
+  return blob.data != nullptr && armfw::config_from_blob(blob.data, blob.size, out);
 }
 
 }  // namespace armfw_board
