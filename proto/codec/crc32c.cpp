@@ -2,19 +2,27 @@
 
 namespace armlink {
 namespace {
-// Table for one 4-bit step of the reflected polynomial 0x82F63B78.
-constexpr uint32_t kNibble[16] = {
-    0x00000000, 0x105EC76F, 0x20BD8EDE, 0x30E349B1, 0x417B1DBC, 0x5125DAD3, 0x61C69362, 0x7198540D,
-    0x82F63B78, 0x92A8FC17, 0xA24BB5A6, 0xB21572C9, 0xC38D26C4, 0xD3D3E1AB, 0xE330A81A, 0xF36E6F75};
+
+// One byte per step of the reflected polynomial 0x82F63B78: a 1 KB table in flash, built by the
+// compiler. Twice as fast as the 16-entry nibble table it replaces (every reply and every
+// received frame passes here, on the MCU's control tick).
+struct Table {
+  uint32_t v[256];
+  constexpr Table() : v() {
+    for (uint32_t i = 0; i < 256; ++i) {
+      uint32_t c = i;
+      for (int k = 0; k < 8; ++k) c = (c >> 1) ^ ((c & 1u) ? 0x82F63B78u : 0u);
+      v[i] = c;
+    }
+  }
+};
+constexpr Table kTable;
+
 }  // namespace
 
 uint32_t crc32c(const uint8_t* data, size_t len, uint32_t crc) {
   crc = ~crc;
-  for (size_t i = 0; i < len; ++i) {
-    crc ^= data[i];
-    crc = (crc >> 4) ^ kNibble[crc & 0xF];
-    crc = (crc >> 4) ^ kNibble[crc & 0xF];
-  }
+  for (size_t i = 0; i < len; ++i) crc = (crc >> 8) ^ kTable.v[(crc ^ data[i]) & 0xFFu];
   return ~crc;
 }
 
