@@ -132,19 +132,26 @@ void Protocol::persist(const armlink_ArmConfig& cfg, uint32_t seq) {
                 "applied, but not written to flash");
 }
 
+// Telemetry and heartbeats are built in place in tx_packet_: a Packet is ~700 bytes (its union
+// holds a whole ArmConfig), and zeroing and copying it cost the MCU's control tick more than
+// the telemetry itself. nanopb encodes only the oneof member that is set, so stale bytes in the
+// rest of the union never reach the wire.
 void Protocol::send_telemetry(const Arm& arm, uint32_t now_ms) {
-  reply_ = armlink_Reply_init_zero;
-  reply_.which_body = armlink_Reply_telemetry_tag;
-  arm.telemetry(now_ms, &reply_.body.telemetry);
-  reply_.body.telemetry.rx_errors = rx_errors();
-  reply_.body.telemetry.executed = executed_;
-  reply_.body.telemetry.command_digest = digest_;
-  send_reply(0, reply_, now_ms);
+  tx_packet_.ack = 0;
+  tx_packet_.which_body = armlink_Packet_reply_tag;
+  tx_packet_.body.reply.which_body = armlink_Reply_telemetry_tag;
+  armlink_Telemetry& t = tx_packet_.body.reply.body.telemetry;
+  arm.telemetry(now_ms, &t);
+  t.rx_errors = rx_errors();
+  t.executed = executed_;
+  t.command_digest = digest_;
+  send(tx_packet_, now_ms);
 }
 
 void Protocol::send_heartbeat(uint32_t now_ms) {
-  tx_packet_ = armlink_Packet_init_zero;
+  tx_packet_.ack = 0;
   tx_packet_.which_body = armlink_Packet_heartbeat_tag;
+  tx_packet_.body.heartbeat = armlink_Heartbeat_init_zero;
   tx_packet_.body.heartbeat.uptime_ms = now_ms;
   send(tx_packet_, now_ms);
 }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <pb_encode.h>
 
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -54,12 +55,23 @@ TEST(PacketEncode, ReplyFastPathMatchesNanopb) {
         for (int i = 0; i < 6; ++i)
           t.q[i] = t.qd[i] = t.q_cmd[i] = float(int(rng() % 2000) - 1000) / 7;
         t.has_tcp = k % 2 == 0;
-        t.tcp.has_position = t.tcp.has_orientation = true;
         t.tcp.position = {0.1f, -0.2f, float(k)};
         t.tcp.orientation = {1, 0, 0, 0};
         t.executed = uint32_t(rng());
         t.command_digest = uint32_t(rng());
         t.rx_overruns = k % 3 ? 0 : uint32_t(rng());
+        t.gripper_closed = k % 3 == 1;
+        t.fault = armlink_FaultCode(rng() % 7);
+        t.phase = armlink_MotionPhase(rng() % 10);
+        t.last_seq = k % 2 ? 0 : uint32_t(rng());
+        t.rx_errors = uint32_t(rng() % 300);
+        const float special[] = {0.0f, -0.0f, std::nanf(""), 1e-40f, -3.5f, 0.25f};
+        t.motion_remaining_s = special[rng() % 6];
+        t.tcp.position.y = special[rng() % 6];
+        t.tcp.orientation.x = special[rng() % 6];
+        t.tcp.has_position = k % 5 != 2;
+        t.tcp.has_orientation = k % 7 != 3;
+        if (k % 11 == 0) t.q[0] = -0.0f;
         break;
       }
       default:

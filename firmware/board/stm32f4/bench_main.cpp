@@ -16,7 +16,9 @@
 #include "armlink.pb.h"
 #include "board/stm32f4/clock.hpp"
 #include "board/stm32f4/registers.hpp"
+#include "board/stm32f4/ring_buffer.hpp"
 #include "board/stm32f4/semihost.hpp"
+#include "board/stm32f4/usart.hpp"
 #include "codec/frame.hpp"
 #include "codec/packet.hpp"
 #include "core/arm_config.hpp"
@@ -228,24 +230,31 @@ void bench_libm() {
   report("sqrtf", sq);
 }
 
-// A board that goes nowhere: the bench drives the core directly.
-// It keeps the last Nack the firmware sent, so that a refused command shows up in the output.
+// A board that goes nowhere: the bench drives the core directly. serial_write costs what the
+// board's does (bytes into a TX ring, as usart1_write); inspect() decodes them between the timed
+// ticks and keeps the last Nack, so that a refused command shows up in the output. (Decoding
+// inside serial_write put a host's receive cost, ~20k instructions, into every telemetry tick.)
 class NullHal final : public armfw::Hal {
  public:
   size_t serial_write(const uint8_t* data, size_t n) override {
-    for (size_t i = 0; i < n; ++i) {
-      if (!deframer_.push(data[i])) continue;
+    size_t k = 0;
+    while (k < n && tx_.push(data[k])) ++k;
+    return k;
+  }
+  void inspect() {
+    for (uint8_t b; tx_.pop(b);) {
+      if (!deframer_.push(b)) continue;
       if (armlink::packet_from_payload(deframer_.payload(), deframer_.size(), &p_) &&
           p_.which_body == armlink_Packet_reply_tag &&
           p_.body.reply.which_body == armlink_Reply_nack_tag)
         last_nack = p_.body.reply.body.nack;
     }
-    return n;
   }
   void set_servo_pulses(const float*) override {}
   armlink_Nack last_nack = armlink_Nack_init_zero;
 
  private:
+  armfw_board::RingBuffer<armfw_board::kUsartTxRing> tx_;
   armlink::Deframer deframer_;
   armlink_Packet p_ = armlink_Packet_init_zero;
 };
@@ -255,7 +264,9 @@ size_t frame_of(const armlink_Packet& p, uint8_t* out, size_t cap) {
 }
 
 // The host's heartbeat, fed between timed ticks so the host watchdog never stops the arm.
+NullHal* g_null_hal = nullptr;
 void heartbeat(armfw::Firmware& fw, uint32_t k) {
+  if (g_null_hal) g_null_hal->inspect();
   if (k % 100 != 0) return;
   static uint8_t f[64];
   armlink_Packet hb = armlink_Packet_init_zero;
@@ -309,6 +320,7 @@ void bench_frames_and_loop() {
 
   // The whole 1 kHz control tick, idle and during a joint move, as main() runs it.
   static NullHal hal;
+  g_null_hal = &hal;
   alignas(armfw::Firmware) static unsigned char storage[sizeof(armfw::Firmware)];
   auto* fw = new (storage) armfw::Firmware(hal);
   fw->boot(nullptr, 0);
@@ -379,6 +391,7 @@ void bench_frames_and_loop() {
   uint32_t t0 = now();
   fw->on_rx(frame, fn);
   command.add(elapsed(t0, now()));
+  hal.inspect();
   report("move_to_pose_command", command);
   if (fw->arm().state() != armlink_ArmState_STATE_MOVING) {
     char why[160];

@@ -8,7 +8,7 @@ namespace armfw {
 template struct ArmModel<float>;
 template Transform<float> fk_tcp<float>(const ArmModel<float>&, const float*);
 template int solve_ik<float>(const ArmModel<float>&, const Pose<float>&, const float*,
-                             IkSolution<float>*, IkStatus*);
+                             IkSolution<float>*, IkStatus*, uint8_t);
 template int best_solution<float>(const ArmModel<float>&, const IkSolution<float>*, int,
                                   const float*, const float*);
 

@@ -121,10 +121,14 @@ bool finite_pose(const Pose<T>& p) {
 
 // All solutions for T_base_tcp. seed (may be null = zeros) resolves the degenerate cases and
 // the 2*pi shifts. Returns the number written to out (0..8); status (may be null) is kOk if at
-// least one solution lies within the limits, otherwise the reason.
+// least one solution lies within the limits, otherwise the reason. `branches` is a mask over
+// IkSolution::branch (bit b = branch b); only those are solved (a line that tracks one branch
+// pays for one instead of eight). Branches that coincide in a degenerate case are solved as the
+// lower-numbered one.
 template <class T>
 int solve_ik(const ArmModel<T>& m, const Pose<T>& T_base_tcp, const T* seed_in,
-             IkSolution<T> out[kMaxIkSolutions], IkStatus* status = nullptr);
+             IkSolution<T> out[kMaxIkSolutions], IkStatus* status = nullptr,
+             uint8_t branches = 0xFF);
 
 // Index of the in-limit solution nearest the seed: minimises sum w_i (q_i - seed_i)^2, with
 // w_i = weights[i] or, if weights is null, 1 / v_max_i^2 (nearest in travel time). -1 if none.
@@ -176,7 +180,7 @@ IkStatus ik_nearest(const ArmModel<T>& m, const Pose<T>& T_base_tcp, const T* se
 
 template <class T>
 int solve_ik(const ArmModel<T>& m, const Pose<T>& T_base_tcp, const T* seed_in,
-             IkSolution<T> out[kMaxIkSolutions], IkStatus* status) {
+             IkSolution<T> out[kMaxIkSolutions], IkStatus* status, uint8_t branches) {
   using Tol = IkTolerance<T>;
   T seed[kMaxJoints] = {};
   bool ok = detail::finite_pose(T_base_tcp);
@@ -222,6 +226,7 @@ int solve_ik(const ArmModel<T>& m, const Pose<T>& T_base_tcp, const T* seed_in,
   const Mat3<T> R06x = T06.R * Rx6;
   int n = 0;
   for (int sh = 0; sh < 2; ++sh) {
+    if ((branches & (0x55u << sh)) == 0) continue;  // no wanted branch has this shoulder
     const T r = sh == 0 ? r0 : -r0;
     if (sh == 1 && r0 == T(0) && !on_axis) continue;  // shoulder branches coincide
     T th1, c1, sn1;
@@ -252,6 +257,7 @@ int solve_ik(const ArmModel<T>& m, const Pose<T>& T_base_tcp, const T* seed_in,
     if (cgam < -1) cgam = -1;
     for (int el = 0; el < 2; ++el) {
       if (el == 1 && sgam == T(0)) continue;  // elbow branches coincide
+      if ((branches & (0x11u << (sh | el << 1))) == 0) continue;
       const T hg = std::sqrt(cgam * cgam + sgam * sgam);
       const T cg = cgam / hg, sg = (el == 0 ? sgam : -sgam) / hg;
       const T c3 = cg * cphi - sg * sphi, sn3 = sg * cphi + cg * sphi;  // th3 = gamma + phi
@@ -302,6 +308,7 @@ int solve_ik(const ArmModel<T>& m, const Pose<T>& T_base_tcp, const T* seed_in,
       const T th6 = std::atan2(n10, n00);
       for (int wr = 0; wr < 2; ++wr) {
         if (singular && wr == 1) continue;
+        if ((branches & (1u << (sh | el << 1 | wr << 2))) == 0) continue;
         // The wrist flip (th4 + pi, -th5, th6 + pi) gives the same rotation for +-pi/2 twists.
         const T pi = detail::kTwoPi<T> / 2;
         const T th[kMaxJoints] = {

@@ -52,6 +52,7 @@ class CartesianLine {
     model_ = &m;
     t_ = 0;
     active_ = false;
+    branch_mask_ = 0xFF;
     fault_ = LineStatus::kOk;
     duration_ = 0;
     for (int i = 0; i < kMaxJoints; ++i) {
@@ -141,8 +142,20 @@ class CartesianLine {
       path_.sample(t_, &s, &sd, nullptr);
       IkSolution<T> sol[kMaxIkSolutions];
       IkStatus st;
-      const int n = solve_ik(*model_, pose_at(s), q_, sol, &st);
-      const int b = st == IkStatus::kOk ? best_solution(*model_, sol, n, q_) : -1;
+      // The start checked the whole line clear of singularities, so the branch of the last
+      // step is the nearest one: solve that branch alone (a third of the work), and all of
+      // them only if it fails.
+      int n = solve_ik(*model_, pose_at(s), q_, sol, &st, branch_mask_);
+      int b = st == IkStatus::kOk ? best_solution(*model_, sol, n, q_) : -1;
+      if (b >= 0) {
+        for (int i = 0; i < kMaxJoints; ++i)
+          if (std::fabs(sol[b].q[i] - q_[i]) > T(2) * model_->v_max[i] * dt + T(1e-3)) b = -1;
+      }
+      if (b < 0 && branch_mask_ != 0xFF) {
+        n = solve_ik(*model_, pose_at(s), q_, sol, &st);
+        b = st == IkStatus::kOk ? best_solution(*model_, sol, n, q_) : -1;
+      }
+      if (b >= 0) branch_mask_ = uint8_t(1u << sol[b].branch);
       if (b < 0) {
         fault_ = LineStatus::kIkLost;
         active_ = false;
@@ -204,6 +217,7 @@ class CartesianLine {
   JointTrajectory<T> path_;
   T duration_ = 0, t_ = 0;
   bool active_ = false;
+  uint8_t branch_mask_ = 0xFF;  // the branch the last step took (0xFF: not yet known)
   LineStatus fault_ = LineStatus::kOk;
   T q_[kMaxJoints] = {}, qd_[kMaxJoints] = {};
   T q_goal_[kMaxJoints] = {};
