@@ -71,7 +71,12 @@ constexpr T kTwoPi = T(6.283185307179586476925);
 template <class T>
 bool wrap_into_limits(T& q, T seed, T lo, T hi) {
   const T tol = IkTolerance<T>::kLimit;
-  const T base = q - kTwoPi<T> * std::round((q - seed) / kTwoPi<T>);
+  // Nearest whole turn, rounded half away from zero like std::round, without its libm call and
+  // the division (this runs for every joint of every branch: ~3k instructions per IK on the M4).
+  // |x| stays far below 2^31: q and the seed are finite joint angles of a few turns at most.
+  const T x = (q - seed) * (T(1) / kTwoPi<T>);
+  const T turns = x >= 0 ? T(long(x + T(0.5))) : -T(long(T(0.5) - x));
+  const T base = q - kTwoPi<T> * turns;
   if (base >= lo - tol && base <= hi + tol) {  // the shift nearest the seed is admissible
     q = base;
     return true;

@@ -73,13 +73,24 @@ class CartesianLine {
     T q[kMaxJoints];
     for (int i = 0; i < kMaxJoints; ++i) q[i] = q_start[i];
     const T ds = T(1) / kCheckSteps;
+    uint8_t mask = 0xFF;
     for (int k = 1; k <= kCheckSteps; ++k) {
       IkSolution<T> sol[kMaxIkSolutions];
       IkStatus st;
-      const int n = solve_ik(m, pose_at(T(k) * ds), q, sol, &st);
+      // As tick() will: the branch of the last step alone, all branches if it fails or jumps
+      // (a third of the work on the MCU, where this walk runs inside the MoveToPose command).
+      int n = solve_ik(m, pose_at(T(k) * ds), q, sol, &st, mask);
+      int b = st == IkStatus::kOk ? best_solution(m, sol, n, q) : -1;
+      if (b >= 0)
+        for (int i = 0; i < kMaxJoints; ++i)
+          if (std::fabs(sol[b].q[i] - q[i]) > T(0.25)) b = -1;
+      if (b < 0 && mask != 0xFF) {
+        n = solve_ik(m, pose_at(T(k) * ds), q, sol, &st);
+        b = st == IkStatus::kOk ? best_solution(m, sol, n, q) : -1;
+      }
       if (st == IkStatus::kOutOfReach) return LineStatus::kUnreachable;
       if (st != IkStatus::kOk) return LineStatus::kOutOfLimits;
-      const int b = best_solution(m, sol, n, q);
+      mask = uint8_t(1u << sol[b].branch);
       const IkSolution<T>& s = sol[b];
       if (s.wrist_sin < lim.min_wrist_sin || s.elbow_sin < lim.min_elbow_sin ||
           s.shoulder_r < lim.min_shoulder_r)
