@@ -215,6 +215,20 @@ bool Arm::start_joint_move(const float* target, float speed_scale, armlink_Motio
     nack(reply, seq, armlink_NackReason_NACK_MALFORMED, "trajectory could not be planned");
     return false;
   }
+  // Blended from a moving start, the path can pass the target (or swing back past the start)
+  // before it settles: the whole path must stay inside the limits, or the arm would run into
+  // the limit supervisor (a fault and an abrupt hold) on a command that was acked.
+  for (int i = 0; i < n; ++i) {
+    float lo, hi;
+    plan_.extent(i, &lo, &hi);
+    const JointConfig& j = cfg_.joints[i];
+    if (lo < j.q_min - kLimitTolerance || hi > j.q_max + kLimitTolerance) {
+      std::snprintf(detail, sizeof detail, "q%d would reach %.3f braking: limit %.3f", i + 1,
+                    double(lo < j.q_min ? lo : hi), double(lo < j.q_min ? j.q_min : j.q_max));
+      nack(reply, seq, armlink_NackReason_NACK_OUT_OF_LIMITS, detail);
+      return false;
+    }
+  }
   traj_ = plan_;
   traj_t_ = 0;
   end_grasp();  // a new motion command ends a running grasp sequence
@@ -438,7 +452,7 @@ bool Arm::tick(float dt, uint32_t now_ms) {
   // Never command outside the limits: a violation is a fault, the output holds at the limit.
   for (int i = 0; i < n; ++i) {
     const JointConfig& j = cfg_.joints[i];
-    if (q_[i] < j.q_min - 1e-4f || q_[i] > j.q_max + 1e-4f) {
+    if (q_[i] < j.q_min - kLimitTolerance || q_[i] > j.q_max + kLimitTolerance) {
       q_[i] = clampf(q_[i], j.q_min, j.q_max);
       v_[i] = a_[i] = 0;
       end_grasp();

@@ -89,6 +89,9 @@ class Arm {
   // float arithmetic away from values that cannot be a real request).
   static constexpr float kMaxPositionM = 10.0f;
   static constexpr float kMaxOffsetM = 1.0f;  // approach / retreat
+  // How far past a limit the commanded position may be before it is a fault: float rounding of
+  // a trajectory that ends exactly on the limit.
+  static constexpr float kLimitTolerance = 1e-4f;
 
   ArmConfig cfg_;
   armlink_ArmState state_ = armlink_ArmState_STATE_DISCONNECTED;

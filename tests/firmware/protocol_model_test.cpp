@@ -75,7 +75,9 @@ bool is_grasp_phase(armlink_MotionPhase p) {
 
 // What the model expects a command to get.
 struct Expect {
-  enum Kind { kAck, kNack, kConfig, kTelemetry, kIkDependent } kind = kAck;
+  // kIkDependent: a MoveToPose, Ack or an IK refusal. kBlendDependent: a joint move from a
+  // moving start, Ack or OUT_OF_LIMITS when braking from the current speed would pass a limit.
+  enum Kind { kAck, kNack, kConfig, kTelemetry, kIkDependent, kBlendDependent } kind = kAck;
   armlink_NackReason reason = armlink_NackReason_NACK_NONE;
   const char* field = nullptr;  // the detail must name it
 };
@@ -184,6 +186,7 @@ class ModelRun {
   uint64_t moves_done() const { return moves_done_; }
   uint64_t watchdog_stops() const { return watchdogs_; }
   uint64_t limit_faults() const { return limit_faults_; }
+  uint64_t blend_refusals() const { return blend_refusals_; }
 
  private:
   const armfw::Arm& arm() const { return fw_->arm(); }
@@ -275,8 +278,11 @@ class ModelRun {
         m_.motion = Motion::kNone;
         ++moves_done_;
       } else if (s == armlink_ArmState_STATE_FAULT) {
-        if (!(arm().fault() == armlink_FaultCode_FAULT_LIMIT ||
-              (arm().fault() == armlink_FaultCode_FAULT_IK_LOST && m_.motion == Motion::kGrasp)))
+        // Every path was checked inside the limits before it was acked: a limit fault while
+        // moving means a command was executed that was not fully verified.
+        if (arm().fault() == armlink_FaultCode_FAULT_LIMIT)
+          return "a verified move ran into a joint limit (FAULT_LIMIT while MOVING)";
+        if (!(arm().fault() == armlink_FaultCode_FAULT_IK_LOST && m_.motion == Motion::kGrasp))
           return "unexpected fault " + std::to_string(arm().fault()) + " while moving";
         m_.state = s;
         m_.phase = armlink_MotionPhase_PHASE_NONE;
@@ -572,6 +578,15 @@ class ModelRun {
     }
   }
 
+  void start_move(const Generated& g) {
+    m_.state = armlink_ArmState_STATE_MOVING;
+    m_.phase = g.cmd.which_body == armlink_Command_home_tag ? armlink_MotionPhase_PHASE_HOMING
+                                                            : armlink_MotionPhase_PHASE_JOINT_MOVE;
+    m_.motion = g.motion;
+    std::copy(g.target, g.target + kMaxJoints, m_.target);
+    m_.clear_transient();
+  }
+
   // The model's verdict on an executed command: the expected reply, with the model updated as
   // the command takes effect (refusals leave it untouched).
   Expect execute_in_model(const Generated& g) {
@@ -588,12 +603,11 @@ class ModelRun {
       case armlink_Command_move_joints_tag:
       case armlink_Command_home_tag:
         if (g.expect.kind == Expect::kNack) return g.expect;
-        m_.state = armlink_ArmState_STATE_MOVING;
-        m_.phase = tag == armlink_Command_home_tag ? armlink_MotionPhase_PHASE_HOMING
-                                                   : armlink_MotionPhase_PHASE_JOINT_MOVE;
-        m_.motion = g.motion;
-        std::copy(g.target, g.target + kMaxJoints, m_.target);
-        m_.clear_transient();
+        if (moving) {
+          pending_ = g;
+          return {Expect::kBlendDependent, armlink_NackReason_NACK_NONE, nullptr};
+        }
+        start_move(g);
         return {};
       case armlink_Command_move_to_pose_tag:
         if (g.expect.kind == Expect::kNack) return g.expect;
@@ -749,6 +763,18 @@ class ModelRun {
         if (r.body.config.heartbeat_timeout_ms != m_.cfg.heartbeat_timeout_ms)
           return "GetConfig heartbeat differs";
         return "";
+      case Expect::kBlendDependent:
+        if (r.which_body == armlink_Reply_ack_tag) {
+          start_move(pending_);
+          return "";
+        }
+        if (r.which_body == armlink_Reply_nack_tag &&
+            r.body.nack.reason == armlink_NackReason_NACK_OUT_OF_LIMITS &&
+            std::string(r.body.nack.detail).find("braking") != std::string::npos) {
+          ++blend_refusals_;
+          return "";
+        }
+        return "a blended joint move got neither Ack nor a braking refusal";
       case Expect::kIkDependent:
         if (r.which_body == armlink_Reply_ack_tag) {
           m_.state = armlink_ArmState_STATE_MOVING;
@@ -873,7 +899,8 @@ class ModelRun {
     int count = 0;
     armlink_Command cmd[16];
   } last_;
-  uint64_t limit_faults_ = 0;
+  uint64_t limit_faults_ = 0, blend_refusals_ = 0;
+  Generated pending_;
   uint64_t ticks_ = 0, executed_total_ = 0, grasps_ = 0, moves_done_ = 0, watchdogs_ = 0;
 };
 
@@ -902,10 +929,12 @@ TEST(ProtocolModel, RandomCommandSequencesAgreeWithTheModel) {
   }
   std::printf(
       "protocol model: %llu ticks, %llu commands sent, %llu grasps, %llu moves done, %llu "
-      "watchdog stops, %llu limit faults\n",
+      "watchdog stops, %llu limit faults while stopping, %llu blends refused (braking past a "
+      "limit)\n",
       (unsigned long long)run.ticks(), (unsigned long long)run.executed_total(),
       (unsigned long long)run.grasps_accepted(), (unsigned long long)run.moves_done(),
-      (unsigned long long)run.watchdog_stops(), (unsigned long long)run.limit_faults());
+      (unsigned long long)run.watchdog_stops(), (unsigned long long)run.limit_faults(),
+      (unsigned long long)run.blend_refusals());
   // The run exercised what it claims to.
   EXPECT_GT(run.grasps_accepted(), 0u);
   EXPECT_GT(run.moves_done(), 0u);

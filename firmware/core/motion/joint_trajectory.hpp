@@ -234,6 +234,48 @@ class JointTrajectory {
 
   T duration() const { return duration_; }
   int joints() const { return n_; }
+
+  // The lowest and highest position joint i passes through (segment ends and the points where
+  // its velocity crosses zero). A move blended from a fast start can pass its target, and its
+  // start, before it settles: this is what must lie inside the joint limits.
+  void extent(int i, T* lo, T* hi) const {
+    const ScurveProfile<T>& P = prof_[i];
+    T l = P.p[0], h = P.p[0];
+    auto see = [&](T x) {
+      if (x < l) l = x;
+      if (x > h) h = x;
+    };
+    for (int k = 0; k < ScurveProfile<T>::kSegments; ++k) {
+      const T len = P.t[k + 1] - P.t[k];
+      if (!(len > 0)) continue;
+      // v(t) = v + a t + j t^2 / 2 on [0, len]: its roots are where the position turns.
+      const T v = P.v[k], a = P.a[k], j = P.jerk[k];
+      T roots[2];
+      int nr = 0;
+      if (j == T(0)) {
+        if (a != T(0)) roots[nr++] = -v / a;
+      } else {
+        const T disc = a * a - 2 * j * v;
+        if (disc >= 0) {
+          const T sq = std::sqrt(disc);
+          roots[nr++] = (-a + sq) / j;
+          roots[nr++] = (-a - sq) / j;
+        }
+      }
+      for (int r = 0; r < nr; ++r) {
+        if (!(roots[r] > 0 && roots[r] < len)) continue;
+        T p = P.p[k], vv = v, aa = a;
+        scurve::advance(p, vv, aa, roots[r], j);
+        see(p);
+      }
+      T p = P.p[k], vv = v, aa = a;
+      scurve::advance(p, vv, aa, len, j);
+      see(p);
+    }
+    see(P.target);
+    *lo = l;
+    *hi = h;
+  }
   const ScurveProfile<T>& profile(int i) const { return prof_[i]; }
 
   // State at time t (clamped to [0, duration]); v, a may be null.
