@@ -44,8 +44,9 @@ uint32_t stack_used_bytes() {
   return uint32_t(reinterpret_cast<uintptr_t>(&__stack_top) - reinterpret_cast<uintptr_t>(p));
 }
 
-using armfw_board::semihost::exit_with;
-using armfw_board::semihost::put;
+using namespace armfw::board;  // stm32:: registers
+using armfw::board::semihost::exit_with;
+using armfw::board::semihost::put;
 
 // A memory barrier on each side keeps the timed work between the two SysTick reads.
 inline uint32_t now() {
@@ -254,7 +255,7 @@ class NullHal final : public armfw::Hal {
   armlink_Nack last_nack = armlink_Nack_init_zero;
 
  private:
-  armfw_board::RingBuffer<armfw_board::kUsartTxRing> tx_;
+  armfw::board::RingBuffer<armfw::board::kUsartTxRing> tx_;
   armlink::Deframer deframer_;
   armlink_Packet p_ = armlink_Packet_init_zero;
 };
@@ -425,7 +426,7 @@ void bench_frames_and_loop() {
 
 int main() {
   paint_stack();
-  armfw_board::clock_init();
+  armfw::board::clock_init();
   calibrate();
   char line[96];
   std::snprintf(line, sizeof line, "calibration instructions=%u ticks=%u overhead_ticks=%u\n",

@@ -5,7 +5,7 @@
 #include "board/stm32f4/usart.hpp"
 #include "core/config_wire.hpp"
 
-namespace armfw_board {
+namespace armfw::board {
 
 size_t BoardHal::serial_write(const uint8_t* data, size_t n) {
   return usart1_write(data, n);
@@ -39,4 +39,4 @@ bool load_stored_config(armfw::ArmConfig* out) {
   return blob.data != nullptr && armfw::config_from_blob(blob.data, blob.size, out);
 }
 
-}  // namespace armfw_board
+}  // namespace armfw::board

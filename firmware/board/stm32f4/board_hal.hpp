@@ -5,7 +5,7 @@
 #include "core/arm_config.hpp"
 #include "core/hal.hpp"
 
-namespace armfw_board {
+namespace armfw::board {
 
 class BoardHal final : public armfw::Hal {
  public:
@@ -26,4 +26,4 @@ class BoardHal final : public armfw::Hal {
 // The configuration stored in flash, decoded and validated into *out; false = none or invalid.
 bool load_stored_config(armfw::ArmConfig* out);
 
-}  // namespace armfw_board
+}  // namespace armfw::board

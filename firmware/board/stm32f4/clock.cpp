@@ -2,7 +2,7 @@
 
 #include "board/stm32f4/registers.hpp"
 
-namespace armfw_board {
+namespace armfw::board {
 namespace {
 
 // Polls at most ~kPollLimit register reads (a few ms at 16 MHz; HSE start-up is < 2 ms).
@@ -27,7 +27,7 @@ Clocks nominal(ClockSource source) {
 }  // namespace
 
 Clocks clock_init() {
-  using namespace stm32;
+  using namespace armfw::board::stm32;
   RCC_Regs& rcc = *RCC();
   rcc.CR |= RCC_CR_HSION;
   const bool rcc_modelled = wait_set(rcc.CR, RCC_CR_HSIRDY, RCC_CR_HSIRDY);
@@ -60,4 +60,4 @@ Clocks clock_init() {
   return Clocks{};
 }
 
-}  // namespace armfw_board
+}  // namespace armfw::board

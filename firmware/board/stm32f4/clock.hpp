@@ -12,7 +12,7 @@
 
 #include <cstdint>
 
-namespace armfw_board {
+namespace armfw::board {
 
 enum class ClockSource : uint8_t { PllFromHse, PllFromHsi, Hsi, NotModelled };
 
@@ -30,4 +30,4 @@ constexpr uint32_t kSysclkHz = 168'000'000;
 
 Clocks clock_init();
 
-}  // namespace armfw_board
+}  // namespace armfw::board

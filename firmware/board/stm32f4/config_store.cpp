@@ -7,7 +7,7 @@
 
 extern "C" const uint8_t __config_start[];  // from the linker script
 
-namespace armfw_board {
+namespace armfw::board {
 namespace {
 
 // Sector erase: 1..4 s for 128 KB (RM0090 / datasheet tERASE128KB); word program: 16..100 us.
@@ -39,7 +39,7 @@ class SectorFlash final : public armfw::ConfigFlash {
     return __config_start + size_t(i) * kConfigSlotBytes;
   }
   bool erase(int i) override {
-    using namespace stm32;
+    using namespace armfw::board::stm32;
     FLASH_Regs& f = *FLASH();
     if (!wait_not_busy()) return false;
     f.SR = FLASH_SR_ERRORS | FLASH_SR_EOP;  // write-1-to-clear
@@ -60,7 +60,7 @@ ConfigBlob config_store_load() {
 }
 
 bool config_store_save(const uint8_t* blob, size_t n) {
-  using namespace stm32;
+  using namespace armfw::board::stm32;
   if (blob == nullptr || n == 0 || n > kConfigMaxPayload) return false;
   // The CPU stalls on every flash fetch while the sector erases: give the watchdog room.
   iwdg_refresh();
@@ -83,4 +83,4 @@ bool config_store_save(const uint8_t* blob, size_t n) {
   return ok && back.size == n && std::memcmp(back.data, blob, n) == 0;
 }
 
-}  // namespace armfw_board
+}  // namespace armfw::board

@@ -12,7 +12,7 @@
 
 #include "core/config_record.hpp"
 
-namespace armfw_board {
+namespace armfw::board {
 
 using armfw::config_record_check;
 using armfw::config_record_header;
@@ -31,4 +31,4 @@ ConfigBlob config_store_load();
 // read-back differs (e.g. under an emulator whose flash is read-only).
 bool config_store_save(const uint8_t* blob, size_t n);
 
-}  // namespace armfw_board
+}  // namespace armfw::board

@@ -3,25 +3,27 @@
 #include "armlink.pb.h"
 #include "board/stm32f4/registers.hpp"
 
-namespace armfw_board {
+namespace armfw::board {
 
 struct FaultRecord {
   uint32_t magic, kind, pc, lr, cfsr, hfsr, check;
 };
 
-}  // namespace armfw_board
+}  // namespace armfw::board
 
 // Survives a reset: the startup code neither loads nor zeroes .noinit. C linkage gives it a
 // stable symbol for tools and tests: {magic 0xFA017EC0, kind, pc, lr, cfsr, hfsr, check}.
-extern "C" __attribute__((section(".noinit"))) armfw_board::FaultRecord armfw_fault_record;
-armfw_board::FaultRecord armfw_fault_record;
+extern "C" __attribute__((section(".noinit"))) armfw::board::FaultRecord armfw_fault_record;
+armfw::board::FaultRecord armfw_fault_record;
 
-namespace armfw_board {
+namespace armfw::board {
 namespace {
 
 constexpr uint32_t kMagic = 0xFA017EC0u;
 
-uint32_t check_of(const FaultRecord& r) { return ~(r.magic ^ r.kind ^ r.pc ^ r.lr ^ r.cfsr ^ r.hfsr); }
+uint32_t check_of(const FaultRecord& r) {
+  return ~(r.magic ^ r.kind ^ r.pc ^ r.lr ^ r.cfsr ^ r.hfsr);
+}
 
 }  // namespace
 
@@ -51,4 +53,4 @@ LastReset take_last_reset() {
   return r;
 }
 
-}  // namespace armfw_board
+}  // namespace armfw::board

@@ -7,7 +7,7 @@
 
 #include <cstdint>
 
-namespace armfw_board {
+namespace armfw::board {
 
 constexpr uint32_t kFaultKindNone = 0;
 constexpr uint32_t kFaultKindHard = 1;
@@ -31,4 +31,4 @@ void fault_record_store(uint32_t kind, uint32_t pc, uint32_t lr, uint32_t cfsr, 
 // Reads and clears the record and the RCC reset flags. A CPU fault wins over an IWDG reset.
 LastReset take_last_reset();
 
-}  // namespace armfw_board
+}  // namespace armfw::board

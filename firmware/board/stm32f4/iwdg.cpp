@@ -2,7 +2,7 @@
 
 #include "board/stm32f4/registers.hpp"
 
-namespace armfw_board {
+namespace armfw::board {
 namespace {
 
 constexpr uint32_t kLsiHz = 32'000;
@@ -46,4 +46,4 @@ void iwdg_refresh() {
   stm32::IWDG()->KR = stm32::IWDG_KEY_RELOAD;
 }
 
-}  // namespace armfw_board
+}  // namespace armfw::board

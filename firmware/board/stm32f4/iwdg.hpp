@@ -7,7 +7,7 @@
 
 #include <cstdint>
 
-namespace armfw_board {
+namespace armfw::board {
 
 constexpr uint32_t kIwdgTimeoutMs = 250;
 
@@ -17,4 +17,4 @@ void iwdg_refresh();
 // Reprograms prescaler and reload for a new timeout (nominal LSI 32 kHz, max ~32 s).
 void iwdg_set_timeout_ms(uint32_t timeout_ms);
 
-}  // namespace armfw_board
+}  // namespace armfw::board

@@ -19,14 +19,14 @@
 namespace {
 
 // Static storage without static constructors or destructors: built in main, never destroyed.
-alignas(armfw_board::BoardHal) unsigned char g_hal_storage[sizeof(armfw_board::BoardHal)];
+alignas(armfw::board::BoardHal) unsigned char g_hal_storage[sizeof(armfw::board::BoardHal)];
 alignas(armfw::Firmware) unsigned char g_fw_storage[sizeof(armfw::Firmware)];
 alignas(armfw::ArmConfig) unsigned char g_config_storage[sizeof(armfw::ArmConfig)];
 
 }  // namespace
 
 int main() {
-  using namespace armfw_board;
+  using namespace armfw::board;
   const LastReset last = take_last_reset();
   const Clocks clocks = clock_init();
   systick_init(clocks.sysclk_hz);

@@ -2,7 +2,7 @@
 
 #include "board/stm32f4/registers.hpp"
 
-namespace armfw_board {
+namespace armfw::board {
 namespace {
 
 constexpr uint32_t kTickHz = 1'000'000;  // timer counts microseconds
@@ -29,7 +29,7 @@ uint32_t period_us(uint32_t rate_hz) {
 }
 
 void init_timer(stm32::TIM_Regs& t, uint32_t timer_clock_hz, uint32_t period, int channels) {
-  using namespace stm32;
+  using namespace armfw::board::stm32;
   t.CR1 = 0;
   t.PSC = timer_clock_hz / kTickHz - 1;
   t.ARR = period - 1;
@@ -49,7 +49,7 @@ void init_timer(stm32::TIM_Regs& t, uint32_t timer_clock_hz, uint32_t period, in
 }  // namespace
 
 void pwm_init(uint32_t timer_clock_hz, uint32_t rate_hz) {
-  using namespace stm32;
+  using namespace armfw::board::stm32;
   RCC()->AHB1ENR |= RCC_AHB1ENR_GPIOCEN | RCC_AHB1ENR_GPIODEN;
   RCC()->APB1ENR |= RCC_APB1ENR_TIM3EN | RCC_APB1ENR_TIM4EN;
   const uint32_t period = period_us(rate_hz);
@@ -95,4 +95,4 @@ void pwm_freeze() {
   stm32::TIM3()->CR1 |= TIM_CR1_UDIS;
 }
 
-}  // namespace armfw_board
+}  // namespace armfw::board

@@ -17,7 +17,7 @@
 
 #include <cstdint>
 
-namespace armfw_board {
+namespace armfw::board {
 
 constexpr int kPwmChannels = 7;
 
@@ -36,4 +36,4 @@ void pwm_get_us(uint32_t pulse_us[kPwmChannels]);
 // Safe to call from a fault handler.
 void pwm_freeze();
 
-}  // namespace armfw_board
+}  // namespace armfw::board

@@ -6,7 +6,7 @@
 
 #include <cstdint>
 
-namespace stm32 {
+namespace armfw::board::stm32 {
 
 using reg32 = volatile uint32_t;
 
@@ -215,4 +215,4 @@ class IrqLock {
   uint32_t primask_;
 };
 
-}  // namespace stm32
+}  // namespace armfw::board::stm32

@@ -8,7 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 
-namespace armfw_board {
+namespace armfw::board {
 
 template <size_t N>
 class RingBuffer {
@@ -52,4 +52,4 @@ class RingBuffer {
   volatile size_t tail_ = 0;
 };
 
-}  // namespace armfw_board
+}  // namespace armfw::board

@@ -20,8 +20,9 @@
 
 namespace {
 
-using armfw_board::semihost::exit_with;
-using armfw_board::semihost::put;
+using namespace armfw::board;  // stm32:: registers
+using armfw::board::semihost::exit_with;
+using armfw::board::semihost::put;
 
 uint32_t g_failed = 0;
 void check(bool ok, const char* what) {
@@ -56,50 +57,50 @@ void stage_one() {
   volatile float x = 2.0f;
   check(std::fabs(std::sqrt(x) - 1.41421356f) < 1e-6f, "single-precision float works");
 
-  const armfw_board::Clocks c = armfw_board::clock_init();
-  check(c.sysclk_hz == armfw_board::kSysclkHz,
+  const armfw::board::Clocks c = armfw::board::clock_init();
+  check(c.sysclk_hz == armfw::board::kSysclkHz,
         "clock_init returns (every ready-poll has a timeout)");
   check(c.apb2_hz == c.sysclk_hz / 2 && c.apb1_timer_hz == c.sysclk_hz / 2, "bus clocks derived");
 
-  armfw_board::systick_init(c.sysclk_hz);
-  const uint32_t t0 = armfw_board::systick_ms();
+  armfw::board::systick_init(c.sysclk_hz);
+  const uint32_t t0 = armfw::board::systick_ms();
   for (int i = 0; i < 20; ++i) stm32::wait_for_interrupt();
-  const uint32_t dt = armfw_board::systick_ms() - t0;
+  const uint32_t dt = armfw::board::systick_ms() - t0;
   check(dt >= 19 && dt <= 21, "SysTick interrupts at 1 kHz (20 sleeps = 20 ms)");
 
-  armfw_board::usart1_init(c.apb2_hz, armfw_board::kUsartBaud);
+  armfw::board::usart1_init(c.apb2_hz, armfw::board::kUsartBaud);
   const uint8_t hello[] = "armfw-selftest usart1\n";
-  check(armfw_board::usart1_write(hello, sizeof hello - 1) == sizeof hello - 1,
+  check(armfw::board::usart1_write(hello, sizeof hello - 1) == sizeof hello - 1,
         "usart1 accepts TX bytes");
-  for (int i = 0; i < 5 && !armfw_board::usart1_tx_idle(); ++i) stm32::wait_for_interrupt();
-  check(armfw_board::usart1_tx_idle(), "usart1 TX ring drained by the interrupt");
+  for (int i = 0; i < 5 && !armfw::board::usart1_tx_idle(); ++i) stm32::wait_for_interrupt();
+  check(armfw::board::usart1_tx_idle(), "usart1 TX ring drained by the interrupt");
 
-  armfw_board::pwm_init(c.apb1_timer_hz, 50);
-  const float in[armfw_board::kPwmChannels] = {1500.0f, 500.0f, 2500.0f, 0.0f, -3.0f, NAN, 1e9f};
-  armfw_board::pwm_set_us(in);
-  uint32_t out[armfw_board::kPwmChannels];
-  armfw_board::pwm_get_us(out);
+  armfw::board::pwm_init(c.apb1_timer_hz, 50);
+  const float in[armfw::board::kPwmChannels] = {1500.0f, 500.0f, 2500.0f, 0.0f, -3.0f, NAN, 1e9f};
+  armfw::board::pwm_set_us(in);
+  uint32_t out[armfw::board::kPwmChannels];
+  armfw::board::pwm_get_us(out);
   check(out[0] == 1500 && out[1] == 500 && out[2] == 2500, "PWM compare values in microseconds");
   check(out[3] == 0 && out[4] == 0 && out[5] == 0, "PWM 0/negative/NaN give no pulse");
   check(out[6] == 20000, "PWM clamps to the 50 Hz period");
 
-  uint8_t rec[sizeof(armfw_board::ConfigRecordHeader) + 8];
+  uint8_t rec[sizeof(armfw::board::ConfigRecordHeader) + 8];
   const uint8_t payload[8] = {1, 2, 3, 4, 5, 6, 7, 8};
-  const armfw_board::ConfigRecordHeader h =
-      armfw_board::config_record_header(payload, sizeof payload);
+  const armfw::board::ConfigRecordHeader h =
+      armfw::board::config_record_header(payload, sizeof payload);
   std::memcpy(rec, &h, sizeof h);
   std::memcpy(rec + sizeof h, payload, sizeof payload);
-  check(armfw_board::config_record_check(rec, sizeof rec) == 8,
+  check(armfw::board::config_record_check(rec, sizeof rec) == 8,
         "config record accepted when intact");
   rec[sizeof h + 3] ^= 0x10;
-  check(armfw_board::config_record_check(rec, sizeof rec) == -1,
+  check(armfw::board::config_record_check(rec, sizeof rec) == -1,
         "config record refused on a payload CRC error");
   rec[sizeof h + 3] ^= 0x10;
-  rec[4] = uint8_t(armfw_board::kConfigFormatVersion + 1);
-  check(armfw_board::config_record_check(rec, sizeof rec) == -1,
+  rec[4] = uint8_t(armfw::board::kConfigFormatVersion + 1);
+  check(armfw::board::config_record_check(rec, sizeof rec) == -1,
         "config record refused for another format version");
-  check(armfw_board::config_record_check(rec, 10) == -1, "config record refused when truncated");
-  check(!armfw_board::config_store_save(payload, 0), "empty configuration refused");
+  check(armfw::board::config_record_check(rec, 10) == -1, "config record refused when truncated");
+  check(!armfw::board::config_store_save(payload, 0), "empty configuration refused");
 
   g_stage = {kStageMagic, 2};
   put("provoking a usage fault\n");
@@ -109,12 +110,12 @@ void stage_one() {
 
 void stage_two() {
   g_stage = {0, 0};
-  const armfw_board::LastReset r = armfw_board::take_last_reset();
+  const armfw::board::LastReset r = armfw::board::take_last_reset();
   check(r.fault_code == armlink_FaultCode_FAULT_HARD_FAULT, "fault reported after the reset");
-  check(r.kind == armfw_board::kFaultKindUsage, "fault kind is a usage fault");
+  check(r.kind == armfw::board::kFaultKindUsage, "fault kind is a usage fault");
   check(r.pc >= 0x08000000u && r.pc < 0x08100000u, "faulting PC recorded (in flash)");
   check((r.cfsr & (1u << 16)) != 0, "CFSR.UNDEFINSTR recorded");
-  const armfw_board::LastReset again = armfw_board::take_last_reset();
+  const armfw::board::LastReset again = armfw::board::take_last_reset();
   check(again.fault_code == 0, "fault record cleared once read");
 }
 

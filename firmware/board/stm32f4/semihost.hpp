@@ -6,7 +6,7 @@
 
 #include <cstdint>
 
-namespace armfw_board::semihost {
+namespace armfw::board::semihost {
 
 inline int call(int op, const void* arg) {
   register int r0 asm("r0") = op;
@@ -28,4 +28,4 @@ inline void put(const char* s) {
   }
 }
 
-}  // namespace armfw_board::semihost
+}  // namespace armfw::board::semihost

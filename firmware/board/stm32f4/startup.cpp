@@ -33,7 +33,7 @@ void USART1_IRQHandler() __attribute__((weak, nothrow, alias("Default_Handler"))
 
 // A pure virtual call can only come from a corrupted object: treat it as a fault.
 void __cxa_pure_virtual() {
-  fault_entry(nullptr, armfw_board::kFaultKindPureVirtual);
+  fault_entry(nullptr, armfw::board::kFaultKindPureVirtual);
 }
 }
 
@@ -157,6 +157,7 @@ extern "C" __attribute__((naked, noreturn)) void Reset_Handler() {
 }
 
 extern "C" __attribute__((noreturn, used)) void reset_continue() {
+  using namespace armfw::board;  // stm32:: registers
   for (uint32_t *src = &__data_load, *dst = &__data_start; dst < &__data_end;) *dst++ = *src++;
   for (uint32_t* dst = &__bss_start; dst < &__bss_end;) *dst++ = 0;
   for (InitFn* f = __init_array_start; f < __init_array_end; ++f) (*f)();
@@ -167,7 +168,7 @@ extern "C" __attribute__((noreturn, used)) void reset_continue() {
       stm32::SCB_SHCSR_MEMFAULTENA | stm32::SCB_SHCSR_BUSFAULTENA | stm32::SCB_SHCSR_USGFAULTENA;
   stm32::SCB()->CCR |= stm32::SCB_CCR_DIV_0_TRP;
   main();
-  fault_entry(nullptr, armfw_board::kFaultKindMainReturned);
+  fault_entry(nullptr, armfw::board::kFaultKindMainReturned);
 }
 
 // Each fault handler passes the stacked exception frame (MSP or PSP, per EXC_RETURN bit 2).
@@ -181,22 +182,23 @@ extern "C" __attribute__((noreturn, used)) void reset_continue() {
         "mov r1, %0\n"                            \
         "b fault_entry\n" ::"i"(kind));           \
   }
-ARMFW_FAULT_HANDLER(HardFault_Handler, armfw_board::kFaultKindHard)
-ARMFW_FAULT_HANDLER(MemManage_Handler, armfw_board::kFaultKindMemManage)
-ARMFW_FAULT_HANDLER(BusFault_Handler, armfw_board::kFaultKindBus)
-ARMFW_FAULT_HANDLER(UsageFault_Handler, armfw_board::kFaultKindUsage)
-ARMFW_FAULT_HANDLER(Default_Handler, armfw_board::kFaultKindUnexpectedIrq)
+ARMFW_FAULT_HANDLER(HardFault_Handler, armfw::board::kFaultKindHard)
+ARMFW_FAULT_HANDLER(MemManage_Handler, armfw::board::kFaultKindMemManage)
+ARMFW_FAULT_HANDLER(BusFault_Handler, armfw::board::kFaultKindBus)
+ARMFW_FAULT_HANDLER(UsageFault_Handler, armfw::board::kFaultKindUsage)
+ARMFW_FAULT_HANDLER(Default_Handler, armfw::board::kFaultKindUnexpectedIrq)
 #undef ARMFW_FAULT_HANDLER
 
 extern "C" __attribute__((noreturn, used)) void fault_entry(const uint32_t* frame, uint32_t kind) {
+  using namespace armfw::board;  // stm32:: registers
   stm32::disable_irq();
-  armfw_board::pwm_freeze();  // hold the last complete set of pulse widths
+  armfw::board::pwm_freeze();  // hold the last complete set of pulse widths
   uint32_t pc = 0, lr = 0;
   if (frame != nullptr) {
     lr = frame[5];
     pc = frame[6];
   }
-  armfw_board::fault_record_store(kind, pc, lr, stm32::SCB()->CFSR, stm32::SCB()->HFSR);
+  armfw::board::fault_record_store(kind, pc, lr, stm32::SCB()->CFSR, stm32::SCB()->HFSR);
   stm32::dsb();
   stm32::SCB()->AIRCR = stm32::SCB_AIRCR_VECTKEY | stm32::SCB_AIRCR_SYSRESETREQ;
   stm32::dsb();

@@ -2,13 +2,13 @@
 
 #include "board/stm32f4/registers.hpp"
 
-namespace armfw_board {
+namespace armfw::board {
 namespace {
 volatile uint32_t g_ms = 0;  // written only by SysTick_Handler
 }  // namespace
 
 void systick_init(uint32_t hclk_hz) {
-  using namespace stm32;
+  using namespace armfw::board::stm32;
   SysTick()->CTRL = 0;
   SysTick()->LOAD = hclk_hz / 1000u - 1u;
   SysTick()->VAL = 0;
@@ -20,8 +20,8 @@ uint32_t systick_ms() {
   return g_ms;
 }
 
-}  // namespace armfw_board
+}  // namespace armfw::board
 
 extern "C" void SysTick_Handler() {
-  armfw_board::g_ms = armfw_board::g_ms + 1;
+  armfw::board::g_ms = armfw::board::g_ms + 1;
 }

@@ -6,7 +6,7 @@
 
 #include <cstdint>
 
-namespace armfw_board {
+namespace armfw::board {
 
 // Starts SysTick at 1 kHz from the processor clock; the handler runs at the lowest priority.
 void systick_init(uint32_t hclk_hz);
@@ -14,4 +14,4 @@ void systick_init(uint32_t hclk_hz);
 // Milliseconds since systick_init (wraps after 49 days).
 uint32_t systick_ms();
 
-}  // namespace armfw_board
+}  // namespace armfw::board

@@ -3,7 +3,7 @@
 #include "board/stm32f4/registers.hpp"
 #include "board/stm32f4/ring_buffer.hpp"
 
-namespace armfw_board {
+namespace armfw::board {
 namespace {
 
 // Shared with the interrupt handler, hence file-level; nothing else touches them.
@@ -21,7 +21,7 @@ void configure_pin(stm32::GPIO_Regs& gpio, int pin, uint32_t af) {
 }  // namespace
 
 void usart1_init(uint32_t pclk_hz, uint32_t baud) {
-  using namespace stm32;
+  using namespace armfw::board::stm32;
   RCC()->AHB1ENR |= RCC_AHB1ENR_GPIOAEN;
   RCC()->APB2ENR |= RCC_APB2ENR_USART1EN;
   configure_pin(*GPIOA(), 9, 7);
@@ -63,11 +63,11 @@ UsartStats usart1_stats() {
   return {g_rx_overruns, g_rx_errors, g_tx_dropped};
 }
 
-}  // namespace armfw_board
+}  // namespace armfw::board
 
 extern "C" void USART1_IRQHandler() {
-  using namespace stm32;
-  using namespace armfw_board;
+  using namespace armfw::board::stm32;
+  using namespace armfw::board;
   USART_Regs& u = *USART1();
   uint32_t sr = u.SR;
   while (sr & (USART_SR_RXNE | USART_SR_ORE)) {

@@ -11,7 +11,7 @@
 #include <cstddef>
 #include <cstdint>
 
-namespace armfw_board {
+namespace armfw::board {
 
 constexpr size_t kUsartRxRing = 1024;  // > two largest frames: 10 ms of 1 Mbaud
 constexpr size_t kUsartTxRing = 2048;  // a config reply plus telemetry without dropping
@@ -39,4 +39,4 @@ bool usart1_tx_idle();
 
 UsartStats usart1_stats();
 
-}  // namespace armfw_board
+}  // namespace armfw::board
