@@ -6,9 +6,15 @@
 // JSON (best instance at top level, every instance in "instances"): found, position_cam (m),
 // quaternion_cam (w x y z), position_base, quaternion_base, grasp_base {position, quaternion},
 // inliers, stereo_points, reprojection_px, sigma_position_m, sigma_rotation_deg, centre_px,
-// correlation (ECC of the aligned face), timings_ms {rectify, features, match, homography, stereo,
-// centre, pose, align, total}, rejected (one line per candidate turned down, why). Nothing found:
-// found false with reason no_match | too_few_inliers | ambiguous | out_of_depth_range, exit 0.
+// correlation (ECC of the aligned face), lr_disagreement_px (RMS misfit of the left and right
+// aligned faces to one rigid pose, -1 when the right face did not align), pose_source
+// (both_faces | both_faces_reseeded | left_face_and_stereo_points | stereo_points), timings_ms
+// {rectify, features, match, homography, stereo, centre, pose, align, total}, rejected (one line
+// per candidate turned down, why) and rejected_reasons (their reasons). Nothing found: found false
+// with reason (sg::locate::Reason, locate_stages.hpp): no_match | too_few_inliers |
+// implausible_outline | left_alignment_failed | few_stereo_matches | no_pose |
+// right_alignment_failed | stereo_disagreement | not_planar | high_reprojection | centre_mismatch
+// | out_of_depth_range, exit 0.
 #include <opencv2/imgcodecs.hpp>
 
 #include <nlohmann/json.hpp>
@@ -57,7 +63,9 @@ nlohmann::json instance_json(const sg::locate::Instance& in) {
           {"sigma_position_m", vec(in.sigma_position)},
           {"sigma_rotation_deg", vec(in.sigma_rotation * (180.0 / CV_PI))},
           {"centre_px", {in.centre_px.x, in.centre_px.y}},
-          {"correlation", in.correlation}};
+          {"correlation", in.correlation},
+          {"lr_disagreement_px", in.lr_disagreement_px},
+          {"pose_source", in.pose_source}};
 }
 
 void run(const LocateArgs& a) {
@@ -107,6 +115,9 @@ void run(const LocateArgs& a) {
   j["features"] = r.features;
   j["matches"] = r.matches;
   j["rejected"] = r.rejected;
+  j["rejected_reasons"] = nlohmann::json::array();
+  for (const auto why : r.rejected_reasons)
+    j["rejected_reasons"].push_back(sg::locate::to_string(why));
   j["timings_ms"] = {{"rectify", t.rectify}, {"features", t.features},
                      {"match", t.match},     {"homography", t.homography},
                      {"stereo", t.stereo},   {"centre", t.centre},

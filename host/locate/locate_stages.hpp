@@ -55,7 +55,37 @@ std::vector<cv::Point2d> face_grid(const WorkpieceModel& model, double fraction)
 std::vector<cv::DMatch> match_to_model(const WorkpieceModel& model, const features::Features& image,
                                        int norm, const RecogniseOptions& options);
 
-enum class Reason { none, no_match, too_few_inliers, ambiguous, out_of_depth_range };
+// Why a candidate (or the whole image) gave no instance, most specific first in the pipeline:
+//   no_match               too few ratio-test matches, or no Hough bin with enough votes
+//   too_few_inliers        no candidate's homography had enough inliers
+//   implausible_outline    the homography's projected face is too small or too skewed
+//   left_alignment_failed  the model's face did not correlate in the left image
+//   few_stereo_matches     too few of the face's points matched along the rows of the right image
+//   no_pose                no pose from the stereo points (degenerate spread)
+//   right_alignment_failed the face aligned in the left image but not in the right one, and the
+//                          stereo points alone did not give a pose consistent with it
+//   stereo_disagreement    both faces aligned but no rigid pose fits both (nor a fallback)
+//   not_planar             the triangulated face points are not on a plane
+//   high_reprojection      the pose does not reproject the inlier keypoints
+//   centre_mismatch        the edge centre is far from the feature centroid
+//   out_of_depth_range     most points, or the pose, outside [z_min, z_max]
+//   ambiguous              kept for callers that name an explicit ambiguity (not used by locate)
+enum class Reason {
+  none,
+  no_match,
+  too_few_inliers,
+  ambiguous,
+  out_of_depth_range,
+  implausible_outline,
+  left_alignment_failed,
+  few_stereo_matches,
+  no_pose,
+  right_alignment_failed,
+  stereo_disagreement,
+  not_planar,
+  high_reprojection,
+  centre_mismatch,
+};
 const char* to_string(Reason r);
 
 struct Detection {
@@ -161,6 +191,7 @@ struct PoseEstimate {
   double plane_rms_m = 0;      // RMS distance of the triangulated points from their plane
   cv::Vec3d feature_centroid;  // mean of the triangulated points (rectified frame, m)
   int points = 0;              // stereo points used
+  double misfit_px = 0;        // refine_pose_dense / refine_pose_left_stereo: RMS residual (px)
 };
 
 // Needs >= 4 stereo observations spread over the face (else ok = false).
@@ -174,8 +205,24 @@ PoseEstimate estimate_pose(const WorkpieceModel& model, const Detection& detecti
 // disparities), Gauss-Newton from `initial`, with its covariance (the grid's misfit as the
 // homographies' noise, the information scaled to their 16 parameters); ok = false when the step
 // fails or the two homographies disagree with any rigid pose by more than `max_rms_px`.
+// misfit_px is set whenever the fit ran (also when it is refused): the left-right disagreement.
 PoseEstimate refine_pose_dense(const WorkpieceModel& model, const cv::Matx33d& H_left,
                                const cv::Matx33d& H_right, const stereo::RectifiedRig& cam,
                                const PoseEstimate& initial, double max_rms_px = 0.5);
+
+// The face's homography in the right rectified image under a pose in the rectified left frame
+// (the face plane z = thickness / 2 of the object frame): the seed of a second right alignment
+// when the disparity plane's seed did not align or disagreed.
+cv::Matx33d right_homography_from_pose(const WorkpieceModel& model, const cv::Affine3d& T_rect_obj,
+                                       const stereo::RectifiedRig& cam);
+
+// The fallback when the right image's face alignment cannot be used: one joint refinement of the
+// pose from the left aligned homography (a grid over the face, left pixels) and the keypoint and
+// grid stereo matches (their disparities), Huber-weighted, from `initial`. ok = false when the
+// step fails or the RMS residual (left px and disparity px alike) exceeds max_rms_px.
+PoseEstimate refine_pose_left_stereo(const WorkpieceModel& model, const cv::Matx33d& H_left,
+                                     const std::vector<StereoObservation>& stereo,
+                                     const stereo::RectifiedRig& cam, const PoseEstimate& initial,
+                                     double max_rms_px = 1.0);
 
 }  // namespace sg::locate

@@ -28,6 +28,36 @@ cv::Vec3d sqrt_diag(const cv::Matx33d& S) {
           std::sqrt(std::max(0.0, S(2, 2)))};
 }
 
+// How far in the pipeline a candidate got before it was turned down (more: farther).
+int stage_of(Reason r) {
+  switch (r) {
+    case Reason::none:
+    case Reason::ambiguous:
+    case Reason::no_match:
+      return 0;
+    case Reason::too_few_inliers:
+      return 1;
+    case Reason::implausible_outline:
+      return 2;
+    case Reason::left_alignment_failed:
+      return 3;
+    case Reason::few_stereo_matches:
+    case Reason::out_of_depth_range:
+      return 4;
+    case Reason::no_pose:
+      return 5;
+    case Reason::right_alignment_failed:
+      return 6;
+    case Reason::stereo_disagreement:
+      return 7;
+    case Reason::not_planar:
+    case Reason::high_reprojection:
+    case Reason::centre_mismatch:
+      return 8;
+  }
+  return 0;
+}
+
 }  // namespace
 
 struct Locator::Impl {
@@ -186,10 +216,14 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv
     const stereo::RegionMatcher matcher(left_rect, right_rect, s.region);
     tm.stereo += ms_since(t0);
     int cand = 0;
-    // A candidate turned down: the reason for found = false, and a line for the user.
+    // A candidate turned down: a line for the user; the farthest one's reason is the result's.
+    bool first_reject = true;
     auto reject = [&](Reason r, const std::string& what) {
-      why = r;
-      res.rejected.push_back("candidate " + std::to_string(cand) + ": " + what);
+      if (first_reject || stage_of(r) > stage_of(why)) why = r;
+      first_reject = false;
+      res.rejected.push_back("candidate " + std::to_string(cand) + ": " + to_string(r) + ": " +
+                             what);
+      res.rejected_reasons.push_back(r);
     };
     for (const Detection& det : dets) {
       ++cand;
@@ -203,8 +237,8 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv
         left_al = align_face(s.model, left_rect, det.H, o.align);
         tm.align += ms_since(t0);
         if (!left_al.ok) {
-          reject(Reason::ambiguous, "face not aligned in the left image (correlation " +
-                                        std::to_string(left_al.correlation) + ")");
+          reject(Reason::left_alignment_failed, "face not aligned in the left image (correlation " +
+                                                    std::to_string(left_al.correlation) + ")");
           continue;
         }
         d.H = left_al.H;
@@ -223,7 +257,7 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv
       tm.stereo += ms_since(t0);
       if (static_cast<int>(st.size()) < o.min_stereo_points) {
         reject(counts.out_of_range * 2 > counts.tried ? Reason::out_of_depth_range
-                                                      : Reason::too_few_inliers,
+                                                      : Reason::few_stereo_matches,
                std::to_string(st.size()) + " stereo points (need " +
                    std::to_string(o.min_stereo_points) + ")");
         continue;
@@ -241,24 +275,56 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv
       PoseEstimate pe = estimate_pose(s.model, d, st, lp, li, s.cam);
       tm.pose += ms_since(t0);
       if (!pe.ok) {
-        reject(Reason::ambiguous, "no pose from the points");
+        reject(Reason::no_pose, "no pose from the " + std::to_string(st.size()) + " stereo points");
         continue;
       }
+      std::string source = "stereo_points";  // a model without a face image
+      double lr = -1;
       if (dense) {
+        // Left-right agreement: the right face aligned from the disparity plane; when it does not
+        // align or fits no rigid pose with the left one, aligned again from the keypoint pose;
+        // then the pose from the left face and the stereo matches alone.
         t0 = Clock::now();
-        const FaceAlignment right_al =
-            align_face(s.model, right_rect, right_homography(d.H, st), o.align);
-        tm.align += ms_since(t0);
-        if (!right_al.ok) {
-          reject(Reason::ambiguous, "face not aligned in the right image (correlation " +
-                                        std::to_string(right_al.correlation) + ")");
-          continue;
+        PoseEstimate dp;
+        bool right_aligned = false;
+        double right_corr = -1, fallback_rms = -1;
+        auto try_right = [&](const cv::Matx33d& seed) {
+          const FaceAlignment al = align_face(s.model, right_rect, seed, o.align);
+          right_corr = std::max(right_corr, al.correlation);
+          if (!al.ok) return false;
+          right_aligned = true;
+          const PoseEstimate q =
+              refine_pose_dense(s.model, d.H, al.H, s.cam, pe, o.max_lr_disagreement_px);
+          if (q.misfit_px > 0 && (lr < 0 || q.misfit_px < lr)) lr = q.misfit_px;
+          if (q.ok) dp = q;
+          return q.ok;
+        };
+        if (try_right(right_homography(d.H, st)))
+          source = "both_faces";
+        else if (try_right(right_homography_from_pose(s.model, pe.T_rect_obj, s.cam)))
+          source = "both_faces_reseeded";
+        else if (o.stereo_fallback) {
+          const PoseEstimate q =
+              refine_pose_left_stereo(s.model, d.H, st, s.cam, pe, o.max_fallback_rms_px);
+          fallback_rms = q.misfit_px;
+          if (q.ok) {
+            dp = q;
+            source = "left_face_and_stereo_points";
+          }
         }
-        t0 = Clock::now();
-        const PoseEstimate dp = refine_pose_dense(s.model, d.H, right_al.H, s.cam, pe);
-        tm.pose += ms_since(t0);
+        tm.align += ms_since(t0);
         if (!dp.ok) {
-          reject(Reason::ambiguous, "the two aligned faces fit no rigid pose");
+          if (right_aligned)
+            reject(Reason::stereo_disagreement,
+                   "the two aligned faces fit no rigid pose (left-right disagreement " +
+                       std::to_string(lr) + " px RMS, limit " +
+                       std::to_string(o.max_lr_disagreement_px) + "; left face + stereo points " +
+                       std::to_string(fallback_rms) + " px RMS)");
+          else
+            reject(Reason::right_alignment_failed,
+                   "face not aligned in the right image (correlation " +
+                       std::to_string(right_corr) + "; left face + stereo points " +
+                       std::to_string(fallback_rms) + " px RMS)");
           continue;
         }
         pe.T_rect_obj = dp.T_rect_obj;
@@ -281,11 +347,21 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv
       const double size_px = std::sqrt(std::max(1.0, cv::contourArea(d.outline)));
       const cv::Point2d fc = s.cam.project(pe.feature_centroid);
       const double check = centre ? std::hypot(centre->x - fc.x, centre->y - fc.y) : 0.0;
-      if (pe.plane_rms_m > o.max_plane_rms || pe.reprojection_px > o.max_reprojection_px ||
-          check > o.max_centre_disagreement * size_px) {
-        reject(Reason::ambiguous, "plane rms " + std::to_string(pe.plane_rms_m) +
-                                      " m, reprojection " + std::to_string(pe.reprojection_px) +
-                                      " px, centre check " + std::to_string(check) + " px");
+      if (pe.plane_rms_m > o.max_plane_rms) {
+        reject(Reason::not_planar, "plane rms " + std::to_string(pe.plane_rms_m) + " m (limit " +
+                                       std::to_string(o.max_plane_rms) + ")");
+        continue;
+      }
+      if (pe.reprojection_px > o.max_reprojection_px) {
+        reject(Reason::high_reprojection, "reprojection " + std::to_string(pe.reprojection_px) +
+                                              " px RMS (limit " +
+                                              std::to_string(o.max_reprojection_px) + ")");
+        continue;
+      }
+      if (check > o.max_centre_disagreement * size_px) {
+        reject(Reason::centre_mismatch, "centre check " + std::to_string(check) + " px (limit " +
+                                            std::to_string(o.max_centre_disagreement * size_px) +
+                                            ")");
         continue;
       }
       Instance in;
@@ -315,6 +391,8 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv
       in.centre_px = s.rectifier.unrectify_left_points({c})[0];
       in.centre_check_px = check;
       in.outline_px = s.rectifier.unrectify_left_points(d.outline);
+      in.lr_disagreement_px = lr;
+      in.pose_source = source;
       res.instances.push_back(std::move(in));
     }
   }

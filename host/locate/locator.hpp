@@ -29,10 +29,16 @@ struct LocateOptions {
   AlignOptions align;                 // dense alignment (models with a face image)
   features::ExtractorOptions extractor = locate_extractor_options();
   int min_stereo_points = 6;              // fewer: too_few_inliers
-  double max_plane_rms = 0.004;           // m; a less planar face is rejected as ambiguous
-  double max_reprojection_px = 8.0;       // RMS; more: ambiguous
+  double max_plane_rms = 0.004;           // m; a less planar face is rejected: not_planar
+  double max_reprojection_px = 8.0;       // RMS; more: high_reprojection
   double max_centre_disagreement = 0.35;  // edge centre vs feature centroid, / sqrt(outline area)
-  int threads = 1;                        // 2: the right image is prepared on a second thread
+  double max_lr_disagreement_px = 0.5;    // RMS misfit of the two aligned faces to a rigid pose
+  // When the right alignment fails or disagrees: the right alignment again, seeded from the
+  // keypoint pose, then (stereo_fallback) the pose from the left face and the stereo matches,
+  // accepted up to this RMS residual (px).
+  bool stereo_fallback = true;
+  double max_fallback_rms_px = 1.0;
+  int threads = 1;        // 2: the right image is prepared on a second thread
   double upsample = 1.5;  // left image resampled by this before feature extraction (1: off)
 };
 
@@ -50,6 +56,13 @@ struct Instance {
   cv::Point2f centre_px;       // edge centre (the grasping paper, sec. 3.3), raw left image pixels
   double centre_check_px = 0;  // distance edge centre - projected feature centroid (rectified px)
   std::vector<cv::Point2f> outline_px;  // face corners, raw left image pixels
+  // Left-right agreement: RMS misfit (px) of the left and right aligned faces to one rigid pose,
+  // the smallest over the right alignments tried; -1 when no right alignment converged.
+  double lr_disagreement_px = -1;
+  // Where the pose came from: "both_faces" (the right face aligned from the disparity plane),
+  // "both_faces_reseeded" (aligned from the keypoint pose), "left_face_and_stereo_points" (the
+  // right alignment failed or disagreed) or "stereo_points" (model without a face image).
+  std::string pose_source;
 };
 
 // Milliseconds per stage of the last locate() call.
@@ -64,9 +77,10 @@ struct LocateResult {
   Reason reason = Reason::none;     // why nothing was found (Reason::none when found)
   std::vector<Instance> instances;  // best first (most inliers)
   StageTimings timings_ms;
-  int features = 0, matches = 0;      // left keypoints, ratio-test matches to the model
-  cv::Rect searched;                  // the rectified left image area the features came from
-  std::vector<std::string> rejected;  // why each rejected candidate was rejected, in order
+  int features = 0, matches = 0;         // left keypoints, ratio-test matches to the model
+  cv::Rect searched;                     // the rectified left image area the features came from
+  std::vector<std::string> rejected;     // why each rejected candidate was rejected, in order
+  std::vector<Reason> rejected_reasons;  // the same, as reasons
 };
 
 // The search region for the pair after one where `instance` was found (raw left pixels): its
@@ -84,6 +98,7 @@ class Locator {
 
   // Raw (distorted) 8-bit BGR or grey images of the calibration's size; throws
   // std::invalid_argument otherwise. Finding nothing is a result (found = false), not an error.
+  // When nothing is found, `reason` is that of the candidate which got farthest in the pipeline.
   LocateResult locate(const cv::Mat& left, const cv::Mat& right);
   // Tracking: features are extracted only inside `region` (raw left image pixels, e.g. the last
   // instance's outline_px bounding box grown by a margin); every other stage as above. An empty

@@ -1,5 +1,6 @@
 // Stage 6 of locate: the 6-D pose of a recognised face from its stereo points.
 #include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <Eigen/Dense>
 
@@ -199,6 +200,7 @@ PoseEstimate refine_pose_dense(const WorkpieceModel& model, const cv::Matx33d& H
   residuals(obs, cam, R, t, 1.0, r);
   const double rms = std::sqrt(r.squaredNorm() / static_cast<double>(m));
   pe.T_rect_obj = cv::Affine3d(R, t);
+  pe.misfit_px = rms;
   pe.ok = std::isfinite(rms) && rms <= max_rms_px;
   // Covariance: the grid's misfit to a rigid pose measures the two homographies' noise, but its
   // 189 residuals carry far less information than 189 measurements. The misfit only sees noise
@@ -212,6 +214,83 @@ PoseEstimate refine_pose_dense(const WorkpieceModel& model, const cv::Matx33d& H
   if (pe.ok && cov.allFinite())
     for (int i = 0; i < 6; ++i)
       for (int j = 0; j < 6; ++j) pe.covariance(i, j) = cov(i, j);
+  return pe;
+}
+
+cv::Matx33d right_homography_from_pose(const WorkpieceModel& model, const cv::Affine3d& T_rect_obj,
+                                       const stereo::RectifiedRig& cam) {
+  const double hw = 500.0 * model.face_width, hh = 500.0 * model.face_height;  // mm
+  std::vector<cv::Point2f> face, right;
+  for (const cv::Point2d q :
+       {cv::Point2d(-hw, -hh), cv::Point2d(hw, -hh), cv::Point2d(hw, hh), cv::Point2d(-hw, hh)}) {
+    const cv::Vec3d X = T_rect_obj * cv::Vec3d(q.x / 1000.0, q.y / 1000.0, model.thickness / 2);
+    if (!(X[2] > 0)) return cv::Matx33d::eye();
+    const cv::Point2d p = cam.project(X);
+    face.emplace_back(static_cast<float>(q.x), static_cast<float>(q.y));
+    right.emplace_back(static_cast<float>(p.x - cam.disparity(X[2])), static_cast<float>(p.y));
+  }
+  cv::Matx33d H;
+  cv::getPerspectiveTransform(face, right).convertTo(cv::Mat(3, 3, CV_64F, H.val), CV_64F);
+  return H;
+}
+
+PoseEstimate refine_pose_left_stereo(const WorkpieceModel& model, const cv::Matx33d& H_left,
+                                     const std::vector<StereoObservation>& stereo,
+                                     const stereo::RectifiedRig& cam, const PoseEstimate& initial,
+                                     double max_rms_px) {
+  PoseEstimate pe = initial;
+  pe.ok = false;
+  if (!initial.ok || stereo.size() < 4) return pe;
+  const double z = model.thickness / 2;
+  std::vector<Obs> obs;
+  // The left aligned face: where the face is in the left image (no depth).
+  for (const cv::Point2d& q : face_grid(model, 0.9)) {
+    const cv::Vec3d l = H_left * cv::Vec3d(q.x, q.y, 1);
+    obs.push_back({cv::Vec3d(q.x / 1000.0, q.y / 1000.0, z), {l[0] / l[2], l[1] / l[2]}, -1, 0});
+  }
+  // The stereo matches: their face point (through the left homography for grid points, the
+  // model's metric point for keypoints) and their disparity.
+  const cv::Matx33d Hinv = H_left.inv();
+  for (const StereoObservation& s : stereo) {
+    cv::Vec3d Q;
+    if (s.model_index >= 0 && static_cast<size_t>(s.model_index) < model.object_points.size()) {
+      const cv::Point3f& p = model.object_points[static_cast<size_t>(s.model_index)];
+      Q = cv::Vec3d(p.x, p.y, p.z);
+    } else {
+      const cv::Vec3d f = Hinv * cv::Vec3d(s.left.x, s.left.y, 1);
+      Q = cv::Vec3d(f[0] / f[2] / 1000.0, f[1] / f[2] / 1000.0, z);
+    }
+    const double d = s.left.x - s.xr;
+    if (d > 0) obs.push_back({Q, cv::Point2d(s.left), d, 1.0});
+  }
+  cv::Matx33d R = initial.T_rect_obj.rotation();
+  cv::Vec3d t = initial.T_rect_obj.translation();
+  Eigen::Index m = 0;
+  for (const auto& o : obs) m += o.disparity > 0 ? 3 : 2;
+  Eigen::VectorXd r(m), w(m);
+  Eigen::MatrixXd J(m, 6);
+  if (!gauss_newton(obs, cam, 1.0, R, t, r, w, J)) return pe;
+  residuals(obs, cam, R, t, 1.0, r);
+  double wsq = 0, wsum = 0;
+  for (Eigen::Index k = 0; k < m; ++k) {
+    wsq += w[k] * r[k] * r[k];
+    wsum += w[k];
+  }
+  const double rms = std::sqrt(wsq / std::max(1e-9, wsum));
+  pe.T_rect_obj = cv::Affine3d(R, t);
+  pe.misfit_px = rms;
+  pe.ok = std::isfinite(rms) && rms <= max_rms_px;
+  // Covariance as in refine_pose_dense: the misfit as the noise, the information scaled to 6
+  // independent residuals for the grid (one homography) plus one per stereo match.
+  const Eigen::MatrixXd JtW = J.transpose() * w.asDiagonal();
+  const Eigen::Matrix<double, 6, 6> N = JtW * J;
+  const double independent = 6.0 + static_cast<double>(stereo.size());
+  const double scale = std::max(rms * rms, 1e-6) * static_cast<double>(m) / independent;
+  const Eigen::Matrix<double, 6, 6> cov = N.inverse() * scale;
+  if (pe.ok && cov.allFinite())
+    for (int i = 0; i < 6; ++i)
+      for (int j = 0; j < 6; ++j) pe.covariance(i, j) = cov(i, j);
+  pe.ok = pe.ok && cov.allFinite();
   return pe;
 }
 

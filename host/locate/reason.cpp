@@ -15,6 +15,24 @@ const char* to_string(Reason r) {
       return "ambiguous";
     case Reason::out_of_depth_range:
       return "out_of_depth_range";
+    case Reason::implausible_outline:
+      return "implausible_outline";
+    case Reason::left_alignment_failed:
+      return "left_alignment_failed";
+    case Reason::few_stereo_matches:
+      return "few_stereo_matches";
+    case Reason::no_pose:
+      return "no_pose";
+    case Reason::right_alignment_failed:
+      return "right_alignment_failed";
+    case Reason::stereo_disagreement:
+      return "stereo_disagreement";
+    case Reason::not_planar:
+      return "not_planar";
+    case Reason::high_reprojection:
+      return "high_reprojection";
+    case Reason::centre_mismatch:
+      return "centre_mismatch";
   }
   return "none";
 }

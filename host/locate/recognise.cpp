@@ -141,7 +141,8 @@ std::vector<Detection> recognise(const WorkpieceModel& model, const features::Fe
     d.H = fit.H;
     d.outline = face_outline(model, fit.H);
     if (!plausible(d.outline, options)) {
-      if (reason == Reason::none || reason == Reason::too_few_inliers) reason = Reason::ambiguous;
+      if (reason == Reason::none || reason == Reason::too_few_inliers)
+        reason = Reason::implausible_outline;
       continue;
     }
     double sq = 0;

@@ -121,9 +121,16 @@ TEST_F(LocateCli, ModelCreateThenLocateJson) {
     EXPECT_TRUE(j["timings_ms"].contains(k)) << k;
   // The part lies in plain view at 0.45-0.55 m: locate must find it, where it is.
   ASSERT_TRUE(j["found"].get<bool>()) << r.out;
-  for (const char* k : {"position_cam", "quaternion_cam", "position_base", "quaternion_base",
-                        "grasp_base", "inliers", "reprojection_px"})
+  for (const char* k :
+       {"position_cam", "quaternion_cam", "position_base", "quaternion_base", "grasp_base",
+        "inliers", "reprojection_px", "lr_disagreement_px", "pose_source"})
     EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_TRUE(j["rejected_reasons"].is_array());
+  // The left and right aligned faces agree (RMS misfit to one pose, px) unless the pose came
+  // from the fallback.
+  if (j["pose_source"] != "left_face_and_stereo_points") {
+    EXPECT_LE(j["lr_disagreement_px"].get<double>(), 0.5) << r.out;
+  }
   const cv::Vec3d p_cam = vec3(j["position_cam"]);
   const cv::Matx33d R_cam = rotation(j["quaternion_cam"]);
   EXPECT_LT(cv::norm(p_cam - T_cam_obj_->translation()), 0.002) << r.out;

@@ -67,6 +67,10 @@ int main(int argc, char** argv) {
   app.add_option("--ecc-iterations", lo.align.max_iterations, "ECC iterations");
   app.add_option("--ecc-epsilon", lo.align.epsilon, "ECC stop on correlation gain");
   app.add_option("--max-clusters", lo.recognise.max_clusters, "Hough candidates tried");
+  app.add_option("--max-lr-disagreement", lo.max_lr_disagreement_px,
+                 "left-right aligned faces' misfit to one rigid pose (px)");
+  app.add_option("--max-fallback-rms", lo.max_fallback_rms_px,
+                 "left face + stereo points fallback residual (px)");
   app.add_option("--upsample", lo.upsample, "left image resampled before features (1: off)");
   float hessian = lo.extractor.surf.hessian_threshold;
   app.add_option("--hessian", hessian, "SURF Hessian threshold (model and scenes)");
