@@ -74,8 +74,8 @@ SimScene generate_scene(const calib::StereoCalibration& calib, const TextureSet&
   s.blur_sigma = opt.blur_sigma;
 
   // Table: the optical axis meets it at distance d0, pitched down by phi from the horizontal.
-  const double phi = rnd.uni(40, 65) * CV_PI / 180.0;
-  const double d0 = rnd.uni(0.58, 0.72);
+  const double phi = rnd.uni(opt.min_tilt_deg, opt.max_tilt_deg) * CV_PI / 180.0;
+  const double d0 = rnd.uni(opt.min_table_distance, opt.max_table_distance);
   const cv::Vec3d n(0, -std::cos(phi), -std::sin(phi));  // table up, camera frame
   const cv::Vec3d x(1, 0, 0);
   const cv::Vec3d y = n.cross(x);

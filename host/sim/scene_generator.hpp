@@ -24,8 +24,10 @@ struct SceneOptions {
   double min_distance = 0.4, max_distance = 0.9;  // camera to object centre (m)
   bool occlude_workpieces = false;  // allow clutter in front of a workpiece in the left image
   bool vary_lighting = true;        // random light direction, ambient and per-camera gain
-  double noise_sigma = 1.5;         // grey levels
-  double blur_sigma = 0.5;          // px
+  double min_tilt_deg = 40, max_tilt_deg = 65;  // table pitched down from the horizontal
+  double min_table_distance = 0.58, max_table_distance = 0.72;  // where the optical axis meets it
+  double noise_sigma = 1.5;                                     // grey levels
+  double blur_sigma = 0.5;                                      // px
 };
 
 // Places the table and the objects for the rig `calib` (visibility is checked in both cameras).

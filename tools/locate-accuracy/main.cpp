@@ -10,7 +10,11 @@
 #include <memory>
 #include <sstream>
 
+#include "calib/calibrate_stereo.hpp"
 #include "locate/locator.hpp"
+#include "scene_pool.hpp"
+#include "seed_sets.hpp"
+#include "sim/chessboard_views.hpp"
 #include "sim/default_rig.hpp"
 #include "sim/locate_score.hpp"
 #include "sim/renderer.hpp"
@@ -42,19 +46,47 @@ Method parse_method(const std::string& s) {
   return {s, *d, *e};
 }
 
+// The calibration the locators use: the true rig, or `stereograsp calibrate`'s code on 12
+// generated chessboard views of it (9 x 6 inner corners, 25 mm).
+sg::calib::StereoCalibration locator_calibration(const std::string& which,
+                                                 const sg::sim::StereoRenderer& renderer,
+                                                 uint64_t seed) {
+  if (which == "true") return sg::sim::default_rig();
+  if (which != "generated")
+    throw std::invalid_argument("--calibration: '" + which + "' is neither true nor generated");
+  std::vector<cv::Mat> l, r;
+  for (const auto& v : sg::sim::generate_board_views(renderer, sg::sim::BoardSpec{}, 12, seed)) {
+    l.push_back(v.left);
+    r.push_back(v.right);
+  }
+  sg::calib::CalibrateOptions o;
+  o.board = sg::calib::Board{sg::calib::BoardKind::chessboard, 9, 6, 0.025, 0.0, ""};
+  o.drop_outliers = true;
+  const sg::calib::CalibrationReport rep = sg::calib::calibrate_stereo(l, r, {}, {}, o);
+  std::fprintf(stderr, "calibration from %d generated board views: stereo RMS %.3f px\n",
+               rep.views_used, rep.calib.rms_stereo);
+  return rep.calib;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"locate accuracy on generated scenes (ground truth from the simulator)"};
   int scenes = 50, empty = 20, supersample = 2, every_pair = 5;
-  uint64_t seed = 7000;
+  uint64_t seed = 0;
   double zmin = 0.5, zmax = 0.8;
+  std::string set = "tuning", pool_name = "classic", calibration = "true";
   std::string methods = "surf_freak,orb,sift";
   bool json = false, verbose = false;
   sg::locate::LocateOptions lo;
   app.add_option("--scenes", scenes, "scenes with the workpiece");
   app.add_option("--empty", empty, "scenes without it (false detections)");
-  app.add_option("--seed", seed, "first scene seed");
+  app.add_option("--set", set, "seed set: tuning (7000-9999) or report (50000-59999, held out)");
+  app.add_option("--seed", seed, "first scene seed, inside the set (default: the set's first)");
+  app.add_option("--pool", pool_name, "scenes: classic (one part, 90 x 60 mm) or varied");
+  app.add_option("--calibration", calibration,
+                 "the locators' calibration: true (the rig) or generated (calibrated on board "
+                 "views)");
   app.add_option("--two-every", every_pair, "every N-th scene holds two instances (0: never)");
   app.add_option("--supersample", supersample, "renderer rays per pixel side");
   app.add_option("--min-distance", zmin, "camera to workpiece (m)");
@@ -74,113 +106,179 @@ int main(int argc, char** argv) {
   app.add_option("--upsample", lo.upsample, "left image resampled before features (1: off)");
   float hessian = lo.extractor.surf.hessian_threshold;
   app.add_option("--hessian", hessian, "SURF Hessian threshold (model and scenes)");
+  double model_min_px = 0;
+  app.add_option("--model-min-px", model_min_px,
+                 "the model's reference view: at least this many px across the face's shorter "
+                 "side (and 1500 px/m)");
   app.add_flag("--json", json, "JSON output");
   app.add_flag("--verbose", verbose, "one line per scene on stderr");
   CLI11_PARSE(app, argc, argv);
+  if (pool_name != "classic" && pool_name != "varied") {
+    std::fprintf(stderr, "--pool: '%s' is neither classic nor varied\n", pool_name.c_str());
+    return 2;
+  }
+  const sg::tools::Pool pool =
+      pool_name == "varied" ? sg::tools::Pool::varied : sg::tools::Pool::classic;
+  try {
+    const uint64_t n = static_cast<uint64_t>(std::max(1, scenes + empty));
+    if (!seed) seed = sg::tools::seed_set_first(set);
+    sg::tools::seed_set(set, seed, n);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 2;
+  }
 
   lo.extractor.surf.hessian_threshold = hessian;
   std::vector<Method> ms;
   std::stringstream ss(methods);
   for (std::string m; std::getline(ss, m, ',');) ms.push_back(parse_method(m));
-  const sg::calib::StereoCalibration rig = sg::sim::default_rig();
+  const sg::calib::StereoCalibration truth = sg::sim::default_rig();
   auto tex = std::make_shared<const sg::sim::TextureSet>();
-  const sg::sim::StereoRenderer renderer(rig, tex);
-  const sg::sim::WorkpieceSpec part;
-  std::vector<sg::locate::Locator> locators;
-  for (const auto& m : ms) {
-    sg::locate::ModelSpec spec = sg::sim::sim_model_spec(part);
-    spec.detector = m.det;
-    spec.descriptor = m.des;
-    spec.extractor = lo.extractor;
-    locators.emplace_back(sg::sim::build_sim_model(tex, part, spec), rig, cv::Affine3d::Identity(),
-                          lo);
-  }
-  std::vector<Tally> tally(ms.size());
+  const sg::sim::StereoRenderer renderer(truth, tex);
+  const sg::calib::StereoCalibration rig = locator_calibration(calibration, renderer, seed);
+  // One locator per method and part (texture and size), made when first needed.
+  std::map<std::string, std::unique_ptr<sg::locate::Locator>> locators;
+  auto locator = [&](size_t k, const sg::sim::WorkpieceSpec& part) -> sg::locate::Locator& {
+    char key[160];
+    std::snprintf(key, sizeof key, "%zu %s %.4f %.4f %.4f", k, part.texture.c_str(), part.size[0],
+                  part.size[1], part.size[2]);
+    auto& slot = locators[key];
+    if (!slot) {
+      sg::locate::ModelSpec spec = sg::sim::sim_model_spec(part);
+      spec.detector = ms[k].det;
+      spec.descriptor = ms[k].des;
+      spec.extractor = lo.extractor;
+      // The reference view at 1500 px/m (what the model's views are made for), at least
+      // --model-min-px across the face's shorter side; twice as fine when that gives too few
+      // keypoints (a small face).
+      const double px_per_m = std::max(1500.0, model_min_px / part.size[1]);
+      sg::locate::WorkpieceModel model;
+      try {
+        model = sg::sim::build_sim_model(tex, part, spec, px_per_m);
+      } catch (const std::invalid_argument&) {
+        model = sg::sim::build_sim_model(tex, part, spec, 2 * px_per_m);
+      }
+      slot = std::make_unique<sg::locate::Locator>(std::move(model), rig, cv::Affine3d::Identity(),
+                                                   lo);
+    }
+    return *slot;
+  };
+  const std::vector<std::string> groups{"all", "near", "far_small", "no_model"};
+  std::vector<std::map<std::string, Tally>> tally(ms.size());
+  int skipped = 0;
   for (int i = 0; i < scenes + empty; ++i) {
-    sg::sim::SceneOptions so;
-    so.min_distance = zmin;
-    so.max_distance = zmax;
     const bool is_empty = i >= scenes;
-    if (is_empty)
-      so.workpieces.clear();
-    else if (every_pair > 0 && i % every_pair == every_pair - 1)
-      so.workpieces = {part, part};
     const uint64_t s = seed + static_cast<uint64_t>(i);
-    const sg::sim::SimScene scene = sg::sim::generate_scene(rig, *tex, so, s);
+    const bool two = !is_empty && every_pair > 0 && i % every_pair == every_pair - 1;
+    sg::tools::PoolScene ps = sg::tools::draw_scene(pool, s, two, zmin, zmax, tex->names());
+    if (is_empty) ps.options.workpieces.clear();
+    sg::sim::SimScene scene;
+    try {
+      scene = sg::sim::generate_scene(truth, *tex, ps.options, s);
+    } catch (const std::runtime_error&) {
+      ++skipped;  // no free place for the part(s) with this seed
+      continue;
+    }
     const sg::sim::RenderedPair pair = renderer.render(scene, 0, supersample);
     for (size_t k = 0; k < ms.size(); ++k) {
-      const sg::locate::LocateResult r = locators[k].locate(pair.left, pair.right);
-      const sg::sim::SceneScore sc = sg::sim::score_scene(r, scene);
-      Tally& t = tally[k];
-      t.ms += r.timings_ms.total;
-      if (is_empty) {
-        ++t.empty_scenes;
-        t.false_in_empty += sc.false_detections;
-      } else {
-        ++t.scenes;
-        t.false_in_scenes += sc.false_detections;
+      sg::locate::Locator* loc = nullptr;
+      try {
+        loc = &locator(k, ps.part);
+      } catch (const std::invalid_argument& e) {
+        std::fprintf(stderr, "scene %llu %s: no model (%s)\n", static_cast<unsigned long long>(s),
+                     ms[k].name.c_str(), e.what());
+        ++tally[k]["no_model"].scenes;
+        continue;
       }
-      if (!r.found) ++t.reasons[sg::locate::to_string(r.reason)];
-      t.workpieces += sc.workpieces;
-      t.detected += sc.detected;
-      for (const auto& e : sc.errors) {
-        t.pos_sq += e.position_m * e.position_m;
-        t.rot_sq += e.rotation_rad * e.rotation_rad;
-        t.pos_max = std::max(t.pos_max, e.position_m);
-        t.rot_max = std::max(t.rot_max, e.rotation_rad);
+      const sg::locate::LocateResult r = loc->locate(pair.left, pair.right);
+      const sg::sim::SceneScore sc = sg::sim::score_scene(r, scene);
+      for (const std::string& g : {std::string("all"), ps.group}) {
+        Tally& t = tally[k][g];
+        t.ms += r.timings_ms.total;
+        if (is_empty) {
+          ++t.empty_scenes;
+          t.false_in_empty += sc.false_detections;
+        } else {
+          ++t.scenes;
+          t.false_in_scenes += sc.false_detections;
+        }
+        if (!r.found) ++t.reasons[sg::locate::to_string(r.reason)];
+        t.workpieces += sc.workpieces;
+        t.detected += sc.detected;
+        for (const auto& e : sc.errors) {
+          t.pos_sq += e.position_m * e.position_m;
+          t.rot_sq += e.rotation_rad * e.rotation_rad;
+          t.pos_max = std::max(t.pos_max, e.position_m);
+          t.rot_max = std::max(t.rot_max, e.rotation_rad);
+        }
+        if (is_empty) break;  // an empty scene counts once, in "all"
       }
       if (verbose) {
-        std::fprintf(stderr, "scene %llu %-10s parts %d found %d false %d",
-                     static_cast<unsigned long long>(s), ms[k].name.c_str(), sc.workpieces,
-                     sc.detected, sc.false_detections);
+        std::fprintf(stderr,
+                     "scene %llu %-10s %s %s %.0fx%.0f mm %.2f m parts %d found %d false %d",
+                     static_cast<unsigned long long>(s), ms[k].name.c_str(), ps.group.c_str(),
+                     ps.part.texture.c_str(), ps.part.size[0] * 1e3, ps.part.size[1] * 1e3,
+                     ps.distance, sc.workpieces, sc.detected, sc.false_detections);
         for (const auto& e : sc.errors)
           std::fprintf(stderr, "  [%.2f mm %.3f deg]", e.position_m * 1e3,
                        e.rotation_rad * 180 / CV_PI);
         if (!r.found) std::fprintf(stderr, "  reason %s", sg::locate::to_string(r.reason));
         for (const auto& in : r.instances)
-          std::fprintf(stderr, "  sigma %.2f mm %.3f deg", cv::norm(in.sigma_position) * 1e3,
-                       cv::norm(in.sigma_rotation) * 180 / CV_PI);
-        const auto& tm = r.timings_ms;
-        std::fprintf(stderr,
-                     "  feat %d match %d  ms: rect %.1f feat %.1f match %.1f H %.1f st %.1f c %.1f "
-                     "pose %.1f align %.1f total %.1f\n",
-                     r.features, r.matches, tm.rectify, tm.features, tm.match, tm.homography,
-                     tm.stereo, tm.centre, tm.pose, tm.align, tm.total);
+          std::fprintf(stderr, "  sigma %.2f mm %.3f deg lr %.2f px %s",
+                       cv::norm(in.sigma_position) * 1e3, cv::norm(in.sigma_rotation) * 180 / CV_PI,
+                       in.lr_disagreement_px, in.pose_source.c_str());
+        std::fprintf(stderr, "  feat %d match %d total %.1f ms\n", r.features, r.matches,
+                     r.timings_ms.total);
         for (const auto& why : r.rejected) std::fprintf(stderr, "    rejected %s\n", why.c_str());
       }
     }
   }
   nlohmann::json out = nlohmann::json::array();
-  if (!json)
-    std::printf("%-12s %9s %9s %13s %13s %9s %9s %9s\n", "method", "detected", "rate", "pos RMS mm",
-                "rot RMS deg", "false/0", "false/wp", "ms/pair");
-  for (size_t k = 0; k < ms.size(); ++k) {
-    const Tally& t = tally[k];
-    const double n = std::max(1, t.detected);
-    const double pos = std::sqrt(t.pos_sq / n) * 1e3, rot = std::sqrt(t.rot_sq / n) * 180 / CV_PI;
-    const double rate = t.workpieces ? 100.0 * t.detected / t.workpieces : 0;
-    const double per = t.ms / std::max(1, t.scenes + t.empty_scenes);
-    if (json) {
-      out.push_back({{"method", ms[k].name},
-                     {"scenes", t.scenes},
-                     {"empty_scenes", t.empty_scenes},
-                     {"workpieces", t.workpieces},
-                     {"detected", t.detected},
-                     {"detection_rate", rate / 100},
-                     {"position_rms_m", pos / 1e3},
-                     {"position_max_m", t.pos_max},
-                     {"orientation_rms_deg", rot},
-                     {"orientation_max_deg", t.rot_max * 180 / CV_PI},
-                     {"false_detections_empty", t.false_in_empty},
-                     {"false_detections_with_workpiece", t.false_in_scenes},
-                     {"reasons_not_found", t.reasons},
-                     {"mean_locate_ms", per}});
-    } else {
-      std::printf("%-12s %4d/%-4d %8.1f%% %13.3f %13.3f %9d %9d %9.2f\n", ms[k].name.c_str(),
-                  t.detected, t.workpieces, rate, pos, rot, t.false_in_empty, t.false_in_scenes,
-                  per);
-    }
+  if (!json) {
+    std::printf("set %s, seeds %llu-%llu, pool %s, calibration %s, %d scenes skipped (no place)\n",
+                set.c_str(), static_cast<unsigned long long>(seed),
+                static_cast<unsigned long long>(seed + static_cast<uint64_t>(scenes + empty) - 1),
+                pool_name.c_str(), calibration.c_str(), skipped);
+    std::printf("%-12s %-10s %9s %9s %11s %12s %8s %9s %8s  %s\n", "method", "group", "detected",
+                "rate", "pos RMS mm", "rot RMS deg", "false/0", "false/wp", "ms/pair", "not found");
   }
+  for (size_t k = 0; k < ms.size(); ++k)
+    for (const std::string& g : groups) {
+      if (!tally[k].count(g)) continue;
+      const Tally& t = tally[k].at(g);
+      const double n = std::max(1, t.detected);
+      const double pos = std::sqrt(t.pos_sq / n) * 1e3, rot = std::sqrt(t.rot_sq / n) * 180 / CV_PI;
+      const double rate = t.workpieces ? 100.0 * t.detected / t.workpieces : 0;
+      const double per = t.ms / std::max(1, t.scenes + t.empty_scenes);
+      if (json) {
+        out.push_back({{"method", ms[k].name},
+                       {"group", g},
+                       {"set", set},
+                       {"first_seed", seed},
+                       {"pool", pool_name},
+                       {"calibration", calibration},
+                       {"scenes", t.scenes},
+                       {"empty_scenes", t.empty_scenes},
+                       {"workpieces", t.workpieces},
+                       {"detected", t.detected},
+                       {"detection_rate", rate / 100},
+                       {"position_rms_m", pos / 1e3},
+                       {"position_max_m", t.pos_max},
+                       {"orientation_rms_deg", rot},
+                       {"orientation_max_deg", t.rot_max * 180 / CV_PI},
+                       {"false_detections_empty", t.false_in_empty},
+                       {"false_detections_with_workpiece", t.false_in_scenes},
+                       {"reasons_not_found", t.reasons},
+                       {"mean_locate_ms", per}});
+      } else {
+        std::string why;
+        for (const auto& [name, count] : t.reasons)
+          why += (why.empty() ? "" : ", ") + name + " " + std::to_string(count);
+        std::printf("%-12s %-10s %4d/%-4d %8.1f%% %11.3f %12.3f %8d %9d %8.1f  %s\n",
+                    ms[k].name.c_str(), g.c_str(), t.detected, t.workpieces, rate, pos, rot,
+                    t.false_in_empty, t.false_in_scenes, per, why.c_str());
+      }
+    }
   if (json) std::cout << out.dump(2) << "\n";
   return 0;
 }
