@@ -1,7 +1,12 @@
 // `stereograsp locate`: the workpiece's 6-D pose and grasp in one stereo pair.
 //
 //   stereograsp locate --calib stereo.yaml --handeye handeye.yaml --model part.yaml LEFT RIGHT
-//       [--z-min 0.4m --z-max 1.2m] [--threads 2] [--upsample 1.5] --json
+//       [--z-min 0.4m --z-max 1.2m] [--threads 2] [--upsample 1.5] [--option KEY=VALUE ...] --json
+//   stereograsp locate --list-options      every KEY with its default, range and meaning
+//
+// --option sets any locate option by its cell.yaml key (locate/locate_option_table.hpp); a length
+// (key ending in _m) takes its unit (--option same_point_m=3mm). The named flags win over
+// --option.
 //
 // JSON (best instance at top level, every instance in "instances"): found, position_cam (m),
 // quaternion_cam (w x y z), position_base, quaternion_base, grasp_base {position, quaternion},
@@ -29,16 +34,62 @@
 #include "command.hpp"
 #include "geometry/rotation.hpp"
 #include "length_arg.hpp"
+#include "locate/locate_option_table.hpp"
 #include "locate/locator.hpp"
 
 namespace {
 
 struct LocateArgs {
-  std::string calib, handeye, model, left, right, z_min = "0.4m", z_max = "1.2m";
+  std::string calib, handeye, model, left, right, z_min, z_max;
   int threads = 1;
   double upsample = sg::locate::LocateOptions{}.upsample;
-  bool json = false;
+  std::vector<std::string> options;
+  bool json = false, list = false;
+  CLI::Option *threads_opt = nullptr, *upsample_opt = nullptr;
 };
+
+void list_options() {
+  const sg::locate::LocateOptions d;
+  for (const auto& i : sg::locate::locate_option_table())
+    std::printf("%-26s %-10g [%g, %g]%s%s  %s\n", i.key, i.get(d), i.lo, i.hi, *i.unit ? " " : "",
+                i.unit, i.help);
+}
+
+// KEY=VALUE -> the option; one line naming the argument on a bad one.
+void apply_option(sg::locate::LocateOptions& opt, const std::string& kv) {
+  const auto eq = kv.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw sg::cli::Failure("--option " + kv + ": expected KEY=VALUE", 2);
+  const std::string key = kv.substr(0, eq), text = kv.substr(eq + 1);
+  const sg::locate::LocateOptionInfo* info = sg::locate::find_locate_option(key);
+  if (!info)
+    throw sg::cli::Failure("--option " + kv + ": " + key +
+                               " is not a locate option (stereograsp locate --list-options)",
+                           2);
+  try {
+    double v = 0;
+    if (std::string(info->unit) == "m") {
+      try {
+        v = sg::calib::parse_length(text);
+      } catch (const std::invalid_argument& e) {
+        throw sg::cli::Failure("--option " + kv + ": " + key + ": " + e.what(), 2);
+      }
+    } else {
+      size_t used = 0;
+      v = std::stod(text, &used);
+      if (used != text.size()) throw std::invalid_argument("not a number");
+    }
+    sg::locate::set_locate_option(opt, key, v);
+  } catch (const sg::cli::Failure&) {
+    throw;
+  } catch (const std::exception& e) {
+    const std::string why = dynamic_cast<const std::invalid_argument*>(&e) &&
+                                    std::string(e.what()).find(key) != std::string::npos
+                                ? e.what()
+                                : key + " must be a number, got '" + text + "'";
+    throw sg::cli::Failure("--option " + kv + ": " + why, 2);
+  }
+}
 
 nlohmann::json vec(const cv::Vec3d& v) {
   return {v[0], v[1], v[2]};
@@ -69,6 +120,29 @@ nlohmann::json instance_json(const sg::locate::Instance& in) {
 }
 
 void run(const LocateArgs& a) {
+  if (a.list) {
+    list_options();
+    return;
+  }
+  for (const char* what : {"--calib", "--handeye", "--model"})
+    if ((std::string(what) == "--calib"     ? a.calib
+         : std::string(what) == "--handeye" ? a.handeye
+                                            : a.model)
+            .empty())
+      throw sg::cli::Failure(std::string(what) + " is required", 2);
+  if (a.left.empty() || a.right.empty())
+    throw sg::cli::Failure("the LEFT and RIGHT images are required", 2);
+  sg::locate::LocateOptions opt;
+  for (const std::string& kv : a.options) apply_option(opt, kv);
+  if (!a.z_min.empty()) opt.z_min = sg::cli::length_arg(a.z_min, "z-min");
+  if (!a.z_max.empty()) opt.z_max = sg::cli::length_arg(a.z_max, "z-max");
+  if (a.threads_opt->count()) opt.threads = a.threads;
+  if (a.upsample_opt->count()) opt.upsample = a.upsample;
+  try {
+    sg::locate::check_locate_options(opt);
+  } catch (const std::invalid_argument& e) {
+    throw sg::cli::Failure(e.what(), 2);
+  }
   sg::calib::StereoCalibration calib;
   sg::calib::HandEyeFile he;
   sg::locate::WorkpieceModel model;
@@ -91,11 +165,6 @@ void run(const LocateArgs& a) {
                 right = cv::imread(a.right, cv::IMREAD_COLOR);
   if (left.empty()) throw sg::cli::Failure("cannot read image " + a.left, 2);
   if (right.empty()) throw sg::cli::Failure("cannot read image " + a.right, 2);
-  sg::locate::LocateOptions opt;
-  opt.z_min = sg::cli::length_arg(a.z_min, "z-min");
-  opt.z_max = sg::cli::length_arg(a.z_max, "z-max");
-  opt.threads = a.threads;
-  opt.upsample = a.upsample;
   sg::locate::LocateResult r;
   try {
     sg::locate::Locator loc(std::move(model), calib, he.T_base_cam, opt);
@@ -143,19 +212,26 @@ void add_locate(CLI::App& app) {
   auto args = std::make_shared<LocateArgs>();
   auto* c = app.add_subcommand("locate", "The workpiece's 6-D pose and grasp in a stereo pair");
   c->group("Vision");
-  c->add_option("--calib", args->calib, "stereo calibration YAML")->required();
-  c->add_option("--handeye", args->handeye, "hand-eye YAML (T_base_cam)")->required();
-  c->add_option("--model", args->model, "workpiece model YAML")->required();
-  c->add_option("left", args->left, "left image")->required();
-  c->add_option("right", args->right, "right image")->required();
+  c->add_option("--calib", args->calib, "stereo calibration YAML (required)");
+  c->add_option("--handeye", args->handeye, "hand-eye YAML (T_base_cam) (required)");
+  c->add_option("--model", args->model, "workpiece model YAML (required)");
+  c->add_option("left", args->left, "left image");
+  c->add_option("right", args->right, "right image");
   c->add_option("--z-min", args->z_min,
                 "nearest working depth with its unit (mm, cm or m), e.g. 0.4m");
   c->add_option("--z-max", args->z_max,
                 "farthest working depth with its unit (mm, cm or m), e.g. 1.2m");
-  c->add_option("--threads", args->threads, "1, or 2 (right image on a second thread)");
-  c->add_option("--upsample", args->upsample,
-                "left image resampled by this before feature extraction (1: off; 1..4)")
-      ->check(CLI::Range(1.0, 4.0));
+  args->threads_opt =
+      c->add_option("--threads", args->threads, "1, or 2 (right image on a second thread)")
+          ->check(CLI::Range(1, 2));
+  args->upsample_opt =
+      c->add_option("--upsample", args->upsample,
+                    "left image resampled by this before feature extraction (1: off; 1..4)")
+          ->check(CLI::Range(1.0, 4.0));
+  c->add_option("--option", args->options,
+                "KEY=VALUE, any locate option by its cell.yaml key (repeatable; see "
+                "--list-options)");
+  c->add_flag("--list-options", args->list, "print every locate option, default and range");
   c->add_flag("--json", args->json, "JSON output");
   c->callback([args] { run(*args); });
 }

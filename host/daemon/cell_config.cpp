@@ -4,6 +4,8 @@
 
 #include <stdexcept>
 
+#include "locate/locate_option_table.hpp"
+
 namespace sg::daemon {
 namespace {
 
@@ -124,6 +126,28 @@ CellConfig load_cell_config(const std::filesystem::path& file) {
 
   read_number(fs["sim"], "sim", "max_frames", c.sim_max_frames, where);
   check_range(c.sim_max_frames, 0L, 1000000000L, "sim.max_frames", where);
+
+  const cv::FileNode ln = fs["locate"];
+  if (!ln.empty()) {
+    if (!ln.isMap()) fail(where, "locate must be a map of locate options");
+    for (const cv::FileNode v : ln) {
+      const std::string key = v.name();
+      if (!locate::find_locate_option(key))
+        fail(where, "locate." + key +
+                        " is not a locate option (stereograsp locate --list-options lists them)");
+      if (!v.isInt() && !v.isReal()) fail(where, "locate." + key + " must be a number");
+      try {
+        locate::set_locate_option(c.locate, key, static_cast<double>(v));
+      } catch (const std::invalid_argument& e) {
+        fail(where, std::string("locate.") + e.what());
+      }
+    }
+    try {
+      locate::check_locate_options(c.locate);
+    } catch (const std::invalid_argument& e) {
+      fail(where, std::string("locate.") + e.what());
+    }
+  }
   return c;
 }
 

@@ -12,6 +12,10 @@
 //             grasp_timeout_s: 30, max_attempts: 3, cycles: 0 }      cycles 0 = run until stopped
 //   daemon: { queue_depth: 2, camera_timeout_s: 2.0, status_period_s: 1.0, log: "", track: 1 }
 //   sim:    { max_frames: 0 }            sim camera: stop delivering after this many frames
+//   locate: { z_min_m: 0.4, z_max_m: 1.2, upsample: 1.5, threads: 1, ... }
+//                                        every key of locate/locate_option_table.hpp, SI
+//                                        (`stereograsp locate --list-options`: keys, defaults,
+//                                        ranges); keys left out keep their defaults
 //
 // Put comments on lines of their own (FileStorage reads "x  # y" as the string "x  # y").
 #pragma once
@@ -20,6 +24,7 @@
 #include <string>
 
 #include "camera/camera_config.hpp"
+#include "locate/locator.hpp"
 
 namespace sg::daemon {
 
@@ -57,6 +62,7 @@ struct CellConfig {
   CellPolicy cell;
   DaemonSettings daemon;
   long sim_max_frames = 0;
+  locate::LocateOptions locate;  // the `locate:` block over the defaults
 };
 
 // Throws std::runtime_error with one line naming the file and the key ("cell.yaml: cell.speed

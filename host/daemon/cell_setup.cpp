@@ -23,7 +23,8 @@ CellDeps load_cell(const CellConfig& cfg, const std::string& link_port) {
   d.K1 = calib.K1;
   d.D1 = calib.D1;
   try {
-    d.locator = std::make_unique<locate::Locator>(std::move(model), calib, he.T_base_cam);
+    d.locator =
+        std::make_unique<locate::Locator>(std::move(model), calib, he.T_base_cam, cfg.locate);
   } catch (const std::exception& e) {
     throw std::runtime_error(cfg.model + " with " + cfg.calibration + ": " + e.what());
   }

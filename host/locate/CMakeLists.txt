@@ -11,7 +11,8 @@ sg_host_library(sg_locate
   stereo_region.cpp
   pose.cpp
   align.cpp
-  locator.cpp)
+  locator.cpp
+  locate_option_table.cpp)
 
 target_link_libraries(sg_locate PUBLIC sg_features sg_stereo sg_calib sg_geometry ${OpenCV_LIBS}
   Eigen3::Eigen Threads::Threads)

@@ -11,3 +11,9 @@ sg_add_gtest(test_locate_cli
   LIBS sg_sim_locate nlohmann_json::nlohmann_json
   LABELS unit)
 add_dependencies(test_locate_cli stereograsp)
+
+# The `locate:` block of cell.yaml (read by the daemon's config loader).
+sg_add_gtest(test_locate_config
+  SOURCES locate_config_test.cpp
+  LIBS sg_daemon
+  LABELS unit)

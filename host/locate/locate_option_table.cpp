@@ -1,0 +1,102 @@
+#include "locate/locate_option_table.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace sg::locate {
+
+// clang-format off
+#define SG_OPT(key, unit, integer, lo, hi, member, help)                                   \
+  LocateOptionInfo {                                                                      \
+    key, unit, integer, lo, hi, help,                                                    \
+    [](const LocateOptions& o) { return static_cast<double>(member); },                  \
+    [](LocateOptions& o, double v) { member = static_cast<decltype(member)>(v); }        \
+  }
+
+const std::vector<LocateOptionInfo>& locate_option_table() {
+  static const std::vector<LocateOptionInfo> table{
+    SG_OPT("z_min_m", "m", false, 0.05, 10, o.z_min, "nearest working depth (disparity search, final check)"),
+    SG_OPT("z_max_m", "m", false, 0.05, 20, o.z_max, "farthest working depth"),
+    SG_OPT("upsample", "", false, 1, 4, o.upsample, "left image resampled by this before features (1: off)"),
+    SG_OPT("threads", "", true, 1, 2, o.threads, "2: the right image is prepared on a second thread"),
+    SG_OPT("min_stereo_points", "", true, 3, 1000, o.min_stereo_points, "fewer stereo matches: few_stereo_matches"),
+    SG_OPT("max_plane_rms_m", "m", false, 1e-05, 0.05, o.max_plane_rms, "RMS off the face plane; more: not_planar"),
+    SG_OPT("max_reprojection_px", "px", false, 0.1, 100, o.max_reprojection_px, "RMS left reprojection; more: high_reprojection"),
+    SG_OPT("max_centre_disagreement", "", false, 0, 2, o.max_centre_disagreement, "edge centre vs feature centroid / face size; more: centre_mismatch"),
+    SG_OPT("max_lr_disagreement_px", "px", false, 0, 20, o.max_lr_disagreement_px, "left and right aligned faces' RMS misfit to one pose"),
+    SG_OPT("stereo_fallback", "", true, 0, 1, o.stereo_fallback, "1: pose from the left face and the stereo matches when the right face fails"),
+    SG_OPT("max_fallback_rms_px", "px", false, 0, 20, o.max_fallback_rms_px, "that fallback's RMS residual accepted"),
+    SG_OPT("ratio", "", false, 0.1, 1, o.recognise.ratio, "Lowe's ratio test"),
+    SG_OPT("knn", "", true, 2, 32, o.recognise.knn, "neighbours searched for the ratio test"),
+    SG_OPT("same_point_m", "m", false, 0, 0.05, o.recognise.same_point_m, "neighbours this close on the face count as the same point"),
+    SG_OPT("ransac_px", "px", false, 0.5, 20, o.recognise.ransac_px, "RANSAC inlier threshold of a candidate's homography"),
+    SG_OPT("min_matches", "", true, 4, 10000, o.recognise.min_matches, "fewer ratio-test matches: no_match"),
+    SG_OPT("min_inliers", "", true, 4, 10000, o.recognise.min_inliers, "fewer homography inliers: too_few_inliers"),
+    SG_OPT("max_instances", "", true, 1, 32, o.recognise.max_instances, "instances searched for in one image"),
+    SG_OPT("min_side_px", "px", false, 4, 1000, o.recognise.min_side_px, "smallest projected face side"),
+    SG_OPT("max_anisotropy", "", false, 1, 20, o.recognise.max_anisotropy, "longest / shortest projected side"),
+    SG_OPT("min_votes", "", true, 2, 1000, o.recognise.min_votes, "Hough votes of a candidate"),
+    SG_OPT("max_clusters", "", true, 1, 200, o.recognise.max_clusters, "Hough candidates tried"),
+    SG_OPT("hough_position", "", false, 0.05, 2, o.recognise.hough_position, "centre bin / face diagonal"),
+    SG_OPT("hough_log_scale", "", false, 0.1, 4, o.recognise.hough_log_scale, "scale bin (octaves)"),
+    SG_OPT("hough_angle_deg", "deg", false, 1, 180, o.recognise.hough_angle_deg, "rotation bin"),
+    SG_OPT("align_margin", "", false, 0, 0.4, o.align.margin, "face fraction left out at each side in ECC"),
+    SG_OPT("align_roi_margin_px", "px", true, 0, 200, o.align.roi_margin_px, "image margin around the predicted outline"),
+    SG_OPT("align_coarse_iterations", "", true, 0, 200, o.align.coarse_iterations, "ECC iterations at half resolution"),
+    SG_OPT("align_coarse_slack", "", false, 0, 1, o.align.coarse_slack, "half-resolution correlation below min - slack: rejected"),
+    SG_OPT("align_iterations", "", true, 1, 200, o.align.max_iterations, "ECC iterations at full resolution"),
+    SG_OPT("align_epsilon", "", false, 1e-08, 0.1, o.align.epsilon, "ECC stops when the correlation gains less"),
+    SG_OPT("align_blur_px", "px", true, 1, 15, o.align.blur, "ECC's Gaussian pre-filter (odd)"),
+    SG_OPT("min_correlation", "", false, 0, 1, o.align.min_correlation, "ECC correlation of the face; less: *_alignment_failed"),
+    SG_OPT("align_max_shift", "", false, 0.01, 2, o.align.max_shift, "a corner moving farther (x face size): rejected"),
+    SG_OPT("region_half_window", "px", true, 1, 15, o.region.half_window, "region matching window half side"),
+    SG_OPT("region_search_radius_px", "px", false, 0.5, 20, o.region.search_radius, "disparity search around a guess"),
+    SG_OPT("region_min_score", "", false, -1, 1, o.region.min_score, "ZNCC a stereo match needs"),
+    SG_OPT("region_lr_tolerance_px", "px", false, 0, 10, o.region.lr_tolerance, "left-right consistency of a stereo match"),
+    SG_OPT("region_min_texture", "", false, 0, 100, o.region.min_texture, "grey-level std-dev a window needs"),
+    SG_OPT("max_keypoints", "", true, 0, 100000, o.extractor.max_keypoints, "keypoint budget of the scene (0: none)"),
+    SG_OPT("hessian_threshold", "", false, 0, 10000, o.extractor.surf.hessian_threshold, "SURF Hessian threshold of the scene"),
+  };
+  return table;
+}
+#undef SG_OPT
+// clang-format on
+
+const LocateOptionInfo* find_locate_option(const std::string& key) {
+  for (const LocateOptionInfo& i : locate_option_table())
+    if (key == i.key) return &i;
+  return nullptr;
+}
+
+namespace {
+
+std::string number(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
+}  // namespace
+
+void set_locate_option(LocateOptions& options, const std::string& key, double value) {
+  const LocateOptionInfo* i = find_locate_option(key);
+  if (!i) throw std::invalid_argument(key + " is not a locate option");
+  if (i->integer && value != std::floor(value))
+    throw std::invalid_argument(key + " must be a whole number, got " + number(value));
+  if (!(value >= i->lo && value <= i->hi))
+    throw std::invalid_argument(key + " must be in [" + number(i->lo) + ", " + number(i->hi) + "]" +
+                                (*i->unit ? std::string(" ") + i->unit : "") + ", got " +
+                                number(value));
+  i->set(options, value);
+}
+
+void check_locate_options(const LocateOptions& o) {
+  if (!(o.z_min < o.z_max))
+    throw std::invalid_argument("z_min_m must be less than z_max_m, got " + number(o.z_min) +
+                                " and " + number(o.z_max));
+  if (o.align.blur % 2 == 0)
+    throw std::invalid_argument("align_blur_px must be odd, got " + std::to_string(o.align.blur));
+}
+
+}  // namespace sg::locate
