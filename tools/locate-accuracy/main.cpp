@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "calib/calibrate_stereo.hpp"
+#include "locate/locate_option_table.hpp"
 #include "locate/locator.hpp"
 #include "scene_pool.hpp"
 #include "seed_sets.hpp"
@@ -110,6 +111,9 @@ int main(int argc, char** argv) {
   app.add_option("--model-min-px", model_min_px,
                  "the model's reference view: at least this many px across the face's shorter "
                  "side (and 1500 px/m)");
+  std::vector<std::string> kv_options;
+  app.add_option("--option", kv_options,
+                 "KEY=VALUE, any locate option by its cell.yaml key (SI, lengths in metres)");
   app.add_flag("--json", json, "JSON output");
   app.add_flag("--verbose", verbose, "one line per scene on stderr");
   CLI11_PARSE(app, argc, argv);
@@ -129,6 +133,17 @@ int main(int argc, char** argv) {
   }
 
   lo.extractor.surf.hessian_threshold = hessian;
+  try {
+    for (const std::string& kv : kv_options) {
+      const auto eq = kv.find('=');
+      if (eq == std::string::npos) throw std::invalid_argument(kv + ": expected KEY=VALUE");
+      sg::locate::set_locate_option(lo, kv.substr(0, eq), std::stod(kv.substr(eq + 1)));
+    }
+    sg::locate::check_locate_options(lo);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "--option: %s\n", e.what());
+    return 2;
+  }
   std::vector<Method> ms;
   std::stringstream ss(methods);
   for (std::string m; std::getline(ss, m, ',');) ms.push_back(parse_method(m));
