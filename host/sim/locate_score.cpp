@@ -22,7 +22,8 @@ SceneScore score_scene(const locate::LocateResult& result, const sim::SimScene& 
     if (o.workpiece) parts.push_back(&o);
   s.workpieces = static_cast<int>(parts.size());
   std::vector<bool> taken(parts.size(), false);
-  for (const auto& in : result.instances) {
+  for (size_t k = 0; k < result.instances.size(); ++k) {
+    const locate::Instance& in = result.instances[k];
     int best = -1;
     double best_d = match_radius_m;
     for (size_t i = 0; i < parts.size(); ++i) {
@@ -39,6 +40,7 @@ SceneScore score_scene(const locate::LocateResult& result, const sim::SimScene& 
     taken[static_cast<size_t>(best)] = true;
     ++s.detected;
     s.errors.push_back(pose_error(in.T_cam_obj, parts[static_cast<size_t>(best)]->T_cam_obj));
+    s.errors.back().instance = static_cast<int>(k);
   }
   return s;
 }

@@ -12,6 +12,7 @@ namespace sg::sim {
 struct PoseError {
   double position_m = 0;    // |t_est - t_true|
   double rotation_rad = 0;  // angle of R_true^T R_est
+  int instance = -1;        // score_scene: index into LocateResult::instances
 };
 PoseError pose_error(const cv::Affine3d& estimate, const cv::Affine3d& truth);
 

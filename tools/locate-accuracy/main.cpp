@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -35,7 +36,14 @@ struct Tally {
       false_in_scenes = 0;
   double pos_sq = 0, rot_sq = 0, pos_max = 0, rot_max = 0, ms = 0;
   std::map<std::string, int> reasons;
+  std::vector<double> pos_ratio, rot_ratio;  // |error| / |sigma| of each detection
 };
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
 
 Method parse_method(const std::string& s) {
   const auto u = s.find('_');
@@ -225,6 +233,9 @@ int main(int argc, char** argv) {
           t.rot_sq += e.rotation_rad * e.rotation_rad;
           t.pos_max = std::max(t.pos_max, e.position_m);
           t.rot_max = std::max(t.rot_max, e.rotation_rad);
+          const sg::locate::Instance& in = r.instances[static_cast<size_t>(e.instance)];
+          t.pos_ratio.push_back(e.position_m / std::max(1e-12, cv::norm(in.sigma_position)));
+          t.rot_ratio.push_back(e.rotation_rad / std::max(1e-12, cv::norm(in.sigma_rotation)));
         }
         if (is_empty) break;  // an empty scene counts once, in "all"
       }
@@ -284,14 +295,17 @@ int main(int argc, char** argv) {
                        {"false_detections_empty", t.false_in_empty},
                        {"false_detections_with_workpiece", t.false_in_scenes},
                        {"reasons_not_found", t.reasons},
+                       {"median_error_over_sigma_position", median(t.pos_ratio)},
+                       {"median_error_over_sigma_rotation", median(t.rot_ratio)},
                        {"mean_locate_ms", per}});
       } else {
         std::string why;
         for (const auto& [name, count] : t.reasons)
           why += (why.empty() ? "" : ", ") + name + " " + std::to_string(count);
-        std::printf("%-12s %-10s %4d/%-4d %8.1f%% %11.3f %12.3f %8d %9d %8.1f  %s\n",
+        std::printf("%-12s %-10s %4d/%-4d %8.1f%% %11.3f %12.3f %8d %9d %8.1f %5.2f/%-5.2f  %s\n",
                     ms[k].name.c_str(), g.c_str(), t.detected, t.workpieces, rate, pos, rot,
-                    t.false_in_empty, t.false_in_scenes, per, why.c_str());
+                    t.false_in_empty, t.false_in_scenes, per, median(t.pos_ratio),
+                    median(t.rot_ratio), why.c_str());
       }
     }
   if (json) std::cout << out.dump(2) << "\n";
