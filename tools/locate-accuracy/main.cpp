@@ -100,7 +100,8 @@ int main(int argc, char** argv) {
   app.add_option("--supersample", supersample, "renderer rays per pixel side");
   app.add_option("--min-distance", zmin, "camera to workpiece (m)");
   app.add_option("--max-distance", zmax, "camera to workpiece (m)");
-  app.add_option("--methods", methods, "comma list: surf_freak, orb, sift, surf_surf, ...");
+  app.add_option("--methods", methods, "comma list: surf_freak, orb, sift, surf_surf, ...")
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   app.add_option("--ratio", lo.recognise.ratio, "Lowe's ratio test");
   app.add_option("--min-votes", lo.recognise.min_votes, "Hough votes of a candidate");
   app.add_option("--min-inliers", lo.recognise.min_inliers, "homography inliers of an instance");
