@@ -181,6 +181,16 @@ TEST_F(LocateCli, BadFilesGiveOneClearLine) {
       {"--calib " + path("calib.yaml") + " --handeye " + path("handeye.yaml") + " --model " +
            path("model.yaml") + " " + path("nope.png") + " " + path("right.png"),
        "nope.png"},
+      // Locate options by their cell.yaml key: range, unit and name checked.
+      {"--calib " + path("calib.yaml") + " --handeye " + path("handeye.yaml") + " --model " +
+           path("model.yaml") + imgs + " --option ratio=1.5",
+       "--option ratio=1.5: ratio must be in [0.1, 1], got 1.5"},
+      {"--calib " + path("calib.yaml") + " --handeye " + path("handeye.yaml") + " --model " +
+           path("model.yaml") + imgs + " --option same_point_m=3",
+       "same_point_m: length '3'"},
+      {"--calib " + path("calib.yaml") + " --handeye " + path("handeye.yaml") + " --model " +
+           path("model.yaml") + imgs + " --option depth=1m",
+       "depth is not a locate option"},
   };
   for (const auto& c : cases) {
     const auto r = run("locate " + c.args + " --json");
@@ -188,6 +198,11 @@ TEST_F(LocateCli, BadFilesGiveOneClearLine) {
     EXPECT_NE(r.out.find(c.expect), std::string::npos) << r.out;
     EXPECT_LT(std::count(r.out.begin(), r.out.end(), '\n'), 3) << r.out;
   }
+  // --list-options: every key with its default.
+  const auto list = run("locate --list-options", false);
+  EXPECT_EQ(list.status, 0);
+  EXPECT_NE(list.out.find("max_lr_disagreement_px"), std::string::npos) << list.out;
+  EXPECT_NE(list.out.find("z_min_m"), std::string::npos) << list.out;
   const auto bad = run("model create --out " + path("x.yaml") + " --width 9in --height 60mm " +
                        path("left.png"));
   EXPECT_NE(bad.status, 0);
