@@ -55,6 +55,7 @@ const std::vector<LocateOptionInfo>& locate_option_table() {
     SG_OPT("region_min_score", "", false, -1, 1, o.region.min_score, "ZNCC a stereo match needs"),
     SG_OPT("region_lr_tolerance_px", "px", false, 0, 10, o.region.lr_tolerance, "left-right consistency of a stereo match"),
     SG_OPT("region_min_texture", "", false, 0, 100, o.region.min_texture, "grey-level std-dev a window needs"),
+    SG_OPT("lsh_index", "", true, 0, 1, o.lsh_index, "1: k-NN of binary descriptors from an LSH index (approximate)"),
     SG_OPT("max_keypoints", "", true, 0, 100000, o.extractor.max_keypoints, "keypoint budget of the scene (0: none)"),
     SG_OPT("hessian_threshold", "", false, 0, 10000, o.extractor.surf.hessian_threshold, "SURF Hessian threshold of the scene"),
   };

@@ -17,6 +17,7 @@
 
 #include <opencv2/core.hpp>
 #include <opencv2/core/affine.hpp>
+#include <opencv2/features2d.hpp>
 
 #include <optional>
 #include <vector>
@@ -51,9 +52,12 @@ std::vector<cv::Point2f> face_outline(const WorkpieceModel& model, const cv::Mat
 // A 9 x 7 grid over the face's central `fraction` of width and height (face mm).
 std::vector<cv::Point2d> face_grid(const WorkpieceModel& model, double fraction);
 
-// Image keypoint (queryIdx) -> model keypoint (trainIdx) matches passing the ratio test.
+// Image keypoint (queryIdx) -> model keypoint (trainIdx) matches passing the ratio test. With
+// `index` (a matcher trained on the model's descriptors, e.g. LSH for binary ones) the k nearest
+// neighbours come from it instead of a brute-force search.
 std::vector<cv::DMatch> match_to_model(const WorkpieceModel& model, const features::Features& image,
-                                       int norm, const RecogniseOptions& options);
+                                       int norm, const RecogniseOptions& options,
+                                       cv::DescriptorMatcher* index = nullptr);
 
 // Why a candidate (or the whole image) gave no instance, most specific first in the pipeline:
 //   no_match               too few ratio-test matches, or no Hough bin with enough votes

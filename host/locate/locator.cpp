@@ -6,6 +6,7 @@
 #include <future>
 #include <stdexcept>
 
+#include <opencv2/flann.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "stereo/epipolar_filter.hpp"
@@ -69,7 +70,8 @@ struct Locator::Impl {
   stereo::Rectifier rectifier;
   features::Extractor extractor;
   stereo::RegionMatchOptions region;
-  cv::Mat upsampled;  // the resampled left image (reused buffer)
+  cv::Mat upsampled;                     // the resampled left image (reused buffer)
+  cv::Ptr<cv::DescriptorMatcher> index;  // LocateOptions::lsh_index
 
   Impl(WorkpieceModel m, const calib::StereoCalibration& c, const cv::Affine3d& T, LocateOptions o)
       : model(std::move(m)),
@@ -84,6 +86,11 @@ struct Locator::Impl {
     region = opt.region;
     region.min_disparity = std::max(1.0, lim.min_disparity);
     region.max_disparity = lim.max_disparity;
+    if (opt.lsh_index && extractor.norm() == cv::NORM_HAMMING) {
+      index = cv::makePtr<cv::FlannBasedMatcher>(cv::makePtr<cv::flann::LshIndexParams>(12, 20, 2));
+      index->add(std::vector<cv::Mat>{model.descriptors});
+      index->train();
+    }
   }
 };
 
@@ -196,7 +203,7 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv
   res.features = static_cast<int>(f.keypoints.size());
   t0 = Clock::now();
   const std::vector<cv::DMatch> matches =
-      match_to_model(s.model, f, s.extractor.norm(), o.recognise);
+      match_to_model(s.model, f, s.extractor.norm(), o.recognise, s.index.get());
   tm.match = ms_since(t0);
   res.matches = static_cast<int>(matches.size());
   t0 = Clock::now();

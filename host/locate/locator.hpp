@@ -40,6 +40,10 @@ struct LocateOptions {
   double max_fallback_rms_px = 1.0;
   int threads = 1;        // 2: the right image is prepared on a second thread
   double upsample = 1.5;  // left image resampled by this before feature extraction (1: off)
+  // Binary descriptors: the model's k nearest neighbours from an LSH index built once in the
+  // constructor (cv::FlannBasedMatcher, 12 tables, 20-bit keys, multi-probe 2) instead of brute
+  // force. Approximate: off by default.
+  bool lsh_index = false;
 };
 
 struct Instance {

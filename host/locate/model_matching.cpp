@@ -11,7 +11,8 @@
 namespace sg::locate {
 
 std::vector<cv::DMatch> match_to_model(const WorkpieceModel& model, const features::Features& image,
-                                       int norm, const RecogniseOptions& options) {
+                                       int norm, const RecogniseOptions& options,
+                                       cv::DescriptorMatcher* index) {
   std::vector<cv::DMatch> out;
   if (image.descriptors.empty() || model.descriptors.empty()) return out;
   if (image.descriptors.type() != model.descriptors.type() ||
@@ -20,9 +21,13 @@ std::vector<cv::DMatch> match_to_model(const WorkpieceModel& model, const featur
                                 std::string(features::to_string(model.descriptor)) + ")");
   // k nearest neighbours; the ratio test is against the nearest one on ANOTHER face point (the
   // model holds each face point several times, once per simulated view).
-  cv::BFMatcher bf(norm);
   std::vector<std::vector<cv::DMatch>> knn;
-  bf.knnMatch(image.descriptors, model.descriptors, knn, options.knn);
+  if (index) {
+    index->knnMatch(image.descriptors, knn, options.knn);
+  } else {
+    cv::BFMatcher bf(norm);
+    bf.knnMatch(image.descriptors, model.descriptors, knn, options.knn);
+  }
   const double r2 = options.same_point_m * options.same_point_m;
   for (const auto& k : knn) {
     if (k.empty()) continue;

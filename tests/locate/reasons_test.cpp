@@ -118,6 +118,18 @@ TEST(LocateReasons, FallbackFromLeftFaceAndStereoMatches) {
   EXPECT_LT(s.errors[0].rotation_rad * 180 / CV_PI, 1.0);
 }
 
+// The model's neighbours from an LSH index instead of brute force: the same part, as accurate.
+TEST(LocateReasons, LshIndexFindsThePartToo) {
+  LocateOptions o;
+  o.lsh_index = true;
+  const auto r = bench().locate(o);
+  ASSERT_TRUE(r.found) << (r.rejected.empty() ? "" : r.rejected[0]);
+  const auto s = sg::sim::score_scene(r, bench().scene);
+  ASSERT_EQ(s.detected, 1);
+  EXPECT_LT(s.errors[0].position_m, 0.002);
+  EXPECT_LT(s.errors[0].rotation_rad * 180 / CV_PI, 1.0);
+}
+
 TEST(LocateReasons, NotPlanar) {
   LocateOptions o;
   o.max_plane_rms = 1e-7;

@@ -37,7 +37,8 @@ const Scene& scene() {
   return s;
 }
 
-void locate(benchmark::State& state, sg::features::Detector det, sg::features::Descriptor des) {
+void locate(benchmark::State& state, sg::features::Detector det, sg::features::Descriptor des,
+            bool lsh = false) {
   const Scene& s = scene();
   const int threads = static_cast<int>(state.range(0));
   cv::setNumThreads(threads);
@@ -46,6 +47,7 @@ void locate(benchmark::State& state, sg::features::Detector det, sg::features::D
   spec.descriptor = des;
   sg::locate::LocateOptions opt;
   opt.threads = threads;
+  opt.lsh_index = lsh;
   sg::locate::Locator loc(sg::sim::build_sim_model(s.tex, s.part, spec), s.rig,
                           cv::Affine3d::Identity(), opt);
   cv::Rect region;
@@ -85,6 +87,13 @@ void locate(benchmark::State& state, sg::features::Detector det, sg::features::D
 void BM_Locate_SurfFreak(benchmark::State& s) {
   locate(s, sg::features::Detector::surf, sg::features::Descriptor::freak);
 }
+// The same with the model's neighbours from an LSH index (LocateOptions::lsh_index).
+void BM_Locate_SurfFreakLsh(benchmark::State& s) {
+  locate(s, sg::features::Detector::surf, sg::features::Descriptor::freak, true);
+}
+void BM_Locate_OrbLsh(benchmark::State& s) {
+  locate(s, sg::features::Detector::orb, sg::features::Descriptor::orb, true);
+}
 void BM_Locate_Orb(benchmark::State& s) {
   locate(s, sg::features::Detector::orb, sg::features::Descriptor::orb);
 }
@@ -100,7 +109,9 @@ void modes(benchmark::internal::Benchmark* b) {
 }
 
 BENCHMARK(BM_Locate_SurfFreak)->Apply(modes);
+BENCHMARK(BM_Locate_SurfFreakLsh)->Apply(modes);
 BENCHMARK(BM_Locate_Orb)->Apply(modes);
+BENCHMARK(BM_Locate_OrbLsh)->Apply(modes);
 BENCHMARK(BM_Locate_Sift)->Apply(modes);
 
 }  // namespace
