@@ -1,7 +1,7 @@
 # Workpiece model and locate: YAML round trip and bad files, locate on generated scenes against
 # the simulator's ground truth, and the CLI's handling of bad model / calibration / hand-eye files.
 sg_add_gtest(test_locate
-  SOURCES model_test.cpp locate_scenes_test.cpp
+  SOURCES model_test.cpp locate_scenes_test.cpp reasons_test.cpp
   LIBS sg_sim_locate
   LABELS unit)
 
@@ -11,3 +11,16 @@ sg_add_gtest(test_locate_cli
   LIBS sg_sim_locate nlohmann_json::nlohmann_json
   LABELS unit)
 add_dependencies(test_locate_cli stereograsp)
+
+# The `locate:` block of cell.yaml (read by the daemon's config loader).
+sg_add_gtest(test_locate_config
+  SOURCES locate_config_test.cpp
+  LIBS sg_daemon
+  LABELS unit)
+
+# Held-out scenes of the accuracy benchmark's varied pool, and look-alike scenes.
+sg_add_gtest(test_locate_held_out
+  SOURCES held_out_scenes_test.cpp ${PROJECT_SOURCE_DIR}/tools/locate-accuracy/scene_pool.cpp
+  LIBS sg_sim_locate
+  LABELS unit)
+target_include_directories(test_locate_held_out PRIVATE ${PROJECT_SOURCE_DIR}/tools/locate-accuracy)
