@@ -1,0 +1,134 @@
+#include "track/detect.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace sg::track {
+
+namespace sf = sg::features;
+
+cv::Point2f map_point(const cv::Matx33d& H, const cv::Point2f& p) {
+  const cv::Vec3d q = H * cv::Vec3d(p.x, p.y, 1.0);
+  return {static_cast<float>(q[0] / q[2]), static_cast<float>(q[1] / q[2])};
+}
+
+namespace {
+
+// A convex quadrilateral with the corners in the taught order (no fold, no twist).
+bool convex(const std::array<cv::Point2f, 4>& c) {
+  double sign = 0;
+  for (int i = 0; i < 4; ++i) {
+    const cv::Point2f a = c[(i + 1) % 4] - c[i], b = c[(i + 2) % 4] - c[(i + 1) % 4];
+    const double z = static_cast<double>(a.x) * b.y - static_cast<double>(a.y) * b.x;
+    if (z == 0) return false;
+    if (sign == 0) sign = z;
+    if ((z > 0) != (sign > 0)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+TargetDetector::TargetDetector(Target target, const DetectOptions& options)
+    : target_(std::move(target)),
+      options_(options),
+      extractor_(make_target_extractor(target_, options.extractor)),
+      index_(target_.descriptors, options.index) {
+  min_side_ =
+      target_.detector == sf::Detector::surf ? sf::surf_min_image_side(options.extractor.surf) : 16;
+}
+
+Detection TargetDetector::detect(const cv::Mat& frame, cv::Rect region, int level) {
+  if (frame.empty()) throw std::invalid_argument("empty frame");
+  if (level < 0 || level > 4) throw std::invalid_argument("pyramid level must be 0..4");
+  const cv::Rect all(0, 0, frame.cols, frame.rows);
+  region = region.area() == 0 ? all : (region & all);
+  Detection d;
+  const double f = std::ldexp(1.0, level);  // frame pixels per searched pixel
+  const int side = static_cast<int>(std::ceil(min_side_ * f));
+  if (region.width < side || region.height < side) {
+    d.why = "region too small for the detector";
+    return d;
+  }
+  cv::Mat roi = frame(region), grey;
+  if (roi.channels() == 3)
+    cv::cvtColor(roi, grey, cv::COLOR_BGR2GRAY);
+  else
+    grey = roi;
+  if (level > 0) {
+    cv::Mat small;
+    cv::resize(grey, small, cv::Size(), 1.0 / f, 1.0 / f, cv::INTER_AREA);
+    grey = small;
+  }
+  sf::Features feats;
+  try {
+    feats = extractor_.extract(grey);
+  } catch (const std::invalid_argument& e) {
+    d.why = e.what();
+    return d;
+  }
+  d.keypoints = static_cast<int>(feats.keypoints.size());
+  if (feats.keypoints.empty()) {
+    d.why = "no features in the region";
+    return d;
+  }
+  const std::vector<cv::DMatch> matches = index_.match(feats.descriptors);
+  d.matches = static_cast<int>(matches.size());
+  const int needed = std::max(options_.min_inliers, options_.model == sf::Model::affine ? 3 : 4);
+  if (d.matches < needed) {
+    d.why = "too few matches (" + std::to_string(d.matches) + ")";
+    return d;
+  }
+  std::vector<cv::Point2f> p_target, p_frame;
+  p_target.reserve(matches.size());
+  p_frame.reserve(matches.size());
+  const cv::Point2f offset(static_cast<float>(region.x), static_cast<float>(region.y));
+  const float ff = static_cast<float>(f);
+  for (const cv::DMatch& m : matches) {
+    p_target.push_back(target_.keypoints[m.trainIdx].pt);
+    const cv::Point2f q = feats.keypoints[m.queryIdx].pt;
+    // Pixel centres of an area-resampled image: x_full = (x + 0.5) f - 0.5.
+    p_frame.push_back(cv::Point2f((q.x + 0.5f) * ff - 0.5f, (q.y + 0.5f) * ff - 0.5f) + offset);
+  }
+  sf::RobustOptions ro;
+  ro.threshold_px = options_.inlier_px * f;
+  const sf::ModelFit fit = sf::fit_model(p_target, p_frame, options_.model, ro);
+  d.inliers = fit.ok ? fit.inliers : 0;
+  if (!fit.ok || d.inliers < options_.min_inliers) {
+    d.why = "too few inliers (" + std::to_string(d.inliers) + " of " + std::to_string(d.matches) +
+            " matches, need " + std::to_string(options_.min_inliers) + ")";
+    return d;
+  }
+  const double ratio = static_cast<double>(d.inliers) / d.matches;
+  if (ratio < options_.min_inlier_ratio) {
+    d.why = "inlier ratio " + std::to_string(ratio) + " too low";
+    return d;
+  }
+  d.H = fit.H;
+  for (int i = 0; i < 4; ++i) d.corners[i] = map_point(fit.H, target_.corners[i]);
+  d.centre = map_point(fit.H, target_.centre);
+  const cv::Matx22d A(fit.H(0, 0), fit.H(0, 1), fit.H(1, 0), fit.H(1, 1));
+  cv::Vec2d sv;
+  cv::SVD::compute(A, sv, cv::SVD::NO_UV);
+  d.scale = std::sqrt(std::abs(cv::determinant(A)));
+  if (!convex(d.corners) || cv::determinant(A) <= 0) {
+    d.why = "the mapped target folds";
+    return d;
+  }
+  if (d.scale < options_.min_scale || d.scale > options_.max_scale) {
+    d.why = "implausible scale " + std::to_string(d.scale);
+    return d;
+  }
+  if (sv[1] <= 0 || sv[0] / sv[1] > options_.max_anisotropy) {
+    d.why = "implausible shear";
+    return d;
+  }
+  d.found = true;
+  d.confidence = ratio * std::min(1.0, d.inliers / (3.0 * options_.min_inliers));
+  return d;
+}
+
+}  // namespace sg::track

@@ -1,0 +1,122 @@
+#include "track/target.hpp"
+
+#include <opencv2/core/persistence.hpp>
+
+#include <filesystem>
+
+namespace sg::track {
+
+namespace sf = sg::features;
+
+namespace {
+
+std::string rect_text(const cv::Rect& r) {
+  return std::to_string(r.x) + "," + std::to_string(r.y) + "," + std::to_string(r.width) + "," +
+         std::to_string(r.height);
+}
+
+}  // namespace
+
+Target teach(const cv::Mat& image, const cv::Rect& crop, const TeachOptions& options) {
+  if (image.empty()) throw TeachError("empty image");
+  if (crop.width <= 0 || crop.height <= 0)
+    throw TeachError("crop " + rect_text(crop) + " is empty");
+  if ((crop & cv::Rect(0, 0, image.cols, image.rows)) != crop)
+    throw TeachError("crop " + rect_text(crop) + " is not inside the " +
+                     std::to_string(image.cols) + "x" + std::to_string(image.rows) + " image");
+  const int min_side =
+      options.detector == sf::Detector::surf ? sf::surf_min_image_side(options.extractor.surf) : 16;
+  if (crop.width < min_side || crop.height < min_side)
+    throw TeachError("crop " + rect_text(crop) + " is smaller than the " +
+                     std::to_string(min_side) + " px the " + sf::to_string(options.detector) +
+                     " detector needs");
+
+  sf::Extractor ex = sf::make_extractor(options.detector, options.descriptor, options.extractor);
+  sf::Features f = ex.extract(image(crop).clone());
+  const int n = static_cast<int>(f.keypoints.size());
+  if (n < options.min_features)
+    throw TeachError("crop " + rect_text(crop) + " has " + std::to_string(n) +
+                     " features, needs at least " + std::to_string(options.min_features));
+
+  Target t;
+  t.detector = options.detector;
+  t.descriptor = options.descriptor;
+  t.image_size = image.size();
+  t.crop = crop;
+  // OpenCV's pixel coordinates: integers at pixel centres, so the crop's outer edges lie half
+  // a pixel outside its first and last pixels, and its centre is x + (w - 1) / 2.
+  const float x0 = crop.x - 0.5f, y0 = crop.y - 0.5f;
+  const float x1 = crop.x + crop.width - 0.5f, y1 = crop.y + crop.height - 0.5f;
+  t.corners = {cv::Point2f(x0, y0), cv::Point2f(x1, y0), cv::Point2f(x1, y1), cv::Point2f(x0, y1)};
+  t.centre = cv::Point2f(0.5f * (x0 + x1), 0.5f * (y0 + y1));
+  const cv::Point2f origin(static_cast<float>(crop.x), static_cast<float>(crop.y));
+  for (cv::KeyPoint& k : f.keypoints) k.pt += origin;
+  t.keypoints = std::move(f.keypoints);
+  t.descriptors = f.descriptors;
+  return t;
+}
+
+sf::Extractor make_target_extractor(const Target& target, const sf::ExtractorOptions& options) {
+  return sf::make_extractor(target.detector, target.descriptor, options);
+}
+
+void save_target(const Target& t, const std::string& path) {
+  cv::FileStorage fs;
+  try {
+    fs.open(path, cv::FileStorage::WRITE);
+  } catch (const cv::Exception&) {
+  }
+  if (!fs.isOpened()) throw std::runtime_error("cannot write target file " + path);
+  fs << "detector" << sf::to_string(t.detector);
+  fs << "descriptor" << sf::to_string(t.descriptor);
+  fs << "image_size" << t.image_size;
+  fs << "crop" << t.crop;
+  fs << "corners" << std::vector<cv::Point2f>(t.corners.begin(), t.corners.end());
+  fs << "centre" << t.centre;
+  cv::write(fs, "keypoints", t.keypoints);
+  fs << "descriptors" << t.descriptors;
+}
+
+Target load_target(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw std::runtime_error("target file not found: " + path);
+  cv::FileStorage fs;
+  try {
+    fs.open(path, cv::FileStorage::READ);
+  } catch (const cv::Exception&) {
+  }
+  if (!fs.isOpened()) throw std::runtime_error("target file " + path + " is not readable YAML");
+  auto need = [&](const char* key) {
+    cv::FileNode n = fs[key];
+    if (n.empty()) throw std::runtime_error("target file " + path + ": missing '" + key + "'");
+    return n;
+  };
+  Target t;
+  try {
+    const std::string det = need("detector").string(), desc = need("descriptor").string();
+    const auto d = sf::parse_detector(det);
+    const auto e = sf::parse_descriptor(desc);
+    if (!d) throw std::runtime_error("target file " + path + ": unknown detector '" + det + "'");
+    if (!e) throw std::runtime_error("target file " + path + ": unknown descriptor '" + desc + "'");
+    t.detector = *d;
+    t.descriptor = *e;
+    need("image_size") >> t.image_size;
+    need("crop") >> t.crop;
+    std::vector<cv::Point2f> c;
+    need("corners") >> c;
+    if (c.size() != 4)
+      throw std::runtime_error("target file " + path + ": 'corners' needs 4 points");
+    std::copy(c.begin(), c.end(), t.corners.begin());
+    need("centre") >> t.centre;
+    cv::read(need("keypoints"), t.keypoints);
+    need("descriptors") >> t.descriptors;
+  } catch (const cv::Exception& ex) {
+    throw std::runtime_error("target file " + path + ": malformed (" + ex.err + ")");
+  }
+  if (t.keypoints.empty() || t.descriptors.rows != static_cast<int>(t.keypoints.size()))
+    throw std::runtime_error("target file " + path + ": " + std::to_string(t.keypoints.size()) +
+                             " keypoints but " + std::to_string(t.descriptors.rows) +
+                             " descriptor rows");
+  return t;
+}
+
+}  // namespace sg::track

@@ -1,0 +1,22 @@
+# test_track: the taught target, detection on real photos (Oxford graf/boat with their
+# ground-truth homographies), tracking a generated sequence, pixels to angles and the camera
+# calibration, track-eval, the CLI and the closed loop against station-emu.
+# One executable; the labels come from the suite names:
+#   Emu*, Cli*   integration (a process or a pseudo-terminal)
+#   everything else  unit
+if(NOT TARGET sg_track)
+  return()
+endif()
+add_executable(test_track
+  target_test.cpp
+  detect_test.cpp
+  tracker_test.cpp)
+target_link_libraries(test_track PRIVATE sg_test_common sg_track)
+sg_warnings(test_track)
+if(CMAKE_CROSSCOMPILING)
+  set(_mode DISCOVERY_MODE PRE_TEST)
+endif()
+gtest_discover_tests(test_track ${_mode} TEST_FILTER "-Emu*:Cli*"
+  DISCOVERY_TIMEOUT 240 PROPERTIES LABELS "unit" TIMEOUT 120)
+gtest_discover_tests(test_track ${_mode} TEST_FILTER "Emu*:Cli*"
+  DISCOVERY_TIMEOUT 240 PROPERTIES LABELS "integration" TIMEOUT 120)
