@@ -10,8 +10,16 @@ endif()
 add_executable(test_track
   target_test.cpp
   detect_test.cpp
-  tracker_test.cpp)
-target_link_libraries(test_track PRIVATE sg_test_common sg_track)
+  tracker_test.cpp
+  cli_test.cpp)
+find_package(nlohmann_json 3.10 REQUIRED)
+target_link_libraries(test_track PRIVATE sg_test_common sg_track nlohmann_json::nlohmann_json)
+# The station tests' fixture: station-emu on a pty, the CLI runner.
+target_include_directories(test_track PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../station)
+if(TARGET station-emu)
+  add_dependencies(test_track station-emu)
+endif()
+add_dependencies(test_track stereograsp)
 sg_warnings(test_track)
 if(CMAKE_CROSSCOMPILING)
   set(_mode DISCOVERY_MODE PRE_TEST)
