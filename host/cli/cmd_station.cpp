@@ -1,28 +1,35 @@
 // stereograsp station --port PATH [--baud N] [--json] SUBCOMMAND: a robotic total station over
 // GeoCOM (host/station). Subcommands: info, angles, point HZ V, measure [--station FILE],
-// move --hz-speed R --v-speed R, stop. Angles are radians unless a unit is spelled ("100gon",
-// "90deg", "1.2rad"); speeds rad/s unless spelled ("5deg/s", "10gon/s").
+// move --hz-speed R --v-speed R, stop, calibrate-camera --target T.yaml --camera-socket S -o F.
+// Angles are radians unless a unit is spelled ("100gon", "90deg", "1.2rad"); speeds rad/s unless
+// spelled ("5deg/s", "10gon/s").
 //
 // Exit status: 0 GRC_OK; 1 an error code, a timeout or a link failure (one line, e.g.
 // "AUT_MakePositioning: GRC_IVPARAM (2): invalid parameter"); 2 bad arguments (nothing sent);
 // 3 the result was printed but the instrument returned a warning (named on stderr).
 #include <nlohmann/json.hpp>
+#include <opencv2/calib3d.hpp>
 
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "angle_arg.hpp"
 #include "command.hpp"
+#include "station/camera_client.hpp"
 #include "station/polar.hpp"
 #include "station/return_codes.hpp"
 #include "station/station_error.hpp"
 #include "station/station_pose.hpp"
 #include "station/total_station.hpp"
+#include "track/camera_calibration.hpp"
+#include "track/camera_config.hpp"
+#include "track/target.hpp"
 
 namespace {
 
@@ -33,9 +40,10 @@ struct StationOptions {
   std::string port;
   int baud = 115200;
   bool json = false;
-  std::string hz, v;              // point
-  std::string hz_speed, v_speed;  // move
-  std::string station_file;       // measure
+  std::string hz, v;                                    // point
+  std::string hz_speed, v_speed;                        // move
+  std::string station_file;                             // measure
+  std::string target, out, camera_socket, camera_file;  // calibrate-camera
 };
 
 double parse_unit_value(const std::string& text, const char* what, bool per_second) {
@@ -74,6 +82,79 @@ void print_angles(Printer& p, const st::Angles& a) {
         fmt("hz %.9f rad\nv  %.9f rad\n", a.hz, a.v) + fmt("   (%.5f gon, %.5f gon)\n",
                                                            a.hz * 200 / std::numbers::pi,
                                                            a.v * 200 / std::numbers::pi));
+}
+
+// Turns the telescope (aimed at the taught target) over a grid, tracks the target in each frame
+// and fits i, k_h, k_v (eqs. 7-8) and the exact camera model (host/track/camera_calibration.hpp).
+void calibrate_camera(const StationOptions& o, st::TotalStation& ts) {
+  namespace tr = sg::track;
+  tr::CameraConfig cfg;
+  cfg.exact = tr::camera_from_fov({640, 480}, 15.5 * std::numbers::pi / 180,
+                                  11.7 * std::numbers::pi / 180, {0, -0.045, 0});  // TS16
+  std::optional<tr::Tracker> tracker;
+  try {
+    if (!o.camera_file.empty()) cfg = tr::load_camera_config(o.camera_file);
+    if (!o.camera_socket.empty()) cfg.socket = o.camera_socket;
+    tracker.emplace(tr::load_target(o.target));
+  } catch (const std::runtime_error& e) {
+    throw Failure(e.what(), 2);
+  }
+  if (cfg.socket.empty())
+    throw Failure("--camera-socket (or a --camera file naming one) is required", 2);
+  tr::RotationSamples s;
+  try {
+    st::CameraClient cam(cfg.socket);
+    s = tr::measure_rotations(ts, cam, *tracker);
+  } catch (const st::StationError&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    throw Failure(e.what(), 1);
+  }
+  cfg.image_size = s.image_size;
+  if (cfg.exact) cfg.exact->image_size = s.image_size;
+  const cv::Point2d centre(0.5 * (s.image_size.width - 1), 0.5 * (s.image_size.height - 1));
+  tr::LinearFit lin;
+  std::optional<tr::ExactFit> ex;
+  try {
+    lin = tr::fit_linear(s, centre);
+    if (cfg.exact) ex = tr::fit_exact(s, *cfg.exact);
+  } catch (const std::invalid_argument& e) {
+    throw Failure(
+        std::string(e.what()) + " (" + std::to_string(s.missed) + " pointings without the target)",
+        1);
+  }
+  cfg.linear = lin.model;
+  if (ex) cfg.exact = ex->model;
+  try {
+    tr::save_camera_config(o.out, cfg, &lin, ex ? &*ex : nullptr, s.s0);
+  } catch (const std::runtime_error& e) {
+    throw Failure(e.what(), 1);
+  }
+  nlohmann::json j{{"samples", s.samples.size()},
+                   {"missed", s.missed},
+                   {"distance_m", s.s0},
+                   {"i_rad_per_px", lin.model.rad_per_px},
+                   {"i_px_per_rad", lin.model.px_per_rad()},
+                   {"k_h_px", lin.model.k_h},
+                   {"k_v_px", lin.model.k_v},
+                   {"sigma_i_rad_per_px", lin.sigma_rad_per_px},
+                   {"sigma_k_h_px", lin.sigma_k_h},
+                   {"sigma_k_v_px", lin.sigma_k_v},
+                   {"linear_rms_px", lin.rms_px},
+                   {"linear_max_px", lin.max_px},
+                   {"out", o.out}};
+  if (ex) {
+    cv::Vec3d r;
+    cv::Rodrigues(ex->model.R_tel_cam, r);
+    j["exact"] = {{"fx_px", ex->model.K(0, 0)},
+                  {"fy_px", ex->model.K(1, 1)},
+                  {"k1", ex->model.D[0]},
+                  {"rotation_rad", {r[0], r[1], r[2]}},
+                  {"offset_m", {ex->model.offset[0], ex->model.offset[1], ex->model.offset[2]}},
+                  {"rms_px", ex->rms_px},
+                  {"max_px", ex->max_px}};
+  }
+  std::cout << (o.json ? j.dump() : j.dump(2)) << "\n";
 }
 
 void run(const StationOptions& o, CLI::App& c) {
@@ -154,6 +235,8 @@ void run(const StationOptions& o, CLI::App& c) {
       p.note("MOT_SetVelocity", ts.set_velocity(hz_speed, v_speed));
       p.out({{"hz_speed", hz_speed}, {"v_speed", v_speed}},
             fmt("turning at hz %.6f rad/s, v %.6f rad/s ('stop' ends it)\n", hz_speed, v_speed));
+    } else if (c.got_subcommand("calibrate-camera")) {
+      calibrate_camera(o, ts);
     } else if (c.got_subcommand("stop")) {
       p.note("MOT_StopController", ts.stop_controller(st::StopMode::normal));
       const auto a = ts.get_angle5();
@@ -195,6 +278,14 @@ void add_station(CLI::App& app) {
   move->add_option("--v-speed", o->v_speed, "rad/s (or deg/s, gon/s), |speed| <= 0.79 rad/s")
       ->required();
   c->add_subcommand("stop", "stop turning (MOT_StopController) and print where");
+  CLI::App* cal = c->add_subcommand(
+      "calibrate-camera", "fit i, k_h, k_v and the exact camera model from motorised rotations");
+  cal->add_option("--target", o->target, "taught target file; the telescope aims at it")
+      ->required();
+  cal->add_option("-o,--out", o->out, "camera file to write (YAML)")->required();
+  cal->add_option("--camera-socket", o->camera_socket, "the camera's socket (station-emu)");
+  cal->add_option("--camera", o->camera_file,
+                  "camera file: socket and the nominal model to start from");
   c->callback([o, c] { run(*o, *c); });
 }
 

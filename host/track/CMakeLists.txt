@@ -7,5 +7,8 @@ sg_host_library(sg_track
   target_index.cpp
   detect.cpp
   motion_predictor.cpp
-  tracker.cpp)
+  tracker.cpp
+  pixel_angles.cpp
+  camera_calibration.cpp
+  camera_config.cpp)
 target_link_libraries(sg_track PUBLIC sg_features sg_station ${OpenCV_LIBS} Eigen3::Eigen)

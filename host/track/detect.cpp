@@ -43,7 +43,7 @@ TargetDetector::TargetDetector(Target target, const DetectOptions& options)
 
 Detection TargetDetector::detect(const cv::Mat& frame, cv::Rect region, int level) {
   if (frame.empty()) throw std::invalid_argument("empty frame");
-  if (level < 0 || level > 4) throw std::invalid_argument("pyramid level must be 0..4");
+  if (level < -4 || level > 4) throw std::invalid_argument("pyramid level must be -4..4");
   const cv::Rect all(0, 0, frame.cols, frame.rows);
   region = region.area() == 0 ? all : (region & all);
   Detection d;
@@ -58,10 +58,11 @@ Detection TargetDetector::detect(const cv::Mat& frame, cv::Rect region, int leve
     cv::cvtColor(roi, grey, cv::COLOR_BGR2GRAY);
   else
     grey = roi;
-  if (level > 0) {
-    cv::Mat small;
-    cv::resize(grey, small, cv::Size(), 1.0 / f, 1.0 / f, cv::INTER_AREA);
-    grey = small;
+  if (level != 0) {
+    cv::Mat resampled;
+    cv::resize(grey, resampled, cv::Size(), 1.0 / f, 1.0 / f,
+               level > 0 ? cv::INTER_AREA : cv::INTER_LINEAR);
+    grey = resampled;
   }
   sf::Features feats;
   try {
@@ -90,7 +91,7 @@ Detection TargetDetector::detect(const cv::Mat& frame, cv::Rect region, int leve
   for (const cv::DMatch& m : matches) {
     p_target.push_back(target_.keypoints[m.trainIdx].pt);
     const cv::Point2f q = feats.keypoints[m.queryIdx].pt;
-    // Pixel centres of an area-resampled image: x_full = (x + 0.5) f - 0.5.
+    // Pixel centres of a centre-aligned resampled image: x_full = (x + 0.5) f - 0.5.
     p_frame.push_back(cv::Point2f((q.x + 0.5f) * ff - 0.5f, (q.y + 0.5f) * ff - 0.5f) + offset);
   }
   sf::RobustOptions ro;

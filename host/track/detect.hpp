@@ -58,8 +58,8 @@ class TargetDetector {
   explicit TargetDetector(Target target, const DetectOptions& options = {});
 
   // Searches `region` of the frame (an empty rect: the whole frame; clipped to the frame),
-  // resampled by 2^-level (level 0: full resolution). Throws std::invalid_argument for an
-  // empty frame.
+  // resampled by 2^-level (level 0: full resolution, 1: half, -1: twice). Throws
+  // std::invalid_argument for an empty frame or a level outside -4..4.
   Detection detect(const cv::Mat& frame, cv::Rect region = {}, int level = 0);
 
   const Target& target() const { return target_; }

@@ -2,6 +2,9 @@
 
 #include <opencv2/core/persistence.hpp>
 
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
 #include <filesystem>
 
 namespace sg::track {
@@ -31,8 +34,24 @@ Target teach(const cv::Mat& image, const cv::Rect& crop, const TeachOptions& opt
                      std::to_string(min_side) + " px the " + sf::to_string(options.detector) +
                      " detector needs");
 
-  sf::Extractor ex = sf::make_extractor(options.detector, options.descriptor, options.extractor);
-  sf::Features f = ex.extract(image(crop).clone());
+  int levels = 0;
+  while (std::min(crop.width, crop.height) * (1 << levels) < options.min_side_px &&
+         levels < options.max_upsample_levels)
+    ++levels;
+  cv::Mat patch = image(crop).clone();
+  if (levels > 0) cv::resize(patch, patch, cv::Size(), 1 << levels, 1 << levels, cv::INTER_LINEAR);
+  sf::Features f;
+  float threshold = options.extractor.surf.hessian_threshold;
+  std::vector<float> thresholds = options.hessian_thresholds;
+  if (options.detector != sf::Detector::surf || thresholds.empty()) thresholds = {threshold};
+  for (const float th : thresholds) {
+    sf::ExtractorOptions eo = options.extractor;
+    eo.surf.hessian_threshold = th;
+    sf::Extractor ex = sf::make_extractor(options.detector, options.descriptor, eo);
+    f = ex.extract(patch);
+    threshold = th;
+    if (static_cast<int>(f.keypoints.size()) >= options.min_features) break;
+  }
   const int n = static_cast<int>(f.keypoints.size());
   if (n < options.min_features)
     throw TeachError("crop " + rect_text(crop) + " has " + std::to_string(n) +
@@ -49,15 +68,24 @@ Target teach(const cv::Mat& image, const cv::Rect& crop, const TeachOptions& opt
   const float x1 = crop.x + crop.width - 0.5f, y1 = crop.y + crop.height - 0.5f;
   t.corners = {cv::Point2f(x0, y0), cv::Point2f(x1, y0), cv::Point2f(x1, y1), cv::Point2f(x0, y1)};
   t.centre = cv::Point2f(0.5f * (x0 + x1), 0.5f * (y0 + y1));
+  // Back to photo pixels: x = (x_up + 0.5) / 2^levels - 0.5 (centre-aligned resampling).
   const cv::Point2f origin(static_cast<float>(crop.x), static_cast<float>(crop.y));
-  for (cv::KeyPoint& k : f.keypoints) k.pt += origin;
+  const float u = static_cast<float>(1 << levels);
+  for (cv::KeyPoint& k : f.keypoints) {
+    k.pt = cv::Point2f((k.pt.x + 0.5f) / u - 0.5f, (k.pt.y + 0.5f) / u - 0.5f) + origin;
+    k.size /= u;
+  }
+  t.level = -levels;
+  t.hessian_threshold = threshold;
   t.keypoints = std::move(f.keypoints);
   t.descriptors = f.descriptors;
   return t;
 }
 
 sf::Extractor make_target_extractor(const Target& target, const sf::ExtractorOptions& options) {
-  return sf::make_extractor(target.detector, target.descriptor, options);
+  sf::ExtractorOptions o = options;
+  o.surf.hessian_threshold = target.hessian_threshold;
+  return sf::make_extractor(target.detector, target.descriptor, o);
 }
 
 void save_target(const Target& t, const std::string& path) {
@@ -73,6 +101,8 @@ void save_target(const Target& t, const std::string& path) {
   fs << "crop" << t.crop;
   fs << "corners" << std::vector<cv::Point2f>(t.corners.begin(), t.corners.end());
   fs << "centre" << t.centre;
+  fs << "level" << t.level;
+  fs << "hessian_threshold" << t.hessian_threshold;
   cv::write(fs, "keypoints", t.keypoints);
   fs << "descriptors" << t.descriptors;
 }
@@ -107,6 +137,11 @@ Target load_target(const std::string& path) {
       throw std::runtime_error("target file " + path + ": 'corners' needs 4 points");
     std::copy(c.begin(), c.end(), t.corners.begin());
     need("centre") >> t.centre;
+    if (!fs["level"].empty()) t.level = static_cast<int>(fs["level"]);
+    if (!fs["hessian_threshold"].empty())
+      t.hessian_threshold = static_cast<float>(fs["hessian_threshold"]);
+    if (t.level < -4 || t.level > 0)
+      throw std::runtime_error("target file " + path + ": 'level' must be in -4..0");
     cv::read(need("keypoints"), t.keypoints);
     need("descriptors") >> t.descriptors;
   } catch (const cv::Exception& ex) {

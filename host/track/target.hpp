@@ -32,12 +32,23 @@ struct Target {
   cv::Point2f centre;                  // the point to aim at (photo pixels)
   std::vector<cv::KeyPoint> keypoints;
   cv::Mat descriptors;  // one row per keypoint
+  // The pyramid level the features were taken at: 0 the photo's resolution, -1 twice it,
+  // -2 four times (a small crop is enlarged until its smaller side has min_side_px). A frame
+  // is searched at the level where the target has about this resolution.
+  int level = 0;
+  // SURF's det(H) threshold the features were taken with (detection uses the same).
+  float hessian_threshold = 40.f;
 };
 
 struct TeachOptions {
   features::Detector detector = features::Detector::surf;
   features::Descriptor descriptor = features::Descriptor::freak;
   int min_features = 20;  // fewer in the crop: TeachError
+  int min_side_px = 128;  // enlarge a smaller crop (by 2 or 4) before extracting
+  int max_upsample_levels = 2;
+  // SURF thresholds tried in turn until the crop has min_features (a small or soft target
+  // needs a lower one than the detector's default).
+  std::vector<float> hessian_thresholds{40.f, 20.f, 10.f, 5.f};
   features::ExtractorOptions extractor;
 };
 
@@ -52,7 +63,7 @@ class TeachError : public std::runtime_error {
 // descriptors), with its corners and centre.
 Target teach(const cv::Mat& image, const cv::Rect& crop, const TeachOptions& options = {});
 
-// The extractor a target was taught with (the same options as teach's defaults).
+// The extractor a target was taught with (`options` with the target's SURF threshold).
 features::Extractor make_target_extractor(const Target& target,
                                           const features::ExtractorOptions& options = {});
 

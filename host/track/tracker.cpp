@@ -30,9 +30,10 @@ void Tracker::reset() {
 }
 
 int Tracker::level_for_scale(double scale) const {
-  // The level where the target has at least its taught size.
-  int level = scale > 1 ? static_cast<int>(std::floor(std::log2(scale))) : 0;
-  return std::clamp(level, 0, options_.max_level);
+  // The level where the target has at least the resolution it was taught at.
+  const int taught = detector_.target().level;
+  const int level = taught + (scale > 1 ? static_cast<int>(std::floor(std::log2(scale))) : 0);
+  return std::clamp(level, std::min(taught, 0), options_.max_level);
 }
 
 cv::Rect Tracker::region_around(const cv::Point2f& c, const cv::Point2f& h, const cv::Point2f& s,
@@ -61,9 +62,9 @@ Detection Tracker::redetect(const cv::Mat& frame, cv::Rect& region, int& level) 
       if (fine.found) return fine;
     }
   }
-  level = 0;
+  level = level_for_scale(last_scale_);
   region = cv::Rect(0, 0, frame.cols, frame.rows);
-  return detector_.detect(frame, region, 0);
+  return detector_.detect(frame, region, level);
 }
 
 TrackResult Tracker::step(const cv::Mat& frame, double t) {

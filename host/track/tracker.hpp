@@ -3,8 +3,9 @@
 //   1. predict the centre at the frame's time (MotionPredictor, constant velocity) and search
 //      a region around it, as large as the target's last extent plus the prediction's
 //      uncertainty;
-//   2. when the target appears larger than taught, search that region on a coarser level of
-//      the image pyramid (2^-level), where it has about its taught size;
+//   2. search that region on the level of the image pyramid (2^-level) where the target has
+//      about the resolution it was taught at: coarser when it appears larger than taught,
+//      enlarged (negative levels) when it was taught enlarged because it is small;
 //   3. when it is lost (the first frame, or the region failed), re-detect over the whole
 //      frame coarse-to-fine (the paper's sec. 2.1): first at half resolution, then at the
 //      right level in the region around the coarse find; at full resolution if the coarse

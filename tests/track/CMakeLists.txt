@@ -11,7 +11,10 @@ add_executable(test_track
   target_test.cpp
   detect_test.cpp
   tracker_test.cpp
-  cli_test.cpp)
+  pixel_angles_test.cpp
+  calibration_test.cpp
+  cli_test.cpp
+  emu_test.cpp)
 find_package(nlohmann_json 3.10 REQUIRED)
 target_link_libraries(test_track PRIVATE sg_test_common sg_track nlohmann_json::nlohmann_json)
 # The station tests' fixture: station-emu on a pty, the CLI runner.
