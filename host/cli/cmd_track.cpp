@@ -15,6 +15,8 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iostream>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -23,8 +25,13 @@
 
 #include "command.hpp"
 #include "image_list.hpp"
+#include "station/camera_client.hpp"
+#include "station/station_error.hpp"
+#include "station/total_station.hpp"
+#include "track/camera_config.hpp"
 #include "track/target.hpp"
 #include "track/tracker.hpp"
+#include "track/tracking_loop.hpp"
 
 namespace {
 
@@ -39,6 +46,10 @@ struct TrackArgs {
   std::string target, input, model = "affine";
   double fps = 30;
   bool json = false;
+  // run
+  std::string station, camera, log;
+  int baud = 115200, frames = 0;
+  double duration_s = 10, max_speed = 0.5;
 };
 
 cv::Rect parse_crop(const std::string& s) {
@@ -279,6 +290,60 @@ void video(const TrackArgs& a) {
   }
 }
 
+void run_loop(const TrackArgs& a) {
+  if (!(a.duration_s > 0)) throw Failure("--duration must be > 0 s", 2);
+  if (!(a.max_speed > 0 && a.max_speed <= sg::station::kMaxVelocity))
+    throw Failure("--max-speed must be in (0, 0.79] rad/s", 2);
+  st::Target target;
+  st::CameraConfig cam_cfg;
+  try {
+    target = st::load_target(a.target);
+    cam_cfg = st::load_camera_config(a.camera);
+  } catch (const std::runtime_error& e) {
+    throw Failure(e.what(), 2);
+  }
+  if (cam_cfg.socket.empty()) throw Failure("camera file " + a.camera + " names no socket", 2);
+  std::ofstream log(a.log);
+  if (!log) throw Failure("cannot write log " + a.log, 2);
+  log << st::log_header() << "\n";
+  st::LoopResult r;
+  try {
+    sg::station::ClientOptions co;
+    co.baud = a.baud;
+    sg::station::TotalStation ts(a.station, co);
+    sg::station::CameraClient cam(cam_cfg.socket);
+    st::Tracker tracker(std::move(target));
+    st::LoopOptions lo;
+    lo.duration_s = a.duration_s;
+    lo.max_frames = a.frames;
+    lo.max_speed = a.max_speed;
+    r = st::run_tracking_loop(
+        ts, cam, tracker, cam_cfg, lo,
+        [&](const st::LogRow& row) { log << st::log_line(row) << "\n"; },
+        [&](const std::string& e) { std::fprintf(stderr, "track run: %s\n", e.c_str()); });
+  } catch (const sg::station::StationError& e) {
+    throw Failure(e.what(), 1);
+  }
+  log.close();
+  const nlohmann::json j{
+      {"frames", r.frames},
+      {"found", r.found},
+      {"lost_events", r.lost_events},
+      {"jumps", r.jumps},
+      {"distances", r.distances},
+      {"duration_s", r.duration_s},
+      {"rate_hz", r.rate_hz},
+      {"log", a.log},
+      {"error", r.error.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.error)}};
+  if (a.json)
+    std::printf("%s\n", j.dump(2).c_str());
+  else
+    std::printf(
+        "%d frames in %.1f s (%.1f Hz), target found in %d, lost %d times, %d distances -> %s\n",
+        r.frames, r.duration_s, r.rate_hz, r.found, r.lost_events, r.distances, a.log.c_str());
+  if (!r.error.empty()) throw Failure(r.error + " (log closed: " + a.log + ")", 1);
+}
+
 void add_track(CLI::App& app) {
   auto a = std::make_shared<TrackArgs>();
   CLI::App* c = app.add_subcommand(
@@ -310,6 +375,22 @@ void add_track(CLI::App& app) {
       ->check(CLI::IsMember({"affine", "homography"}));
   v->add_flag("--json", a->json, "print the result as JSON");
   v->callback([a] { video(*a); });
+
+  CLI::App* r =
+      c->add_subcommand("run", "keep a total station's crosshair on the target, log its track");
+  r->add_option("--station", a->station, "serial device of the instrument (or station-emu's pty)")
+      ->required();
+  r->add_option("--baud", a->baud, "baud rate");
+  r->add_option("--camera", a->camera,
+                "camera file (calibrate-camera's output, or socket + nominal model)")
+      ->required();
+  r->add_option("--target", a->target, "target file (track teach)")->required();
+  r->add_option("--log", a->log, "CSV log to write: t,hz,v,s,x,y,z,found (s, rad, m)")->required();
+  r->add_option("--duration", a->duration_s, "run time in seconds");
+  r->add_option("--frames", a->frames, "stop after this many frames (0: no limit)");
+  r->add_option("--max-speed", a->max_speed, "speed limit of each axis, rad/s (<= 0.79)");
+  r->add_flag("--json", a->json, "print the summary as JSON");
+  r->callback([a] { run_loop(*a); });
 }
 
 }  // namespace

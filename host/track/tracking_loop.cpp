@@ -1,0 +1,218 @@
+#include "track/tracking_loop.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+
+#include "station/polar.hpp"
+#include "station/station_error.hpp"
+
+namespace sg::track {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+double wrap_pi(double a) {
+  while (a > kPi) a -= 2 * kPi;
+  while (a < -kPi) a += 2 * kPi;
+  return a;
+}
+
+double wrap_2pi(double a) {
+  a = std::fmod(a, 2 * kPi);
+  return a < 0 ? a + 2 * kPi : a;
+}
+
+double rad_per_px(const CameraConfig& c) {
+  if (c.exact) return 2.0 / (c.exact->K(0, 0) + c.exact->K(1, 1));
+  return c.linear->rad_per_px;
+}
+
+// Alpha-beta filter of one angle (unwrapped by the caller).
+struct AlphaBeta {
+  double x = 0, v = 0, t = 0;
+  bool init = false;
+  void update(double z, double tz, double alpha, double beta) {
+    if (!init) {
+      x = z;
+      v = 0;
+      t = tz;
+      init = true;
+      return;
+    }
+    const double dt = tz - t;
+    if (dt <= 0) return;
+    const double xp = x + v * dt, r = z - xp;
+    x = xp + alpha * r;
+    v += beta * r / dt;
+    t = tz;
+  }
+};
+
+}  // namespace
+
+std::string log_header() {
+  return "t,hz,v,s,x,y,z,found";
+}
+
+std::string log_line(const LogRow& r) {
+  char buf[256];
+  auto f = [](double x, int prec) {
+    if (!std::isfinite(x)) return std::string();
+    char b[64];
+    std::snprintf(b, sizeof b, "%.*f", prec, x);
+    return std::string(b);
+  };
+  std::snprintf(buf, sizeof buf, "%.6f,%s,%s,%s,%s,%s,%s,%d", r.t, f(r.hz, 10).c_str(),
+                f(r.v, 10).c_str(), f(r.s, 5).c_str(), f(r.x, 5).c_str(), f(r.y, 5).c_str(),
+                f(r.z, 5).c_str(), r.found ? 1 : 0);
+  return buf;
+}
+
+LoopResult run_tracking_loop(station::TotalStation& ts, station::CameraClient& camera,
+                             Tracker& tracker, const CameraConfig& config, const LoopOptions& o,
+                             const std::function<void(const LogRow&)>& row,
+                             const std::function<void(const std::string&)>& event) {
+  using clock = std::chrono::steady_clock;
+  auto say = [&](const std::string& s) {
+    if (event) event(s);
+  };
+  LoopResult res;
+  const auto start = clock::now();
+  const double vmax = std::min(o.max_speed, station::kMaxVelocity);
+  AlphaBeta fh, fv;
+  double s_last = 0;  // last good distance (0: none yet)
+  bool lost = false, motors = false;
+  double cmd_h = 0, cmd_v = 0;  // the speeds last commanded (rad/s)
+  auto start_motors = [&] {
+    if (motors) return;
+    try {
+      ts.start_controller(station::MotorMode::velocity);
+    } catch (const station::ReturnCodeError& e) {
+      if (e.code() != 1795) throw;  // MOT_NOT_CONFIG: already running
+    }
+    motors = true;
+  };
+  auto elapsed = [&] { return std::chrono::duration<double>(clock::now() - start).count(); };
+  try {
+    if (o.measure_distance) ts.set_edm_mode(station::EdmMode::single_reflectorless);
+    start_motors();
+    ts.set_velocity(0, 0);
+    while (elapsed() < o.duration_s && (o.max_frames == 0 || res.frames < o.max_frames)) {
+      // 1. The distance along the line of sight, just before the exposure.
+      double s_meas = kNaN;
+      if (o.measure_distance) {
+        ts.do_measure(station::MeasureCommand::def_dist);
+        const auto m = ts.get_simple_mea(0);
+        if (m.value.distance_valid) s_meas = m.value.slope_distance;
+      }
+      // 2. The frame and the target in it.
+      const auto grabbed = clock::now();
+      const station::CameraFrame f = camera.grab();
+      const TrackResult tr = tracker.step(f.image, f.header.t);
+      ++res.frames;
+      LogRow r;
+      r.t = f.header.t;
+      r.hz = f.header.hz;
+      r.v = f.header.v;
+      r.s = r.x = r.y = r.z = kNaN;
+      if (!tr.found) {
+        if (!lost) {
+          ts.set_velocity(0, 0);
+          cmd_h = cmd_v = 0;
+          ++res.lost_events;
+          fh.init = fv.init = false;
+          say("t=" + std::to_string(f.header.t) + " s: target lost, motors stopped, searching");
+        }
+        lost = true;
+        row(r);
+        continue;
+      }
+      if (lost) say("t=" + std::to_string(f.header.t) + " s: target found again, tracking");
+      lost = false;
+      ++res.found;
+      // The parallax needs the distance: the last good one, else the one just measured.
+      const double s_guess = s_last > 0 ? s_last : (std::isfinite(s_meas) ? s_meas : 0.0);
+      auto off = pixel_offset(config, f.header.hz, f.header.v, {tr.centre.x, tr.centre.y}, s_guess);
+      if (!off) {
+        row(r);
+        continue;
+      }
+      r.found = true;
+      // The distance counts when the line of sight was on the target's face.
+      cv::Point2f lo = tr.corners[0], hi = tr.corners[0];
+      for (const cv::Point2f& p : tr.corners) {
+        lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)};
+        hi = {std::max(hi.x, p.x), std::max(hi.y, p.y)};
+      }
+      const double face = 0.4 * std::min(hi.x - lo.x, hi.y - lo.y) * rad_per_px(config);
+      const bool on_face = std::isfinite(s_meas) && std::hypot(off->dhz, off->dv) < face &&
+                           (s_last == 0 || std::abs(s_meas - s_last) < 0.5 + 0.1 * s_last);
+      if (on_face) {
+        s_last = s_meas;
+        // The angles again at the distance just measured.
+        if (const auto o2 =
+                pixel_offset(config, f.header.hz, f.header.v, {tr.centre.x, tr.centre.y}, s_meas))
+          off = o2;
+      }
+      const double hz_t = wrap_2pi(f.header.hz + off->dhz), v_t = f.header.v + off->dv;
+      r.hz = hz_t;
+      r.v = v_t;
+      if (on_face) {
+        r.s = s_meas;
+        const Eigen::Vector3d X = station::polar_to_local(hz_t, v_t, s_meas);
+        r.x = X.x();
+        r.y = X.y();
+        r.z = X.z();
+        ++res.distances;
+      }
+      row(r);
+      // 3. The controller.
+      const double uh = fh.init ? fh.x + wrap_pi(hz_t - fh.x) : hz_t;  // unwrapped near the filter
+      fh.update(uh, f.header.t, o.alpha, o.beta);
+      fv.update(v_t, f.header.t, o.alpha, o.beta);
+      const double eh = off->dhz, ev = off->dv;
+      if (std::hypot(eh, ev) > o.jump_rad) {
+        ++res.jumps;
+        say("t=" + std::to_string(f.header.t) + " s: jump of " +
+            std::to_string(std::hypot(eh, ev)) + " rad, positioning");
+        ts.stop_controller(station::StopMode::normal);
+        motors = false;
+        ts.make_positioning(hz_t, v_t);
+        start_motors();
+        ts.set_velocity(0, 0);
+        cmd_h = cmd_v = 0;
+        continue;
+      }
+      const double latency = std::chrono::duration<double>(clock::now() - grabbed).count();
+      const double wh = fh.v, wv = fv.v;
+      // The error now: since the exposure the target moved on at its speed, the telescope at
+      // the speed last commanded.
+      const double eh_now = eh + latency * (wh - cmd_h), ev_now = ev + latency * (wv - cmd_v);
+      cmd_h = std::clamp(wh + eh_now / o.time_constant_s, -vmax, vmax);
+      cmd_v = std::clamp(wv + ev_now / o.time_constant_s, -vmax, vmax);
+      ts.set_velocity(cmd_h, cmd_v);
+    }
+  } catch (const std::exception& e) {
+    res.error = e.what();
+    say(std::string("stopping: ") + e.what());
+  }
+  // Stop the motors if the instrument still answers.
+  if (motors) {
+    try {
+      ts.set_velocity(0, 0);
+      ts.stop_controller(station::StopMode::normal);
+    } catch (const std::exception&) {
+    }
+  }
+  res.duration_s = elapsed();
+  res.rate_hz = res.duration_s > 0 ? res.frames / res.duration_s : 0;
+  return res;
+}
+
+}  // namespace sg::track
