@@ -13,6 +13,7 @@ add_executable(test_track
   tracker_test.cpp
   pixel_angles_test.cpp
   calibration_test.cpp
+  track_eval_test.cpp
   cli_test.cpp
   emu_test.cpp)
 find_package(nlohmann_json 3.10 REQUIRED)
