@@ -3,6 +3,7 @@
 //   track teach IMAGE --crop X,Y,W,H -o target.yaml [--detector surf --descriptor freak] [--json]
 //   track video --target target.yaml VIDEO_OR_GLOB [-o annotated.mp4] [--fps 30] [--json]
 //   track run --station PORT --camera CONFIG --target target.yaml --log track.csv [...]
+//   track grab --camera CONFIG -o frame.png [--json]
 //
 // Exit status: 0 done; 1 a failure while running (an unreadable frame, a station that stops
 // answering); 2 bad input (a missing or unreadable file, an empty or featureless crop).
@@ -344,6 +345,35 @@ void run_loop(const TrackArgs& a) {
   if (!r.error.empty()) throw Failure(r.error + " (log closed: " + a.log + ")", 1);
 }
 
+// One frame of the instrument's camera to an image file (to teach a target from).
+void grab(const TrackArgs& a) {
+  st::CameraConfig cfg;
+  try {
+    cfg = st::load_camera_config(a.camera);
+  } catch (const std::runtime_error& e) {
+    throw Failure(e.what(), 2);
+  }
+  if (cfg.socket.empty()) throw Failure("camera file " + a.camera + " names no socket", 2);
+  sg::station::CameraFrame f;
+  try {
+    sg::station::CameraClient cam(cfg.socket);
+    f = cam.grab();
+  } catch (const sg::station::StationError& e) {
+    throw Failure(e.what(), 1);
+  }
+  bool ok = false;
+  try {
+    ok = cv::imwrite(a.out, f.image);
+  } catch (const cv::Exception&) {
+  }
+  if (!ok) throw Failure("cannot write image " + a.out, 1);
+  const nlohmann::json j{{"image", a.out},  {"t", f.header.t},       {"hz", f.header.hz},
+                         {"v", f.header.v}, {"width", f.image.cols}, {"height", f.image.rows}};
+  std::printf("%s\n",
+              a.json ? j.dump(2).c_str()
+                     : ("frame at t = " + std::to_string(f.header.t) + " s -> " + a.out).c_str());
+}
+
 void add_track(CLI::App& app) {
   auto a = std::make_shared<TrackArgs>();
   CLI::App* c = app.add_subcommand(
@@ -391,6 +421,12 @@ void add_track(CLI::App& app) {
   r->add_option("--max-speed", a->max_speed, "speed limit of each axis, rad/s (<= 0.79)");
   r->add_flag("--json", a->json, "print the summary as JSON");
   r->callback([a] { run_loop(*a); });
+
+  CLI::App* g = c->add_subcommand("grab", "write one frame of the instrument's camera to an image");
+  g->add_option("--camera", a->camera, "camera file naming the socket")->required();
+  g->add_option("-o,--out", a->out, "image file to write")->required();
+  g->add_flag("--json", a->json, "print the frame's time and angles as JSON");
+  g->callback([a] { grab(*a); });
 }
 
 }  // namespace
