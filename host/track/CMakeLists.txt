@@ -11,6 +11,7 @@ sg_host_library(sg_track
   pixel_angles.cpp
   camera_calibration.cpp
   camera_config.cpp
+  pointing_controller.cpp
   tracking_loop.cpp
   track_eval.cpp)
 target_link_libraries(sg_track PUBLIC sg_features sg_station ${OpenCV_LIBS} Eigen3::Eigen)

@@ -9,6 +9,7 @@
 
 #include "station/polar.hpp"
 #include "station/station_error.hpp"
+#include "track/pointing_controller.hpp"
 
 namespace sg::track {
 
@@ -32,27 +33,6 @@ double rad_per_px(const CameraConfig& c) {
   if (c.exact) return 2.0 / (c.exact->K(0, 0) + c.exact->K(1, 1));
   return c.linear->rad_per_px;
 }
-
-// Alpha-beta filter of one angle (unwrapped by the caller).
-struct AlphaBeta {
-  double x = 0, v = 0, t = 0;
-  bool init = false;
-  void update(double z, double tz, double alpha, double beta) {
-    if (!init) {
-      x = z;
-      v = 0;
-      t = tz;
-      init = true;
-      return;
-    }
-    const double dt = tz - t;
-    if (dt <= 0) return;
-    const double xp = x + v * dt, r = z - xp;
-    x = xp + alpha * r;
-    v += beta * r / dt;
-    t = tz;
-  }
-};
 
 }  // namespace
 
@@ -85,10 +65,16 @@ LoopResult run_tracking_loop(station::TotalStation& ts, station::CameraClient& c
   LoopResult res;
   const auto start = clock::now();
   const double vmax = std::min(o.max_speed, station::kMaxVelocity);
-  AlphaBeta fh, fv;
-  double s_last = 0;  // last good distance (0: none yet)
+  ControllerOptions co;
+  co.time_constant_s = o.time_constant_s;
+  co.max_speed = vmax;
+  co.jump_rad = o.jump_rad;
+  co.alpha = o.alpha;
+  co.beta = o.beta;
+  PointingController ctrl(co);
+  double s_last = 0;           // last good distance (0: none yet)
+  double hz_unwrapped = kNaN;  // the target's Hz, continuous across 0 / 2 pi for the filter
   bool lost = false, motors = false;
-  double cmd_h = 0, cmd_v = 0;  // the speeds last commanded (rad/s)
   auto start_motors = [&] {
     if (motors) return;
     try {
@@ -124,9 +110,8 @@ LoopResult run_tracking_loop(station::TotalStation& ts, station::CameraClient& c
       if (!tr.found) {
         if (!lost) {
           ts.set_velocity(0, 0);
-          cmd_h = cmd_v = 0;
+          ctrl.reset();
           ++res.lost_events;
-          fh.init = fv.init = false;
           say("t=" + std::to_string(f.header.t) + " s: target lost, motors stopped, searching");
         }
         lost = true;
@@ -173,30 +158,23 @@ LoopResult run_tracking_loop(station::TotalStation& ts, station::CameraClient& c
       }
       row(r);
       // 3. The controller.
-      const double uh = fh.init ? fh.x + wrap_pi(hz_t - fh.x) : hz_t;  // unwrapped near the filter
-      fh.update(uh, f.header.t, o.alpha, o.beta);
-      fv.update(v_t, f.header.t, o.alpha, o.beta);
-      const double eh = off->dhz, ev = off->dv;
-      if (std::hypot(eh, ev) > o.jump_rad) {
+      hz_unwrapped =
+          std::isfinite(hz_unwrapped) ? hz_unwrapped + wrap_pi(hz_t - hz_unwrapped) : hz_t;
+      const double latency = std::chrono::duration<double>(clock::now() - grabbed).count();
+      const SpeedCommand cmd =
+          ctrl.update(f.header.t, hz_unwrapped, v_t, off->dhz, off->dv, latency);
+      if (cmd.position) {
         ++res.jumps;
         say("t=" + std::to_string(f.header.t) + " s: jump of " +
-            std::to_string(std::hypot(eh, ev)) + " rad, positioning");
+            std::to_string(std::hypot(off->dhz, off->dv)) + " rad, positioning");
         ts.stop_controller(station::StopMode::normal);
         motors = false;
         ts.make_positioning(hz_t, v_t);
         start_motors();
         ts.set_velocity(0, 0);
-        cmd_h = cmd_v = 0;
         continue;
       }
-      const double latency = std::chrono::duration<double>(clock::now() - grabbed).count();
-      const double wh = fh.v, wv = fv.v;
-      // The error now: since the exposure the target moved on at its speed, the telescope at
-      // the speed last commanded.
-      const double eh_now = eh + latency * (wh - cmd_h), ev_now = ev + latency * (wv - cmd_v);
-      cmd_h = std::clamp(wh + eh_now / o.time_constant_s, -vmax, vmax);
-      cmd_v = std::clamp(wv + ev_now / o.time_constant_s, -vmax, vmax);
-      ts.set_velocity(cmd_h, cmd_v);
+      ts.set_velocity(cmd.hz_speed, cmd.v_speed);
     }
   } catch (const std::exception& e) {
     res.error = e.what();

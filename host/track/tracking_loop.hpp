@@ -6,11 +6,10 @@
 //      exposure that follows see the target at nearly the same time;
 //   2. the frame (with the angles read at its exposure), the tracker's target centre, and the
 //      angles to the target (CameraConfig: the exact model at the last distance, or eqs. 7-8);
-//   3. the controller: an alpha-beta filter of the target's angles gives its angular velocity
-//      (feed-forward); the speed command is that plus the remaining error, predicted to now,
-//      over `time_constant_s` (first order: no overshoot on a step), bounded by `max_speed`
-//      (MOT_SetVelocity); an error beyond `jump_rad` is a jump: stop, AUT_MakePositioning to
-//      the target, and restart the velocity controller;
+//   3. the controller (PointingController, pointing_controller.hpp): the target's angular
+//      velocity fed forward plus the remaining error over `time_constant_s`, bounded by
+//      `max_speed` (MOT_SetVelocity), no overshoot on a step; an error beyond `jump_rad` is a
+//      jump: stop, AUT_MakePositioning to the target, and restart the velocity controller;
 //   4. a log row: the frame's time, the target's angles, the distance when the line of sight
 //      was on the target's face (else none), and x, y, z of eqs. 9-11.
 // Loss of the target: the motors stop (MOT_SetVelocity 0, 0), the tracker searches every

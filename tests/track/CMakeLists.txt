@@ -13,6 +13,7 @@ add_executable(test_track
   tracker_test.cpp
   pixel_angles_test.cpp
   calibration_test.cpp
+  pointing_controller_test.cpp
   track_eval_test.cpp
   cli_test.cpp
   emu_test.cpp)
