@@ -10,6 +10,7 @@ endif()
 add_executable(test_track
   target_test.cpp
   detect_test.cpp
+  opencv_samples_test.cpp
   tracker_test.cpp
   pixel_angles_test.cpp
   calibration_test.cpp
