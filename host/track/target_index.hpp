@@ -6,7 +6,8 @@
 //   binary descriptors (FREAK, ORB):   our exact SIMD popcount matcher (features/matching.hpp),
 //                                      or FLANN's LSH on request
 // A match survives Lowe's ratio test and, with cross_check, must also be the nearest frame
-// descriptor of its target descriptor.
+// descriptor of its target descriptor (exact with the popcount matcher; with FLANN, the nearest
+// among the frame descriptors whose approximate nearest neighbour it is).
 #pragma once
 
 #include <opencv2/core.hpp>
