@@ -113,6 +113,7 @@ void run(const std::string& action, const ArmOptions& o) {
                          {"arm_model", hi.arm_model},
                          {"joints", hi.joint_count},
                          {"protocol", hi.protocol_version},
+                         {"heartbeat_timeout_ms", hi.heartbeat_timeout_ms},
                          {"last_fault", sg::link::fault_name(armlink_FaultCode(hi.last_fault))}};
     if (!o.json)
       std::printf("connected: %s, arm %s, %u joints, protocol %u\n", hi.firmware_build.c_str(),

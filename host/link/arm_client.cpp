@@ -177,8 +177,16 @@ void ArmClient::handle_payload(const uint8_t* payload, size_t len) {
             failed_ = true;
           }
         } else if (h.session_id == session_id_) {
-          hello_ = HelloInfo{h.protocol_version, h.firmware_build, h.arm_model, h.joint_count,
-                             h.last_fault};
+          hello_ = HelloInfo{h.protocol_version, h.firmware_build, h.arm_model,
+                             h.joint_count,      h.last_fault,     h.heartbeat_timeout_ms};
+          if (h.heartbeat_timeout_ms != 0 && h.heartbeat_timeout_ms < 2 * opt_.heartbeat_ms) {
+            failure_ = "controller on " + port_ + " applies a host watchdog of " +
+                       std::to_string(h.heartbeat_timeout_ms) +
+                       " ms, shorter than two heartbeat periods (2 x " +
+                       std::to_string(opt_.heartbeat_ms) +
+                       " ms): ask for a longer watchdog or send heartbeats more often";
+            failed_ = true;
+          }
         }
         if (h.protocol_version != armlink_ProtocolVersion_PROTOCOL_VERSION_CURRENT) {
           failure_ = "controller on " + port_ + " speaks protocol version " +

@@ -41,7 +41,10 @@ struct ClientOptions {
   unsigned heartbeat_ms = 100;     // host -> MCU liveness
   unsigned mcu_silence_ms = 1500;  // no frame from the MCU this long: link lost
   unsigned handshake_timeout_ms = 3000;
-  uint32_t watchdog_ms = 0;  // ask the MCU for this host watchdog (0 = its configured one)
+  // Ask the MCU for this host watchdog (0 = its configured one). connect() refuses a session
+  // whose watchdog in force is shorter than two heartbeat periods: the arm would stop between
+  // two heartbeats of a healthy host.
+  uint32_t watchdog_ms = 0;
 };
 
 struct HelloInfo {
@@ -50,6 +53,9 @@ struct HelloInfo {
   std::string arm_model;
   uint32_t joint_count = 0;
   uint32_t last_fault = 0;
+  // The host watchdog the controller applies for this session (ms): the one asked for with
+  // ClientOptions::watchdog_ms, clamped to the controller's bounds, or its configured one.
+  uint32_t heartbeat_timeout_ms = 0;
 };
 
 struct Result {
