@@ -14,10 +14,13 @@ target_compile_definitions(sg_test_common INTERFACE
   SG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(sg_test_common INTERFACE GTest::gtest GTest::gtest_main GTest::gmock)
 
-# sg_add_gtest(name SOURCES a.cpp ... LIBS lib ... LABELS label)   (one label: gtest_discover_tests
-# splits a list given as a property value)
+# sg_add_gtest(name SOURCES a.cpp ... LIBS lib ... LABELS label [TIMEOUT s]
+#              [SUITE_LABELS "gtest-filter" label timeout ...])
+# One label per test (gtest_discover_tests splits a list given as a property value). With
+# SUITE_LABELS, one executable's tests get their labels from their suite names: each triple
+# registers the tests its filter selects (e.g. "Emu*:Cli*" integration 120, "-Emu*:Cli*" unit 60).
 function(sg_add_gtest name)
-  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;LABELS;SUITE_LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE sg_test_common ${T_LIBS})
   sg_warnings(${name})
@@ -28,9 +31,21 @@ function(sg_add_gtest name)
   if(CMAKE_CROSSCOMPILING)
     set(_mode DISCOVERY_MODE PRE_TEST)
   endif()
-  gtest_discover_tests(${name} ${_mode}
-    DISCOVERY_TIMEOUT 240
-    PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT})
+  if(NOT T_SUITE_LABELS)
+    set(T_SUITE_LABELS "*" "${T_LABELS}" ${T_TIMEOUT})
+  endif()
+  list(LENGTH T_SUITE_LABELS _n)
+  math(EXPR _last "${_n} - 1")
+  foreach(i RANGE 0 ${_last} 3)
+    math(EXPR _l "${i} + 1")
+    math(EXPR _t "${i} + 2")
+    list(GET T_SUITE_LABELS ${i} _filter)
+    list(GET T_SUITE_LABELS ${_l} _label)
+    list(GET T_SUITE_LABELS ${_t} _timeout)
+    gtest_discover_tests(${name} ${_mode} TEST_FILTER "${_filter}"
+      DISCOVERY_TIMEOUT 240
+      PROPERTIES LABELS "${_label}" TIMEOUT ${_timeout})
+  endforeach()
 endfunction()
 
 file(GLOB _dirs LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)

@@ -8,7 +8,8 @@ if(NOT TARGET sg_station_emu)
   message(STATUS "test_station: skipped (needs station-emu, i.e. the sim, station, station_emu modules)")
   return()
 endif()
-add_executable(test_station
+sg_add_gtest(test_station
+  SOURCES
   reply_parser_test.cpp
   return_codes_test.cpp
   polar_test.cpp
@@ -17,16 +18,9 @@ add_executable(test_station
   fake_instrument_test.cpp
   camera_test.cpp
   cli_test.cpp
-  fuzz_reply_parser_test.cpp)
-target_link_libraries(test_station PRIVATE sg_test_common sg_station sg_station_emu)
-sg_warnings(test_station)
+  fuzz_reply_parser_test.cpp
+  LIBS sg_station sg_station_emu
+  SUITE_LABELS "-Emu*:FakeInstrument*:Fuzz*" unit 60
+               "Emu*:FakeInstrument*" integration 120
+               "Fuzz*" fuzz 300)
 add_dependencies(test_station station-emu stereograsp)
-if(CMAKE_CROSSCOMPILING)
-  set(_mode DISCOVERY_MODE PRE_TEST)
-endif()
-gtest_discover_tests(test_station ${_mode} TEST_FILTER "-Emu*:FakeInstrument*:Fuzz*"
-  DISCOVERY_TIMEOUT 240 PROPERTIES LABELS "unit" TIMEOUT 60)
-gtest_discover_tests(test_station ${_mode} TEST_FILTER "Emu*:FakeInstrument*"
-  DISCOVERY_TIMEOUT 240 PROPERTIES LABELS "integration" TIMEOUT 120)
-gtest_discover_tests(test_station ${_mode} TEST_FILTER "Fuzz*"
-  DISCOVERY_TIMEOUT 240 PROPERTIES LABELS "fuzz" TIMEOUT 300)

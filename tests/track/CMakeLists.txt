@@ -7,7 +7,9 @@
 if(NOT TARGET sg_track)
   return()
 endif()
-add_executable(test_track
+find_package(nlohmann_json 3.10 REQUIRED)
+sg_add_gtest(test_track
+  SOURCES
   target_test.cpp
   detect_test.cpp
   opencv_samples_test.cpp
@@ -17,20 +19,13 @@ add_executable(test_track
   pointing_controller_test.cpp
   track_eval_test.cpp
   cli_test.cpp
-  emu_test.cpp)
-find_package(nlohmann_json 3.10 REQUIRED)
-target_link_libraries(test_track PRIVATE sg_test_common sg_track nlohmann_json::nlohmann_json)
+  emu_test.cpp
+  LIBS sg_track nlohmann_json::nlohmann_json
+  SUITE_LABELS "-Emu*:Cli*" unit 120
+               "Emu*:Cli*" integration 120)
 # The station tests' fixture: station-emu on a pty, the CLI runner.
 target_include_directories(test_track PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../station)
 if(TARGET station-emu)
   add_dependencies(test_track station-emu)
 endif()
 add_dependencies(test_track stereograsp)
-sg_warnings(test_track)
-if(CMAKE_CROSSCOMPILING)
-  set(_mode DISCOVERY_MODE PRE_TEST)
-endif()
-gtest_discover_tests(test_track ${_mode} TEST_FILTER "-Emu*:Cli*"
-  DISCOVERY_TIMEOUT 240 PROPERTIES LABELS "unit" TIMEOUT 120)
-gtest_discover_tests(test_track ${_mode} TEST_FILTER "Emu*:Cli*"
-  DISCOVERY_TIMEOUT 240 PROPERTIES LABELS "integration" TIMEOUT 120)
