@@ -218,9 +218,9 @@ void add_locate(CLI::App& app) {
   c->add_option("left", args->left, "left image");
   c->add_option("right", args->right, "right image");
   c->add_option("--z-min", args->z_min,
-                "nearest working depth with its unit (mm, cm or m), e.g. 0.4m");
+                "nearest working depth with its unit (mm, cm or m; default 0.4m)");
   c->add_option("--z-max", args->z_max,
-                "farthest working depth with its unit (mm, cm or m), e.g. 1.2m");
+                "farthest working depth with its unit (mm, cm or m; default 1.2m)");
   args->threads_opt =
       c->add_option("--threads", args->threads, "1, or 2 (right image on a second thread)")
           ->check(CLI::Range(1, 2));
