@@ -3,6 +3,7 @@
 sg_host_library(sg_daemon
   json_log.cpp
   stage_metrics.cpp
+  cell_observer.cpp
   cell_config.cpp
   pose_stability.cpp
   reachability.cpp

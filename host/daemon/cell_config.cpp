@@ -98,6 +98,10 @@ CellConfig load_cell_config(const std::filesystem::path& file) {
   read_number(cell, "cell", "grasp_timeout_s", p.grasp_timeout_s, where);
   read_number(cell, "cell", "max_attempts", p.max_attempts, where);
   read_number(cell, "cell", "cycles", p.cycles, where);
+  int autostart = p.autostart ? 1 : 0;
+  read_number(cell, "cell", "autostart", autostart, where);
+  check_range(autostart, 0, 1, "cell.autostart", where);
+  p.autostart = autostart != 0;
   check_range(p.stable_frames, 1, 100, "cell.stable_frames", where);
   check_range(p.stable_position_m, 1e-5, 0.1, "cell.stable_position_m", where);
   check_range(p.stable_rotation_deg, 0.001, 45.0, "cell.stable_rotation_deg", where);
@@ -126,6 +130,43 @@ CellConfig load_cell_config(const std::filesystem::path& file) {
 
   read_number(fs["sim"], "sim", "max_frames", c.sim_max_frames, where);
   check_range(c.sim_max_frames, 0L, 1000000000L, "sim.max_frames", where);
+
+  const cv::FileNode models = fs["models"];
+  if (!models.empty()) {
+    if (!models.isMap()) fail(where, "models must be a map of name: model file");
+    for (const cv::FileNode v : models) {
+      const std::string key = "models." + v.name();
+      if (!v.isString()) fail(where, key + " must be a string (a model file)");
+      const std::string path = resolve(dir, static_cast<std::string>(v));
+      require_file(key, path, where);
+      c.models[v.name()] = path;
+    }
+  }
+
+  const cv::FileNode web = fs["web"];
+  read_string(web, "web", "listen", c.web.listen, where);
+  read_string(web, "web", "token_file", c.web.token_file, where);
+  c.web.token_file = resolve(dir, c.web.token_file);
+  if (!c.web.token_file.empty()) require_file("web.token_file", c.web.token_file, where);
+
+  const cv::FileNode mq = fs["mqtt"];
+  read_string(mq, "mqtt", "broker", c.mqtt.broker, where);
+  read_string(mq, "mqtt", "cell", c.mqtt.cell, where);
+  read_string(mq, "mqtt", "username", c.mqtt.username, where);
+  read_string(mq, "mqtt", "password_file", c.mqtt.password_file, where);
+  c.mqtt.password_file = resolve(dir, c.mqtt.password_file);
+  if (!c.mqtt.password_file.empty())
+    require_file("mqtt.password_file", c.mqtt.password_file, where);
+  const cv::FileNode tls = mq.empty() ? cv::FileNode() : mq["tls"];
+  for (auto [key, out] : {std::pair{"ca", &c.mqtt.tls.ca}, std::pair{"cert", &c.mqtt.tls.cert},
+                          std::pair{"key", &c.mqtt.tls.key}}) {
+    read_string(tls, "mqtt.tls", key, *out, where);
+    *out = resolve(dir, *out);
+    if (!out->empty()) require_file(std::string("mqtt.tls.") + key, *out, where);
+  }
+  if (c.mqtt.cell.empty() || c.mqtt.cell.find_first_of("/+#") != std::string::npos)
+    fail(where,
+         "mqtt.cell must be a non-empty name without '/', '+' or '#', got '" + c.mqtt.cell + "'");
 
   const cv::FileNode ln = fs["locate"];
   if (!ln.empty()) {

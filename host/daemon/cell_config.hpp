@@ -9,9 +9,17 @@
 //   link:   { port: /dev/ttyAMA0, baud: 115200, reconnect_max_s: 5 }
 //   cell:   { stable_frames: 3, stable_position_m: 0.004, stable_rotation_deg: 2.0,
 //             lost_frames: 15, approach_m: 0.05, retreat_m: 0.04, speed: 1.0,
-//             grasp_timeout_s: 30, max_attempts: 3, cycles: 0 }      cycles 0 = run until stopped
+//             grasp_timeout_s: 30, max_attempts: 3, cycles: 0, autostart: 1 }
+//                                        cycles 0 = run until stopped; autostart 0 = wait for a
+//                                        `start` command (web view, plant bridge)
 //   daemon: { queue_depth: 2, camera_timeout_s: 2.0, status_period_s: 1.0, log: "", track: 1 }
 //   sim:    { max_frames: 0 }            sim camera: stop delivering after this many frames
+//   models: { other: other.yaml.gz }     more workpiece models, for the `model NAME` command
+//   web:    { listen: "127.0.0.1:8080", token_file: "" }   the web view (host/web); listen ""
+//                                        = off. Not loopback: token_file is required
+//   mqtt:   { broker: "", cell: "cell1", username: "", password_file: "",
+//             tls: { ca: "", cert: "", key: "" } }         the plant bridge (host/plant);
+//                                        broker "" = off, else "HOST:PORT"
 //   locate: { z_min_m: 0.4, z_max_m: 1.2, upsample: 1.5, threads: 1, ... }
 //                                        every key of locate/locate_option_table.hpp, SI
 //                                        (`stereograsp locate --list-options`: keys, defaults,
@@ -21,6 +29,7 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <string>
 
 #include "camera/camera_config.hpp"
@@ -44,6 +53,23 @@ struct CellPolicy {
   double grasp_timeout_s = 30.0;  // the grasp sequence must finish within this
   int max_attempts = 3;           // failed grasps of one part before it is reported and skipped
   int cycles = 0;                 // grasps to complete before exiting (0 = run until stopped)
+  bool autostart = true;          // false: the cell waits, stopped, for a `start` command
+};
+
+struct WebConfig {
+  std::string listen;      // "ADDR:PORT" (port 0 picks a free one); empty: no web view
+  std::string token_file;  // resolved path; its first line is the bearer token; empty: none
+};
+
+struct MqttTls {
+  std::string ca, cert, key;  // resolved paths; ca empty: no TLS
+};
+
+struct MqttConfig {
+  std::string broker;  // "HOST:PORT"; empty: no plant bridge
+  std::string cell = "cell1";
+  std::string username, password_file;  // password_file resolved; its first line
+  MqttTls tls;
 };
 
 struct DaemonSettings {
@@ -62,6 +88,9 @@ struct CellConfig {
   CellPolicy cell;
   DaemonSettings daemon;
   long sim_max_frames = 0;
+  std::map<std::string, std::string> models;  // name -> resolved model file (`models:`)
+  WebConfig web;
+  MqttConfig mqtt;
   locate::LocateOptions locate;  // the `locate:` block over the defaults
 };
 

@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <iostream>
 #include <mutex>
+#include <sstream>
 #include <thread>
 
 #include <opencv2/calib3d.hpp>
@@ -35,6 +37,10 @@ const char* to_string(CellState s) {
       return "monitor";
     case CellState::done:
       return "done";
+    case CellState::stopped:
+      return "stopped";
+    case CellState::estop:
+      return "estop";
   }
   return "?";
 }
@@ -46,12 +52,13 @@ double ms_since(Clock::time_point t) {
 }
 
 nlohmann::json pose_json(const cv::Affine3d& T) {
-  const cv::Vec3d t = T.translation();
-  const armfw::Pose3 p = to_pose3(T);
-  auto r6 = [](double v) { return std::round(v * 1e6) / 1e6; };
-  return {{"position", {r6(t[0]), r6(t[1]), r6(t[2])}},
-          {"quaternion", {r6(p.q[0]), r6(p.q[1]), r6(p.q[2]), r6(p.q[3])}}};
+  return pose_to_json(T);
 }
+
+struct PendingCommand {
+  std::string line;
+  std::promise<CommandReply> reply;
+};
 
 }  // namespace
 
@@ -75,7 +82,19 @@ struct CellDaemon::Impl {
   std::mutex tel_mu;
   std::vector<PhaseTime> phases;
   armlink_MotionPhase last_phase = armlink_MotionPhase_PHASE_NONE;
+  armlink_FaultCode last_fault = armlink_FaultCode_FAULT_NONE;
   Clock::time_point phase_start;
+
+  // Commands and what the observers see (cell_observer.hpp).
+  bool running = true, estopped = false;
+  std::string model_name;
+  std::optional<PoseEvent> last_pose;
+  double last_fps = 0;
+  const CaptureThread* cap = nullptr;
+  const DropOldestQueue<camera::StereoFrame>* queue = nullptr;
+  std::mutex cmd_mu;
+  std::deque<PendingCommand> cmds;
+  bool accepting = false;  // under cmd_mu
 
   Impl(CellConfig c, CellDeps d, JsonLog& l)
       : cfg(std::move(c)),
@@ -88,11 +107,68 @@ struct CellDaemon::Impl {
     link.on_telemetry([this](const armlink_Telemetry& t) { telemetry(t); });
     calib_K = deps.K1;
     calib_D = deps.D1;
+    model_name = deps.locator->model().name;
+  }
+
+  template <class F>
+  void each_observer(F f) {
+    for (auto& o : deps.observers) {
+      try {
+        f(*o);
+      } catch (...) {  // an observer must not throw; one that does is not our failure
+      }
+    }
+  }
+
+  CellState rest_state() const {
+    return running ? CellState::search : estopped ? CellState::estop : CellState::stopped;
+  }
+
+  CellStatus status() {
+    CellStatus s;
+    s.t = log.seconds();
+    s.state = to_string(state);
+    s.running = running;
+    s.model = model_name;
+    s.frames = report.frames_processed;
+    s.frames_captured = cap ? cap->captured() : 0;
+    s.frames_dropped = queue ? queue->dropped() : 0;
+    s.fps = last_fps;
+    s.camera_ok = cap && cap->delivering();
+    s.link_up = link.up();
+    if (link::ArmClient* c = link.up() ? link.get() : nullptr) {
+      const link::LinkStats st = c->stats();
+      s.link = {st.frames_rx, st.frames_tx, st.retransmits, st.rx_errors};
+      s.arm = c->last_telemetry();
+    }
+    s.succeeded = report.succeeded;
+    s.failed = report.failed;
+    s.pose = last_pose;
+    s.stages = metrics.snapshot();
+    return s;
+  }
+
+  void publish_status() {
+    if (deps.observers.empty()) return;
+    const CellStatus s = status();
+    each_observer([&](CellObserver& o) { o.on_status(s); });
+  }
+
+  void event(const std::string& name, nlohmann::json f = nlohmann::json::object()) {
+    if (deps.observers.empty()) return;
+    f["event"] = name;
+    f["t"] = std::round(log.seconds() * 1000.0) / 1000.0;
+    each_observer([&](CellObserver& o) { o.on_event(f); });
   }
 
   void telemetry(const armlink_Telemetry& t) {
+    bool new_fault = false;
     {
       std::lock_guard<std::mutex> lk(tel_mu);
+      const armlink_FaultCode f =
+          t.state == armlink_ArmState_STATE_FAULT ? t.fault : armlink_FaultCode_FAULT_NONE;
+      new_fault = f != armlink_FaultCode_FAULT_NONE && f != last_fault;
+      last_fault = f;
       if (t.phase != last_phase) {
         const auto now = Clock::now();
         if (last_phase != armlink_MotionPhase_PHASE_NONE)
@@ -103,6 +179,8 @@ struct CellDaemon::Impl {
       }
     }
     if (deps.on_telemetry) deps.on_telemetry(t);
+    if (new_fault) event("fault", {{"fault", link::fault_name(t.fault)}});
+    each_observer([&](CellObserver& o) { o.on_telemetry(t); });
   }
 
   void go(CellState to, const nlohmann::json& why = nlohmann::json::object()) {
@@ -113,6 +191,7 @@ struct CellDaemon::Impl {
     const CellState from = state;
     state = to;
     if (deps.on_state) deps.on_state(from, to);
+    publish_status();
   }
 
   void finish_grasp(bool ok, const std::string& reason) {
@@ -124,6 +203,7 @@ struct CellDaemon::Impl {
     if (ok) {
       f["sequence_s"] = current.sequence_s;
       log.info("grasp_done", f);
+      event("grasp_succeeded", f);
       ++report.succeeded;
       report.grasps.push_back(current);
       ++cycles;
@@ -132,6 +212,8 @@ struct CellDaemon::Impl {
     } else {
       f["reason"] = reason;
       ++attempts;
+      f["final"] = attempts >= cfg.cell.max_attempts;
+      event("grasp_failed", f);
       if (attempts >= cfg.cell.max_attempts) {
         log.error("grasp_failed", f);
         ++report.failed;
@@ -143,7 +225,7 @@ struct CellDaemon::Impl {
       }
     }
     stability.reset();
-    go(CellState::search);
+    go(rest_state());
   }
 
   void project_model(GraspRecord& g) const {
@@ -165,6 +247,16 @@ struct CellDaemon::Impl {
   }
 
   void on_result(const camera::StereoFrame& f, const locate::LocateResult& r) {
+    if (!deps.observers.empty()) {
+      const double t = log.seconds();
+      if (r.found) last_pose = PoseEvent{t, f.index, r.instances.front()};
+      const FrameEvent fe{t, f.index, f.left, &r};
+      each_observer([&](CellObserver& o) {
+        o.on_frame(fe);
+        if (r.found) o.on_pose(*last_pose);
+      });
+    }
+    if (!running) return;
     if (state == CellState::idle || state == CellState::done) go(CellState::search);
     if (state == CellState::search) {
       if (!r.found) {
@@ -214,6 +306,7 @@ struct CellDaemon::Impl {
   }
 
   void check_and_grasp() {
+    if (!running) return;
     link::ArmClient* arm = link.get();
     if (!arm) {
       if (!waiting_logged) log.warn("waiting_for_link", {{"port", deps.link_port}});
@@ -255,6 +348,9 @@ struct CellDaemon::Impl {
       finish_grasp(false, "nack:" + res.error_text());
       return;
     }
+    event("grasp_started", {{"attempt", attempts + 1},
+                            {"grasp_base", pose_json(rc.T_base_tcp)},
+                            {"object_base", pose_json(current.T_base_obj)}});
     go(CellState::monitor);
     monitor(arm, res.seq, t1);
   }
@@ -263,6 +359,11 @@ struct CellDaemon::Impl {
     const auto deadline =
         t_sent + std::chrono::milliseconds(static_cast<long>(cfg.cell.grasp_timeout_s * 1000));
     while (Clock::now() < deadline) {
+      poll_commands();
+      if (!running) {
+        finish_grasp(false, estopped ? "estop: by command" : "stopped: by command");
+        return;
+      }
       if (!arm->link_ok()) {
         link.lost("controller silent during the grasp");
         finish_grasp(false, "link_lost during the grasp sequence");
@@ -303,6 +404,107 @@ struct CellDaemon::Impl {
                             std::to_string(cfg.cell.grasp_timeout_s) + " s");
   }
 
+  CommandReply refuse(std::string why) { return {false, std::move(why)}; }
+
+  CommandReply execute(const std::string& line) {
+    std::istringstream in(line);
+    std::string verb, arg, extra;
+    in >> verb >> arg >> extra;
+    const bool grasping = state == CellState::grasp || state == CellState::monitor;
+    if (verb == "start" && arg.empty()) {
+      if (estopped) return refuse("the arm is e-stopped: reset first");
+      if (running) return {true, "already running"};
+      running = true;
+      stability.reset();
+      go(CellState::search);
+      return {true, "started"};
+    }
+    if (verb == "stop" && arg.empty()) {
+      running = false;
+      std::string how = "stopped";
+      if (grasping)
+        if (link::ArmClient* arm = link.get()) {
+          try {
+            how = arm->stop().ok ? "stopped; the arm was stopped" : "stopped; arm Stop refused";
+          } catch (const std::exception& e) {
+            link.lost(e.what());
+            how = "stopped; the link was lost";
+          }
+        }
+      if (!grasping) go(rest_state());
+      return {true, how};
+    }
+    if (verb == "estop" && arg.empty()) {
+      running = false;
+      estopped = true;
+      link::ArmClient* arm = link.get();
+      CommandReply r{false,
+                     "e-stop not delivered: no link (the controller's watchdog stops the arm)"};
+      if (arm) {
+        try {
+          const link::Result res = arm->estop();
+          r = res.ok ? CommandReply{true, "e-stopped"}
+                     : refuse("arm EStop refused: " + res.error_text());
+        } catch (const std::exception& e) {
+          link.lost(e.what());
+          r = refuse(std::string("e-stop not delivered: ") + e.what());
+        }
+      }
+      if (!grasping) go(CellState::estop);
+      return r;
+    }
+    if (verb == "reset" && arg.empty()) {
+      link::ArmClient* arm = link.get();
+      if (!arm) return refuse("no link to the controller");
+      try {
+        const link::Result res = arm->reset();
+        if (!res.ok) return refuse("arm Reset refused: " + res.error_text());
+      } catch (const std::exception& e) {
+        link.lost(e.what());
+        return refuse(std::string("reset not delivered: ") + e.what());
+      }
+      estopped = false;
+      if (!running) go(CellState::stopped);
+      return {true, running ? "reset; running" : "reset; stopped until start"};
+    }
+    if (verb == "model" && !arg.empty() && extra.empty()) {
+      if (grasping) return refuse("a grasp is under way: stop first");
+      if (!deps.load_locator) return refuse("this cell cannot load models");
+      try {
+        deps.locator = deps.load_locator(arg);
+      } catch (const std::exception& e) {
+        return refuse(e.what());
+      }
+      model_name = deps.locator->model().name;
+      stability.reset();
+      if (running) go(CellState::search);
+      publish_status();
+      return {true, "model " + model_name};
+    }
+    return refuse("unknown command '" + line + "' (start, stop, estop, reset, model NAME)");
+  }
+
+  void poll_commands() {
+    for (;;) {
+      PendingCommand c;
+      {
+        std::lock_guard<std::mutex> lk(cmd_mu);
+        if (cmds.empty()) return;
+        c = std::move(cmds.front());
+        cmds.pop_front();
+      }
+      CommandReply r;
+      try {
+        r = execute(c.line);
+      } catch (const std::exception& e) {
+        r = refuse(e.what());
+      }
+      log.info("command", {{"cmd", c.line}, {"ok", r.ok}, {"message", r.message}});
+      event("command", {{"cmd", c.line}, {"ok", r.ok}, {"message", r.message}});
+      c.reply.set_value(r);
+    }
+  }
+
   void status_line(const CaptureThread& cap, const DropOldestQueue<camera::StereoFrame>& q,
                    double fps) {
     if (!deps.status_line) return;
@@ -322,6 +524,19 @@ CellDaemon::CellDaemon(CellConfig config, CellDeps deps, JsonLog& log)
     : impl_(std::make_unique<Impl>(std::move(config), std::move(deps), log)) {}
 CellDaemon::~CellDaemon() = default;
 
+std::future<CommandReply> CellDaemon::command(const std::string& cmd) {
+  Impl& m = *impl_;
+  PendingCommand c{cmd, {}};
+  std::future<CommandReply> f = c.reply.get_future();
+  std::lock_guard<std::mutex> lk(m.cmd_mu);
+  if (!m.accepting) {
+    c.reply.set_value({false, "the cell is not running"});
+  } else {
+    m.cmds.push_back(std::move(c));
+  }
+  return f;
+}
+
 RunReport CellDaemon::run(const std::atomic<bool>& stop) {
   Impl& m = *impl_;
   DropOldestQueue<camera::StereoFrame> queue(static_cast<size_t>(m.cfg.daemon.queue_depth));
@@ -334,6 +549,16 @@ RunReport CellDaemon::run(const std::atomic<bool>& stop) {
   auto next_status = t0;
   uint64_t status_frames = 0;
   auto status_t = t0;
+  m.cap = &cap;
+  m.queue = &queue;
+  {
+    std::lock_guard<std::mutex> lk(m.cmd_mu);
+    m.accepting = true;
+  }
+  if (!m.cfg.cell.autostart) {
+    m.running = false;
+    m.go(CellState::stopped, {{"reason", "cell.autostart is 0: waiting for start"}});
+  }
   cap.start();
   m.link.get();
   cv::Rect track;  // search region of the next pair (raw left pixels); empty: the whole image
@@ -346,12 +571,15 @@ RunReport CellDaemon::run(const std::atomic<bool>& stop) {
     if (Clock::now() >= next_status) {
       const double dt = std::chrono::duration<double>(Clock::now() - status_t).count();
       const double fps = dt > 0 ? double(m.report.frames_processed - status_frames) / dt : 0;
+      m.last_fps = fps;
       m.status_line(cap, queue, fps);
+      m.publish_status();
       status_frames = m.report.frames_processed;
       status_t = Clock::now();
       next_status = status_t + std::chrono::milliseconds(
                                    static_cast<long>(m.cfg.daemon.status_period_s * 1000));
     }
+    m.poll_commands();
     if (m.state == CellState::check) m.check_and_grasp();
     if (!m.link.up()) m.link.get();
     std::optional<camera::StereoFrame> f = queue.pop(std::chrono::milliseconds(100));
@@ -379,7 +607,16 @@ RunReport CellDaemon::run(const std::atomic<bool>& stop) {
       track = locate::tracking_region(r.instances.front(), f->left.size());
     m.on_result(*f, r);
   }
+  {
+    std::lock_guard<std::mutex> lk(m.cmd_mu);
+    m.accepting = false;
+    for (PendingCommand& c : m.cmds) c.reply.set_value({false, "the cell has stopped"});
+    m.cmds.clear();
+  }
+  m.publish_status();
   cap.stop();
+  m.cap = nullptr;
+  m.queue = nullptr;
   RunReport& rep = m.report;
   rep.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   rep.frames_captured = cap.captured();

@@ -6,6 +6,8 @@
 //   check --reachable (host IK) and link up--> grasp --Ack--> monitor --phase DONE--> done
 //   any failure (unreachable, NACK, fault, timeout, link lost) --> search, up to max_attempts
 //   per part, then the part is reported as failed.
+//   any --stop command--> stopped --start--> search;  any --estop--> estop --reset--> stopped
+//   (commands: daemon/cell_observer.hpp; cell.autostart 0 starts in `stopped`)
 //
 // Faults it rides out: a camera that stops delivering (reported after camera_timeout_s, then
 // reopened with backoff), a camera that throws, a lost serial link (reconnected with backoff
@@ -21,6 +23,7 @@
 
 #include <atomic>
 #include <functional>
+#include <future>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -30,13 +33,14 @@
 #include "camera/stereo_source.hpp"
 #include "core/arm_config.hpp"
 #include "daemon/cell_config.hpp"
+#include "daemon/cell_observer.hpp"
 #include "daemon/json_log.hpp"
 #include "daemon/stage_metrics.hpp"
 #include "locate/locator.hpp"
 
 namespace sg::daemon {
 
-enum class CellState { idle, search, locate, check, grasp, monitor, done };
+enum class CellState { idle, search, locate, check, grasp, monitor, done, stopped, estop };
 const char* to_string(CellState s);
 
 struct CellDeps {
@@ -49,6 +53,10 @@ struct CellDeps {
   bool status_line = true;  // print the status line on stdout every status_period_s
   std::function<void(const armlink_Telemetry&)> on_telemetry;  // live telemetry (I/O thread)
   std::function<void(CellState from, CellState to)> on_state;
+  std::vector<std::shared_ptr<CellObserver>> observers;  // web view, plant bridge, ...
+  // Loads the locator of another model for the `model NAME` command (throws with a message);
+  // unset: the command is refused.
+  std::function<std::unique_ptr<locate::Locator>(const std::string& name)> load_locator;
 };
 
 struct PhaseTime {
@@ -92,6 +100,12 @@ class CellDaemon {
 
   // Runs until `stop` is set, cell.cycles grasps are over (succeeded or failed), or a fatal error.
   RunReport run(const std::atomic<bool>& stop);
+
+  // Queues a command ("start", "stop", "estop", "reset", "model NAME"; cell_observer.hpp) from
+  // any thread. The reply comes when the daemon has carried it out (within one frame period,
+  // or at once while a grasp is monitored); unknown commands and commands given while the
+  // daemon is not running are refused in the reply, never thrown.
+  std::future<CommandReply> command(const std::string& cmd);
 
  private:
   struct Impl;

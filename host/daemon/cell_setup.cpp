@@ -29,6 +29,28 @@ CellDeps load_cell(const CellConfig& cfg, const std::string& link_port) {
     throw std::runtime_error(cfg.model + " with " + cfg.calibration + ": " + e.what());
   }
   d.link_port = link_port;
+  const std::filesystem::path dir = std::filesystem::absolute(cfg.file).parent_path();
+  d.load_locator = [calib, T = he.T_base_cam, opts = cfg.locate, models = cfg.models,
+                    dir](const std::string& name) {
+    std::string path;
+    if (auto it = models.find(name); it != models.end()) {
+      path = it->second;
+    } else {
+      const std::filesystem::path p(name);
+      path = (p.is_absolute() ? p : dir / p).lexically_normal().string();
+      if (!std::filesystem::is_regular_file(path)) {
+        std::string known;
+        for (const auto& [k, v] : models) known += (known.empty() ? "" : ", ") + k;
+        throw std::runtime_error("model " + name + ": not a key of models: (" +
+                                 (known.empty() ? "none" : known) + ") and no such file " + path);
+      }
+    }
+    try {
+      return std::make_unique<locate::Locator>(locate::load_model(path), calib, T, opts);
+    } catch (const std::exception& e) {
+      throw std::runtime_error("model " + name + " (" + path + "): " + e.what());
+    }
+  };
 
   const camera::CameraConfig cam = cfg.camera;
   const long max_frames = cfg.sim_max_frames;

@@ -1,5 +1,6 @@
 #include "daemon/json_log.hpp"
 
+#include <cmath>
 #include <iostream>
 #include <stdexcept>
 
@@ -22,12 +23,22 @@ void JsonLog::write(const std::string& level, const std::string& event, nlohmann
   if (fields.is_object())
     for (auto it = fields.begin(); it != fields.end(); ++it) j[it.key()] = it.value();
   const std::string line = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-  std::lock_guard<std::mutex> lk(mu_);
-  if (to_stderr_) {
-    std::cerr << line << "\n" << std::flush;
-  } else {
-    file_ << line << "\n" << std::flush;
+  std::vector<std::function<void(const nlohmann::json&)>> sinks;
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    if (to_stderr_) {
+      std::cerr << line << "\n" << std::flush;
+    } else {
+      file_ << line << "\n" << std::flush;
+    }
+    sinks = sinks_;
   }
+  for (const auto& s : sinks) s(j);
+}
+
+void JsonLog::add_sink(std::function<void(const nlohmann::json&)> sink) {
+  std::lock_guard<std::mutex> lk(mu_);
+  sinks_.push_back(std::move(sink));
 }
 
 void JsonLog::info(const std::string& e, nlohmann::json f) {

@@ -3,15 +3,18 @@
 //   sg::daemon::JsonLog log("/var/log/cell.jsonl");     // "" = stderr
 //   log.info("state", {{"from", "search"}, {"to", "locate"}});
 //   log.error("camera_stalled", {{"camera", "sim seed=3"}, {"silent_s", 2.0}});
-// Thread-safe; each line is flushed as it is written.
+// Thread-safe; each line is flushed as it is written. Sinks (add_sink) see every line as JSON,
+// after it is written, on the writer's thread; they must not block or write to this log.
 #pragma once
 
 #include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <fstream>
+#include <functional>
 #include <mutex>
 #include <string>
+#include <vector>
 
 namespace sg::daemon {
 
@@ -26,12 +29,14 @@ class JsonLog {
   void write(const std::string& level, const std::string& event, nlohmann::json fields);
 
   double seconds() const;  // since construction
+  void add_sink(std::function<void(const nlohmann::json&)> sink);
 
  private:
   std::mutex mu_;
   std::ofstream file_;
   bool to_stderr_ = true;
   std::chrono::steady_clock::time_point t0_;
+  std::vector<std::function<void(const nlohmann::json&)>> sinks_;
 };
 
 }  // namespace sg::daemon

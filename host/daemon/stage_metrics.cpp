@@ -12,6 +12,14 @@ void StageMetrics::add(const std::string& stage, double ms) {
   s.last_ms = ms;
   s.sum_ms += ms;
   s.max_ms = std::max(s.max_ms, ms);
+  size_t b = 0;
+  while (b < kBucketsMs.size() && ms > kBucketsMs[b]) ++b;
+  ++s.counts[b];
+}
+
+std::map<std::string, StageStats> StageMetrics::snapshot() const {
+  std::lock_guard<std::mutex> lk(mu_);
+  return stats_;
 }
 
 StageStats StageMetrics::get(const std::string& stage) const {

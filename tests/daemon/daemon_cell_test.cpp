@@ -17,41 +17,15 @@
 #include "daemon/demo_cell.hpp"
 #include "daemon/emulator_process.hpp"
 #include "sim/sim_stereo_source.hpp"
+#include "sim_cell_fixture.hpp"
 #include "test_data.hpp"
 
 namespace fs = std::filesystem;
 using namespace sg::daemon;
+using sg::test::Cell;
 using namespace std::chrono_literals;
 
 namespace {
-
-struct Cell {
-  DemoCell cell = demo_cell();
-  std::shared_ptr<const sg::sim::TextureSet> textures =
-      std::make_shared<const sg::sim::TextureSet>();
-  sg::sim::SimScene scene;
-  sg::locate::WorkpieceModel model;
-  explicit Cell(uint64_t seed) {
-    scene = demo_scene(cell, *textures, seed);
-    model = demo_model(cell, textures);
-  }
-  cv::Affine3d T_base_part() const { return cell.T_base_cam * scene.objects[0].T_cam_obj; }
-
-  CellDeps deps(const std::string& port, long max_frames = 0) const {
-    CellDeps d;
-    d.arm = armfw::default_arm_config();
-    d.T_base_cam = cell.T_base_cam;
-    d.link_port = port;
-    d.status_line = false;
-    d.locator = std::make_unique<sg::locate::Locator>(model, cell.rig, cell.T_base_cam);
-    d.open_camera = [this, max_frames]() {
-      sg::sim::SimSourceOptions o;
-      o.max_frames = static_cast<uint64_t>(max_frames);
-      return std::make_unique<sg::sim::SimStereoSource>(cell.rig, textures, scene, o);
-    };
-    return d;
-  }
-};
 
 std::string read_file(const fs::path& p) {
   std::ifstream f(p);
