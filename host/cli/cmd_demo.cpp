@@ -1,5 +1,5 @@
 // `stereograsp demo`: the whole cell with no hardware. The sim camera renders the demo cell
-// (host/daemon/demo_cell.hpp) with the workpiece at a seeded random pose, armfw-emu (found next
+// (host/sim/demo_cell.hpp) with the workpiece at a seeded random pose, armfw-emu (found next
 // to this program) runs the arm, the daemon locates the part, sends the grasp over the serial
 // protocol and watches the grasp sequence in the telemetry.
 //   stereograsp demo [--seed N] [--out DIR] [--emu-speed S] [--json]
@@ -24,11 +24,11 @@
 #include "command.hpp"
 #include "daemon/annotate.hpp"
 #include "daemon/cell_daemon.hpp"
-#include "daemon/demo_cell.hpp"
 #include "daemon/emulator_process.hpp"
 #include "daemon/pose_stability.hpp"
 #include "geometry/rotation.hpp"
 #include "link/arm_client.hpp"
+#include "sim/demo_cell.hpp"
 #include "sim/sim_stereo_source.hpp"
 
 namespace {
@@ -52,7 +52,7 @@ void make_dir(const std::string& d) {
 
 void export_cell(const std::string& dir) {
   make_dir(dir);
-  const sg::daemon::DemoCell cell = sg::daemon::demo_cell();
+  const sg::sim::DemoCell cell = sg::sim::demo_cell();
   auto textures = std::make_shared<const sg::sim::TextureSet>();
   try {
     sg::calib::save_stereo_calibration(dir + "/stereo_calibration.yaml", cell.rig);
@@ -60,7 +60,7 @@ void export_cell(const std::string& dir) {
     he.T_base_cam = cell.T_base_cam;
     he.method = "stereograsp demo: the simulated cell's camera placement";
     sg::calib::save_hand_eye(dir + "/handeye.yaml", he);
-    sg::locate::save_model(dir + "/workpiece.yaml.gz", sg::daemon::demo_model(cell, textures));
+    sg::locate::save_model(dir + "/workpiece.yaml.gz", sg::sim::demo_model(cell, textures));
   } catch (const std::exception& e) {
     throw sg::cli::Failure(e.what(), 2);
   }
@@ -84,9 +84,9 @@ std::string rpy_deg(const cv::Matx33d& R) {
 // Returns the exit status; everything it owns is released before the caller exits.
 int demo(const DemoArgs& a) {
   make_dir(a.out);
-  const sg::daemon::DemoCell cell = sg::daemon::demo_cell();
+  const sg::sim::DemoCell cell = sg::sim::demo_cell();
   auto textures = std::make_shared<const sg::sim::TextureSet>();
-  const sg::sim::SimScene scene = sg::daemon::demo_scene(cell, *textures, a.seed);
+  const sg::sim::SimScene scene = sg::sim::demo_scene(cell, *textures, a.seed);
   const cv::Affine3d T_cam_true = scene.objects[0].T_cam_obj;
   const cv::Affine3d T_base_true = cell.T_base_cam * T_cam_true;
   std::printf("== StereoGrasp demo, seed %llu\n", static_cast<unsigned long long>(a.seed));
@@ -101,7 +101,7 @@ int demo(const DemoArgs& a) {
     cv::imwrite(a.out + "/scene-right.png", f->right);
   }
   std::printf("== workpiece model (rendered face of the part, %s)\n", cell.part.texture.c_str());
-  sg::locate::WorkpieceModel model = sg::daemon::demo_model(cell, textures);
+  sg::locate::WorkpieceModel model = sg::sim::demo_model(cell, textures);
   std::printf("   %d keypoints from %d views\n", model.size(), model.views);
 
   std::printf("== firmware emulator\n");

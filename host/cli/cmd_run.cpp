@@ -19,6 +19,7 @@
 #include "daemon/cell_daemon.hpp"
 #include "daemon/cell_setup.hpp"
 #include "daemon/emulator_process.hpp"
+#include "sim/sim_camera_backend.hpp"
 
 namespace {
 
@@ -85,7 +86,12 @@ void run(const RunArgs& a) {
     throw sg::cli::Failure(a.config + ": link.port is empty (give --port DEV or --emulator)", 2);
   sg::daemon::CellDeps deps;
   try {
-    deps = sg::daemon::load_cell(cfg, port);
+    // The `sim` backend renders the demo cell through this cell's calibration and hand-eye.
+    deps = sg::daemon::load_cell(
+        cfg, port, [](const auto& calib, const cv::Affine3d& T_base_cam, const auto& c) {
+          return sg::camera::ExtraBackends{
+              {"sim", sg::sim::sim_camera_backend(calib, T_base_cam, c.sim_max_frames)}};
+        });
   } catch (const std::exception& e) {
     throw sg::cli::Failure(e.what(), 2);
   }

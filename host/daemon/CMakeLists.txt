@@ -9,10 +9,9 @@ sg_host_library(sg_daemon
   reachability.cpp
   link_keeper.cpp
   capture_thread.cpp
-  demo_cell.cpp
   cell_daemon.cpp
   cell_setup.cpp
   emulator_process.cpp
   annotate.cpp)
-target_link_libraries(sg_daemon PUBLIC sg_locate sg_sim_locate sg_camera sg_link sg_arm sg_calib
+target_link_libraries(sg_daemon PUBLIC sg_locate sg_camera sg_link sg_arm sg_calib
   armfw_core nlohmann_json::nlohmann_json ${OpenCV_LIBS} Threads::Threads)

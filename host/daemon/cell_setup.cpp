@@ -6,14 +6,12 @@
 #include "camera/make_source.hpp"
 
 #include "calib/hand_eye_file.hpp"
-#include "daemon/demo_cell.hpp"
 #include "locate/workpiece_model.hpp"
-#include "sim/sim_stereo_source.hpp"
-#include "sim/textures.hpp"
 
 namespace sg::daemon {
 
-CellDeps load_cell(const CellConfig& cfg, const std::string& link_port) {
+CellDeps load_cell(const CellConfig& cfg, const std::string& link_port,
+                   const BackendFactory& extra_backends) {
   CellDeps d;
   const calib::StereoCalibration calib = calib::load_stereo_calibration(cfg.calibration);
   const calib::HandEyeFile he = calib::load_hand_eye(cfg.handeye);
@@ -53,19 +51,8 @@ CellDeps load_cell(const CellConfig& cfg, const std::string& link_port) {
   };
 
   const camera::CameraConfig cam = cfg.camera;
-  const long max_frames = cfg.sim_max_frames;
-  const cv::Affine3d T_base_cam = he.T_base_cam;
-  camera::ExtraBackends extra;
-  extra["sim"] = [calib, T_base_cam, max_frames](const camera::CameraConfig& c) {
-    auto textures = std::make_shared<const sim::TextureSet>();
-    DemoCell cell = demo_cell();
-    cell.rig = calib;
-    cell.T_base_cam = T_base_cam;
-    sim::SimScene scene = demo_scene(cell, *textures, static_cast<uint64_t>(c.seed));
-    sim::SimSourceOptions o;
-    o.max_frames = static_cast<uint64_t>(std::max(0L, max_frames));
-    return std::make_unique<sim::SimStereoSource>(calib, textures, std::move(scene), o);
-  };
+  const camera::ExtraBackends extra =
+      extra_backends ? extra_backends(calib, he.T_base_cam, cfg) : camera::ExtraBackends{};
   d.open_camera = [cam, extra]() { return camera::make_source(cam, extra); };
   return d;
 }

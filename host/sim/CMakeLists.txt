@@ -8,11 +8,16 @@ sg_host_library(sg_sim
   default_rig.cpp
   sim_stereo_source.cpp)
 target_link_libraries(sg_sim PUBLIC sg_calib ${OpenCV_LIBS})
-target_compile_definitions(sg_sim PRIVATE
-  SG_SIM_TEXTURE_DIR="${PROJECT_SOURCE_DIR}/tools/assets/textures")
+# The textures are found relative to the program (share/stereograsp/textures beside bin/): the
+# build tree gets a copy at configure time, `cmake --install` puts them under the prefix.
+include(GNUInstallDirs)
+file(COPY ${PROJECT_SOURCE_DIR}/tools/assets/textures DESTINATION ${CMAKE_BINARY_DIR}/share/stereograsp)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/tools/assets/textures
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/stereograsp)
 
 # The simulator as the test bench of locate: workpiece models from the simulator's own render of
-# a part's face, and scoring of locate results against a scene's ground truth. Production code
-# never links it.
-sg_host_library(sg_sim_locate workpiece_reference.cpp locate_score.cpp)
-target_link_libraries(sg_sim_locate PUBLIC sg_sim sg_locate PRIVATE sg_geometry)
+# a part's face, scoring of locate results against a scene's ground truth, the demo cell and the
+# `sim` camera backend. Production libraries never link it; the CLI and the tests do.
+sg_host_library(sg_sim_locate workpiece_reference.cpp locate_score.cpp demo_cell.cpp
+  sim_camera_backend.cpp)
+target_link_libraries(sg_sim_locate PUBLIC sg_sim sg_locate sg_camera PRIVATE sg_geometry)

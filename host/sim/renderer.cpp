@@ -208,6 +208,9 @@ cv::Mat StereoRenderer::finish(const cv::Mat& linear, const SimScene& scene, dou
 }
 
 RenderedPair StereoRenderer::render(const SimScene& scene, uint64_t frame, int ss) const {
+  // An unknown texture name is an error before any pixel is drawn (not a silent substitute).
+  tex_->require(scene.table_texture);
+  for (const auto& o : scene.objects) tex_->require(o.texture);
   RenderedPair p;
   const uint64_t base = scene.seed * 0x9E3779B97F4A7C15ull + frame * 2 + 1;
   p.left = finish(render_view(cams_[0], scene, nullptr, nullptr, ss), scene, scene.light.gain_left,

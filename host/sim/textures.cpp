@@ -10,13 +10,23 @@
 
 namespace sg::sim {
 
+namespace fs = std::filesystem;
+
+std::string default_texture_dir() {
+  const char* e = std::getenv("SG_TEXTURE_DIR");
+  if (e && *e) return e;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  const fs::path dir = exe.parent_path().parent_path() / "share/stereograsp/textures";
+  if (!ec && fs::is_directory(dir)) return dir.string();
+  throw std::runtime_error("textures: no folder " + dir.string() +
+                           " (install share/stereograsp/textures with the program, or set "
+                           "SG_TEXTURE_DIR)");
+}
+
 TextureSet::TextureSet(const std::string& folder) {
-  std::string dir = folder;
-  if (dir.empty()) {
-    const char* e = std::getenv("SG_TEXTURE_DIR");
-    dir = (e && *e) ? e : SG_SIM_TEXTURE_DIR;
-  }
-  namespace fs = std::filesystem;
+  dir_ = folder.empty() ? default_texture_dir() : folder;
+  const std::string& dir = dir_;
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(dir, ec)) {
     const auto ext = entry.path().extension().string();
@@ -45,8 +55,16 @@ std::vector<std::string> TextureSet::names() const {
 
 const TextureSet::Mip& TextureSet::get(const std::string& name) const {
   auto it = tex_.find(name);
-  if (it == tex_.end()) it = tex_.begin();
+  if (it == tex_.end()) {
+    std::string known;
+    for (const auto& [k, v] : tex_) known += (known.empty() ? "" : ", ") + k;
+    throw std::invalid_argument("texture '" + name + "' is not in " + dir_ + " (" + known + ")");
+  }
   return it->second;
+}
+
+void TextureSet::require(const std::string& name) const {
+  (void)get(name);
 }
 
 namespace {

@@ -11,13 +11,16 @@ namespace sg::sim {
 
 class TextureSet {
  public:
-  // Loads every *.jpg / *.png in `folder` (name = file stem). An empty folder name means the
-  // project's tools/assets/textures (or $SG_TEXTURE_DIR when set). Throws std::runtime_error
-  // when the folder holds no readable image.
+  // Loads every *.jpg / *.png in `folder` (name = file stem). An empty folder name means
+  // default_texture_dir(). Throws std::runtime_error when the folder holds no readable image.
   explicit TextureSet(const std::string& folder = "");
 
   std::vector<std::string> names() const;
   bool has(const std::string& name) const { return tex_.count(name) != 0; }
+  const std::string& folder() const { return dir_; }
+  // Throws std::invalid_argument naming the texture, the folder and the known names when
+  // `name` is not one of them (sample() throws the same).
+  void require(const std::string& name) const;
 
   // BGR colour (0..1) at texture coordinates (u, v) in texels of level 0, wrapped (repeating),
   // filtered for a footprint of `texels_per_px` level-0 texels per pixel (trilinear).
@@ -29,6 +32,12 @@ class TextureSet {
   };
   const Mip& get(const std::string& name) const;
   std::map<std::string, Mip> tex_;
+  std::string dir_;
 };
+
+// Where the textures are: $SG_TEXTURE_DIR when set, else share/stereograsp/textures of the
+// program's prefix (<dir of the executable>/../share/stereograsp/textures; the build tree has the
+// same layout). Throws std::runtime_error naming the folder it looked for.
+std::string default_texture_dir();
 
 }  // namespace sg::sim

@@ -71,6 +71,8 @@ TEST(CellConfig, ShippedSimCellLoadsWithRepoFilesOnly) {
   EXPECT_EQ(c.link.port, "");
   // And everything it references is readable by its loader.
   const sg::daemon::CellDeps d = sg::daemon::load_cell(c, "/dev/null");
+  // The daemon alone knows no `sim` camera: the program that offers it passes it in.
+  EXPECT_THROW(d.open_camera(), std::runtime_error);
   EXPECT_GT(d.locator->model().size(), 50);
 }
 

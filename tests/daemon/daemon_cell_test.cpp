@@ -14,8 +14,8 @@
 
 #include "../link/emu_fixture.hpp"
 #include "daemon/cell_daemon.hpp"
-#include "daemon/demo_cell.hpp"
 #include "daemon/emulator_process.hpp"
+#include "sim/demo_cell.hpp"
 #include "sim/sim_stereo_source.hpp"
 #include "sim_cell_fixture.hpp"
 #include "test_data.hpp"
@@ -179,10 +179,15 @@ TEST(DaemonCell, DemoEndsWithTheGraspLineAndItsExitStatusAgrees) {
   // exit status is not 0.
   const fs::path lonely = temp_file("demo-no-emu");
   fs::remove_all(lonely);
-  fs::create_directories(lonely);
-  fs::copy_file(sg::test::bin_path("stereograsp"), lonely / "stereograsp");
+  fs::create_directories(lonely / "bin");
+  fs::create_directories(lonely / "share/stereograsp");
+  fs::copy_file(sg::test::bin_path("stereograsp"), lonely / "bin/stereograsp");
+  // The program's own assets, where an installed one has them (its prefix's share/).
+  fs::create_directory_symlink(sg::test::bin_path("stereograsp").parent_path().parent_path() /
+                                   "share/stereograsp/textures",
+                               lonely / "share/stereograsp/textures");
   std::string failed;
-  FILE* p = popen(((lonely / "stereograsp").string() + " demo --seed 2 --out " +
+  FILE* p = popen(((lonely / "bin/stereograsp").string() + " demo --seed 2 --out " +
                    (lonely / "out").string() + " 2>/dev/null")
                       .c_str(),
                   "r");

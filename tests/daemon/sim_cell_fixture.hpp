@@ -6,20 +6,20 @@
 #include <string>
 
 #include "daemon/cell_daemon.hpp"
-#include "daemon/demo_cell.hpp"
+#include "sim/demo_cell.hpp"
 #include "sim/sim_stereo_source.hpp"
 
 namespace sg::test {
 
 struct Cell {
-  sg::daemon::DemoCell cell = sg::daemon::demo_cell();
+  sg::sim::DemoCell cell = sg::sim::demo_cell();
   std::shared_ptr<const sg::sim::TextureSet> textures =
       std::make_shared<const sg::sim::TextureSet>();
   sg::sim::SimScene scene;
   sg::locate::WorkpieceModel model;
   explicit Cell(uint64_t seed) {
-    scene = sg::daemon::demo_scene(cell, *textures, seed);
-    model = sg::daemon::demo_model(cell, textures);
+    scene = sg::sim::demo_scene(cell, *textures, seed);
+    model = sg::sim::demo_model(cell, textures);
   }
   cv::Affine3d T_base_part() const { return cell.T_base_cam * scene.objects[0].T_cam_obj; }
 

@@ -58,6 +58,10 @@ TEST_F(InstallLayout, BinariesConfigArmsAndFlashTool) {
   for (const auto& e : fs::directory_iterator(sg::test::source_path("firmware/arms")))
     EXPECT_TRUE(fs::exists(prefix_ / "share/stereograsp/arms" / e.path().filename())) << e.path();
   EXPECT_TRUE(fs::exists(prefix_ / "share/doc/stereograsp/raspberry-pi.md"));
+  // The sim camera's textures, found by the program relative to its prefix.
+  for (const auto& e : fs::directory_iterator(sg::test::source_path("tools/assets/textures")))
+    EXPECT_TRUE(fs::exists(prefix_ / "share/stereograsp/textures" / e.path().filename()))
+        << e.path();
 }
 
 // The installed default configuration is one the camera code accepts.

@@ -6,6 +6,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <memory>
 #include <random>
 #include <string>
@@ -117,6 +119,39 @@ TEST(Textures, CoarseMipLevelsStayOnTheFineOnes) {
     const double at0 = level1_vs_box(tex, name, 0.0);
     for (double s : {-1.0, -0.5, 0.5, 1.0}) EXPECT_LT(at0, level1_vs_box(tex, name, s)) << name;
   }
+}
+
+// A scene naming a texture the set does not have is refused before any pixel is drawn, with the
+// name, the folder and the names it has (it used to be drawn silently with another texture).
+TEST(Textures, UnknownTextureNameIsAnErrorThatNamesItAndTheFolder) {
+  const calib::StereoCalibration rig = default_rig();
+  auto tex = std::make_shared<const TextureSet>();
+  const StereoRenderer r(rig, tex);
+  SimScene s = generate_scene(rig, *tex, SceneOptions{}, 5);
+  s.objects[0].texture = "no_such_texture";
+  try {
+    r.render(s);
+    FAIL() << "rendered a scene with an unknown texture";
+  } catch (const std::invalid_argument& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("no_such_texture"), std::string::npos) << m;
+    EXPECT_NE(m.find(tex->folder()), std::string::npos) << m;
+    EXPECT_NE(m.find("baboon"), std::string::npos) << m;
+  }
+  s.objects[0].texture = "baboon";
+  s.table_texture = "wood_typo";
+  EXPECT_THROW(r.render(s), std::invalid_argument);
+}
+
+// The program finds its textures relative to itself (share/stereograsp/textures beside bin/), as
+// an installed one does, not through a source path compiled in.
+TEST(Textures, DefaultFolderIsBesideTheProgram) {
+  if (const char* e = std::getenv("SG_TEXTURE_DIR"); e && *e) GTEST_SKIP() << "SG_TEXTURE_DIR set";
+  namespace fs = std::filesystem;
+  const fs::path exe = fs::read_symlink("/proc/self/exe");
+  EXPECT_EQ(fs::path(default_texture_dir()),
+            exe.parent_path().parent_path() / "share/stereograsp/textures");
+  EXPECT_GE(TextureSet().names().size(), 6u);
 }
 
 }  // namespace sg::sim

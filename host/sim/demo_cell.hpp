@@ -4,8 +4,8 @@
 // 0.62 m away), and one workpiece (the simulator's default box, 90 x 60 x 35 mm, "baboon" face)
 // lying at a seeded random position and yaw inside the arm's reach, plus clutter.
 //
-//   sg::daemon::DemoCell cell = sg::daemon::demo_cell();
-//   sg::sim::SimScene scene = sg::daemon::demo_scene(cell, textures, seed);
+//   sg::sim::DemoCell cell = sg::sim::demo_cell();
+//   sg::sim::SimScene scene = sg::sim::demo_scene(cell, textures, seed);
 //   cv::Affine3d T_base_part = cell.T_base_cam * scene.objects[0].T_cam_obj;   // ground truth
 #pragma once
 
@@ -17,22 +17,21 @@
 #include "locate/workpiece_model.hpp"
 #include "sim/scene_generator.hpp"
 
-namespace sg::daemon {
+namespace sg::sim {
 
 struct DemoCell {
   calib::StereoCalibration rig;  // the simulator's default rig
   cv::Affine3d T_base_cam;       // hand-eye
-  sim::WorkpieceSpec part;       // the workpiece
+  WorkpieceSpec part;            // the workpiece
   cv::Affine3d T_obj_grasp;      // tool pointing down (z into the part) at its centre
 };
 
 DemoCell demo_cell();
 
 // The scene for `seed`: objects[0] is the workpiece (x 0.16..0.24 m, y -0.06..0.06 m, any yaw).
-sim::SimScene demo_scene(const DemoCell& cell, const sim::TextureSet& textures, uint64_t seed);
+SimScene demo_scene(const DemoCell& cell, const TextureSet& textures, uint64_t seed);
 
 // The workpiece model of the part, built from the simulator's fronto-parallel render of its face.
-locate::WorkpieceModel demo_model(const DemoCell& cell,
-                                  std::shared_ptr<const sim::TextureSet> textures);
+locate::WorkpieceModel demo_model(const DemoCell& cell, std::shared_ptr<const TextureSet> textures);
 
-}  // namespace sg::daemon
+}  // namespace sg::sim

@@ -1,4 +1,4 @@
-#include "daemon/demo_cell.hpp"
+#include "sim/demo_cell.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include "sim/default_rig.hpp"
 #include "sim/workpiece_reference.hpp"
 
-namespace sg::daemon {
+namespace sg::sim {
 namespace {
 
 cv::Affine3d look_at(const cv::Vec3d& eye, const cv::Vec3d& target) {
@@ -93,4 +93,4 @@ locate::WorkpieceModel demo_model(const DemoCell& cell,
   return sim::build_sim_model(std::move(textures), cell.part, spec);
 }
 
-}  // namespace sg::daemon
+}  // namespace sg::sim
