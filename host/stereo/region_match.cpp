@@ -25,6 +25,8 @@ const char* to_string(RegionStatus s) {
       return "unstable";
     case RegionStatus::left_right:
       return "left_right";
+    case RegionStatus::depth_edge:
+      return "depth_edge";
   }
   return "?";
 }
@@ -173,6 +175,27 @@ RegionMatch RegionMatcher::match_between(cv::Point2f left, double dlo, double dh
   return match_range(left, std::max(opt_.min_disparity, dlo), std::min(opt_.max_disparity, dhi));
 }
 
+// The four windows shifted by edge_shift px left, right, up and down from the point, each searched
+// around the disparity found: at a depth edge one of them lies mostly on the other surface and
+// finds its disparity (or none near d). Windows that leave the image, are flat or match poorly
+// (occluded background) say nothing.
+bool RegionMatcher::shifted_windows_agree(cv::Point2f pt, double d) const {
+  const int h = opt_.half_window;
+  const float s = static_cast<float>(opt_.edge_shift);
+  const double r = std::max(2.0, opt_.edge_tolerance + 1.0);
+  for (const cv::Point2f o :
+       {cv::Point2f(-s, 0), cv::Point2f(s, 0), cv::Point2f(0, -s), cv::Point2f(0, s)}) {
+    const cv::Point2f q = pt + o;
+    if (q.x < h || q.y < h || q.x > left_.cols - 1 - h || q.y > left_.rows - 1 - h) continue;
+    double sd = 0;
+    const Peak p = search_row(left_, right_, q, std::max(opt_.min_disparity, d - r),
+                              std::min(opt_.max_disparity, d + r), +1, h, &sd);
+    if (!p.found || sd < opt_.min_texture || p.score < opt_.min_score) continue;
+    if (p.at_edge || std::abs(p.disparity - d) > opt_.edge_tolerance) return false;
+  }
+  return true;
+}
+
 RegionMatch RegionMatcher::match_range(cv::Point2f pt, double dlo, double dhi) const {
   RegionMatch m;
   m.left = pt;
@@ -204,6 +227,10 @@ RegionMatch RegionMatcher::match_range(cv::Point2f pt, double dlo, double dhi) c
       m.status = RegionStatus::unstable;
       return m;
     }
+  }
+  if (opt_.edge_shift > 0 && !shifted_windows_agree(pt, fwd.disparity)) {
+    m.status = RegionStatus::depth_edge;
+    return m;
   }
   const Peak back =
       search_row(right_, left_, {static_cast<float>(m.xr), pt.y}, dlo, dhi, -1, h, nullptr);

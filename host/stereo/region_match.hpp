@@ -3,7 +3,9 @@
 // disparity is refined to sub-pixel by a parabola through the scores around the peak; the
 // right window found is searched back in the left image (left-right consistency check). A
 // second, smaller window must find the same disparity ("stable pair"): near a depth edge the
-// two windows see different mixtures of foreground and background and disagree.
+// two windows see different mixtures of foreground and background and disagree. Four windows
+// shifted left, right, up and down from the point must agree too ("shiftable windows"): at a
+// depth edge the one that lies on the other surface finds the other disparity.
 #pragma once
 
 #include <opencv2/core.hpp>
@@ -24,9 +26,20 @@ struct RegionMatchOptions {
   double interpolation_sigma = 0.2;  // sub-pixel bias floor of the disparity uncertainty (px)
   int stability_half_window = 3;     // second window for the stability check (0 = off)
   double stability_tolerance = 0.5;  // |d_large - d_small| allowed (px)
+  double edge_shift = 5.0;           // offset of the four shifted windows (px; 0 = no edge check)
+  double edge_tolerance = 0.75;      // |d_shifted - d| allowed (px)
 };
 
-enum class RegionStatus { ok, border, flat, low_score, range_edge, unstable, left_right };
+enum class RegionStatus {
+  ok,
+  border,
+  flat,
+  low_score,
+  range_edge,
+  unstable,
+  left_right,
+  depth_edge
+};
 const char* to_string(RegionStatus s);
 
 struct RegionMatch {
@@ -57,6 +70,7 @@ class RegionMatcher {
 
  private:
   RegionMatch match_range(cv::Point2f left, double dlo, double dhi) const;
+  bool shifted_windows_agree(cv::Point2f left, double disparity) const;
   cv::Mat left_, right_;
   RegionMatchOptions opt_;
 };

@@ -1,5 +1,7 @@
 // Middlebury tsukuba and venus: disparities at the kept SURF_FREAK matches (epipolar filter +
 // ZNCC region matching) against the ground truth, and OpenCV's StereoSGBM at the same points.
+// The edge check's defaults (shift 5 px = the half window, tolerance 0.75 px) were chosen on
+// tsukuba; venus is the held-out pair.
 #include <gtest/gtest.h>
 
 #include <opencv2/calib3d.hpp>
@@ -97,9 +99,12 @@ TEST_P(Middlebury, KeptMatchesHaveAccurateDisparities) {
   RecordProperty("ours_over_1px_percent", std::to_string(100 * eo.frac_over_1));
   RecordProperty("sgbm_median_px", std::to_string(ep.median));
   RecordProperty("sgbm_over_1px_percent", std::to_string(100 * ep.frac_over_1));
-  ASSERT_GE(eo.n, 50);
+  ASSERT_GE(eo.n, 150);  // the checks reject depth edges, not the bulk of the matches
   EXPECT_LT(eo.median, 0.5);
-  EXPECT_LT(eo.frac_over_1, 0.05);
+  // At the same pixels, no more matches off by > 1 px than SGBM's (the shifted-window check
+  // rejects the depth-edge matches that made ours twice as many before).
+  EXPECT_LE(eo.frac_over_1, ep.frac_over_1);
+  EXPECT_LT(eo.frac_over_1, 0.02);
 }
 
 INSTANTIATE_TEST_SUITE_P(Sets, Middlebury,
