@@ -45,6 +45,7 @@ struct RecogniseOptions {
   double hough_position = 0.25;  // centre bin, as a fraction of the face diagonal
   double hough_log_scale = 1.0;  // scale bin (octaves)
   double hough_angle_deg = 30;   // rotation bin
+  bool affine_fallback = true;   // an implausible homography outline: try the affine fit
 };
 
 // The face's corners (WorkpieceModel::face_corners order) through H (face mm -> image pixels).

@@ -32,11 +32,12 @@ bool plausible(const std::vector<cv::Point2f>& q, const RecogniseOptions& o) {
   return smin >= o.min_side_px && smax <= o.max_anisotropy * smin;
 }
 
-// A homography from a cluster's matches (RANSAC when there are enough, else all of them), then
-// re-scored on every match and refined by least squares on the inliers, twice.
+// A homography (or an affine map) from a cluster's matches (RANSAC when there are enough, else
+// all of them), then re-scored on every match and refined by least squares on the inliers, twice.
 features::ModelFit fit_cluster(const std::vector<cv::Point2f>& p1,
                                const std::vector<cv::Point2f>& p2, const std::vector<int>& cluster,
-                               const RecogniseOptions& o) {
+                               const RecogniseOptions& o,
+                               features::Model kind = features::Model::homography) {
   features::ModelFit out;
   std::vector<cv::Point2f> a, b;
   for (int i : cluster) {
@@ -45,7 +46,7 @@ features::ModelFit fit_cluster(const std::vector<cv::Point2f>& p1,
   }
   if (a.size() < 3) return out;
   cv::Mat h;
-  if (a.size() >= 6) {
+  if (a.size() >= 6 && kind == features::Model::homography) {
     h = cv::findHomography(a, b, cv::RANSAC, o.ransac_px, cv::noArray(), 200, 0.995);
   } else {
     // Three to five votes: an affine map is all they can be trusted for (ECC refines it later).
@@ -70,8 +71,8 @@ features::ModelFit fit_cluster(const std::vector<cv::Point2f>& p1,
       }
     out.inliers = static_cast<int>(a.size());
     cv::Matx33d H;
-    if (round < 2 && a.size() >= 6 &&
-        features::fit_least_squares(a, b, features::Model::homography, H))
+    if (round < 2 && a.size() >= (kind == features::Model::homography ? 6u : 4u) &&
+        features::fit_least_squares(a, b, kind, H))
       out.H = H;
   }
   out.ok = out.inliers >= 3;
@@ -132,7 +133,7 @@ std::vector<Detection> recognise(const WorkpieceModel& model, const features::Fe
     std::vector<int> local;
     for (int c : cluster)
       local.push_back(static_cast<int>(std::lower_bound(idx.begin(), idx.end(), c) - idx.begin()));
-    const features::ModelFit fit = fit_cluster(q1, q2, local, options);
+    features::ModelFit fit = fit_cluster(q1, q2, local, options);
     if (!fit.ok || fit.inliers < options.min_inliers) {
       if (reason == Reason::none) reason = Reason::too_few_inliers;
       continue;
@@ -140,6 +141,21 @@ std::vector<Detection> recognise(const WorkpieceModel& model, const features::Fe
     Detection d;
     d.H = fit.H;
     d.outline = face_outline(model, fit.H);
+    if (!plausible(d.outline, options) && options.affine_fallback) {
+      // A small or far face is seen in nearly parallel projection: the eight parameters of a
+      // homography from its few matches are ill-conditioned (the outline folds), the six of an
+      // affine map are not. The alignment stage restores the perspective afterwards.
+      const features::ModelFit affine =
+          fit_cluster(q1, q2, local, options, features::Model::affine);
+      if (affine.ok && affine.inliers >= options.min_inliers) {
+        const std::vector<cv::Point2f> outline = face_outline(model, affine.H);
+        if (plausible(outline, options)) {
+          fit = affine;
+          d.H = affine.H;
+          d.outline = outline;
+        }
+      }
+    }
     if (!plausible(d.outline, options)) {
       if (reason == Reason::none || reason == Reason::too_few_inliers)
         reason = Reason::implausible_outline;
