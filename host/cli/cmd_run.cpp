@@ -1,6 +1,6 @@
 // `stereograsp run`: the vision daemon (host/daemon/cell_daemon.hpp) on a cell config.
 //   stereograsp run --config cell.yaml [--port DEV | --emulator] [--cycles N] [--log FILE]
-//                   [--seed N] [--json]
+//                   [--seed N] [--mqtt HOST:PORT --cell NAME] [--json]
 // Status lines on stdout, the structured log (one JSON object per line) on stderr or --log.
 // Runs until SIGINT/SIGTERM, or until --cycles grasps are over. Exit status: 0 all grasps
 // succeeded (or stopped by a signal), 1 a grasp failed, 2 bad config, 3 the cell could not run
@@ -19,6 +19,7 @@
 #include "daemon/cell_daemon.hpp"
 #include "daemon/cell_setup.hpp"
 #include "daemon/emulator_process.hpp"
+#include "plant/plant_bridge.hpp"
 
 namespace {
 
@@ -29,6 +30,7 @@ void on_signal(int) {
 
 struct RunArgs {
   std::string config, port, log;
+  std::string mqtt, cell;  // plant bridge: override mqtt.broker / mqtt.cell
   bool emulator = false, json = false;
   int cycles = -1;
   int seed = -1;
@@ -70,6 +72,8 @@ void run(const RunArgs& a) {
   if (a.cycles >= 0) cfg.cell.cycles = a.cycles;
   if (!a.log.empty()) cfg.daemon.log = a.log;
   if (a.seed >= 0) cfg.camera.seed = a.seed;
+  if (!a.mqtt.empty()) cfg.mqtt.broker = a.mqtt;
+  if (!a.cell.empty()) cfg.mqtt.cell = a.cell;
   std::unique_ptr<sg::daemon::EmulatorProcess> emu;
   std::string port = a.port.empty() ? cfg.link.port : a.port;
   if (a.emulator) {
@@ -99,8 +103,22 @@ void run(const RunArgs& a) {
   g_stop = false;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  // The plant bridge (host/plant): an observer of the daemon, commanded from the broker.
+  std::shared_ptr<sg::plant::PlantBridge> bridge;
+  if (!cfg.mqtt.broker.empty()) {
+    try {
+      bridge =
+          std::make_shared<sg::plant::PlantBridge>(cfg.mqtt, sg::plant::PlantOptions{}, log.get());
+    } catch (const std::exception& e) {
+      throw sg::cli::Failure(std::string("mqtt: ") + e.what(), 2);
+    }
+    deps.observers.push_back(bridge);
+  }
   sg::daemon::CellDaemon daemon(cfg, std::move(deps), *log);
+  if (bridge)
+    bridge->set_command_handler([&daemon](const std::string& c) { return daemon.command(c); });
   const sg::daemon::RunReport r = daemon.run(g_stop);
+  if (bridge) bridge->stop();
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   if (a.json) std::printf("%s\n", report_json(r).dump(2).c_str());
@@ -129,6 +147,8 @@ void add_run(CLI::App& app) {
   c->add_option("--log", a->log, "structured log file (overrides daemon.log; default stderr)");
   c->add_option("--seed", a->seed, "scene seed of the sim camera (overrides camera.seed)")
       ->check(CLI::Range(0, 1 << 30));
+  c->add_option("--mqtt", a->mqtt, "plant broker HOST:PORT (overrides mqtt.broker; docs/plant.md)");
+  c->add_option("--cell", a->cell, "this cell's name on the broker (overrides mqtt.cell)");
   c->add_flag("--json", a->json, "print the run report as JSON instead of status lines");
   c->callback([a] { run(*a); });
 }
