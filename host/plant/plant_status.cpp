@@ -127,6 +127,9 @@ nlohmann::json plant_json(const PlantView& v, double now) {
                         {"online", has && state != "offline"},
                         {"model", has ? st.value("model", "") : ""},
                         {"uptime_s", has && st.contains("uptime_s") ? st["uptime_s"] : nullptr},
+                        {"state_age_s", has && st.contains("time") && st["time"].is_number()
+                                            ? nlohmann::json(r3(now - st["time"].get<double>()))
+                                            : nullptr},
                         {"poses_seen", c.poses},
                         {"events_seen", c.events},
                         {"last_event", c.last_event}};

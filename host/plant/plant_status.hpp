@@ -31,7 +31,7 @@ struct PlantView {
 // Throws std::runtime_error when the broker cannot be reached or refuses the client.
 PlantView collect_plant(const ClientSettings& s, double wait_s);
 
-// {"broker", "time", "cells": [{"cell", "state", "online", "model", "uptime_s",
+// {"broker", "time", "cells": [{"cell", "state", "online", "model", "uptime_s", "state_age_s",
 //  "last_pose_time", "last_pose_age_s", "grasps_per_hour", "succeeded", "failed", "poses_seen",
 //  "events_seen", "last_event"}]}
 nlohmann::json plant_json(const PlantView& v, double now);

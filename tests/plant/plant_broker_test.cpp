@@ -94,7 +94,8 @@ TEST(PlantBroker, KilledCellLeavesItsLastWillAndPlantStatusListsEveryCell) {
   EXPECT_TRUE(b["online"].get<bool>());
   EXPECT_DOUBLE_EQ(b["grasps_per_hour"].get<double>(), 10.0);
   ASSERT_TRUE(b["last_pose_time"].is_number());
-  EXPECT_NEAR(b["last_pose_age_s"].get<double>(), 1.0, 3.0);
+  EXPECT_GE(b["last_pose_age_s"].get<double>(), 0.99);  // the pose came 1 s before the status
+  EXPECT_GE(b["state_age_s"].get<double>(), 0.0);
   EXPECT_EQ(p["cell"], "proc");
   EXPECT_TRUE(p["online"].get<bool>());
   EXPECT_NE(p["state"], "offline");

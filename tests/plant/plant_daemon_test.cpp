@@ -97,11 +97,13 @@ TEST(PlantDaemon, PublishesRetainedStatePosesGraspEventsAndObeysCommandsFromTheB
   EXPECT_EQ(p["camera"]["quaternion"].size(), 4u);
   EXPECT_GT(p["inliers"].get<int>(), 10);
   const auto m = sub.wait_json(
-      "stereograsp/t1/metrics", [](const auto& j) { return j.contains("frames"); }, 5s);
+      "stereograsp/t1/metrics",
+      [](const auto& j) { return j.contains("stages") && j["stages"].contains("locate"); }, 5s);
   ASSERT_TRUE(m) << "no metrics";
   EXPECT_GE((*m)["mqtt"]["connects"].get<int>(), 1);
   EXPECT_EQ((*m)["mqtt"]["dropped"], 0);
-  EXPECT_TRUE((*m)["stages"].contains("locate"));
+  EXPECT_GT((*m)["frames"].get<int>(), 0);
+  EXPECT_GT((*m)["stages"]["locate"]["n"].get<int>(), 0);
 
   // E-stop from the plant reaches the emulated arm and is answered, with the id echoed.
   sub.publish("stereograsp/t1/cmd", R"({"cmd": "estop", "id": "e-1"})");
