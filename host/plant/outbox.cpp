@@ -1,12 +1,38 @@
 #include "plant/outbox.hpp"
 
+#include <poll.h>
+#include <sys/eventfd.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <stdexcept>
 
 namespace sg::plant {
 
 Outbox::Outbox(size_t capacity, size_t fast_capacity)
     : capacity_(std::max<size_t>(1, capacity)),
-      fast_capacity_(std::max<size_t>(1, fast_capacity)) {}
+      fast_capacity_(std::max<size_t>(1, fast_capacity)),
+      wake_fd_(::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)) {
+  if (wake_fd_ < 0) throw std::runtime_error("plant bridge: eventfd failed");
+}
+
+Outbox::~Outbox() {
+  ::close(wake_fd_);
+}
+
+void Outbox::signal() {
+  if (woken_) return;
+  woken_ = true;
+  const uint64_t one = 1;
+  [[maybe_unused]] const ssize_t n = ::write(wake_fd_, &one, sizeof one);
+}
+
+void Outbox::drain_wake() {
+  uint64_t v;
+  std::lock_guard<std::mutex> lk(mu_);
+  woken_ = false;
+  [[maybe_unused]] const ssize_t n = ::read(wake_fd_, &v, sizeof v);
+}
 
 void Outbox::push_reliable(OutMessage m) {
   {
@@ -16,9 +42,8 @@ void Outbox::push_reliable(OutMessage m) {
       ++dropped_;
     }
     reliable_.push_back({next_seq_++, false, std::move(m)});
-    woken_ = true;
+    signal();
   }
-  cv_.notify_one();
 }
 
 void Outbox::push_fast(OutMessage m) {
@@ -29,9 +54,8 @@ void Outbox::push_fast(OutMessage m) {
       ++fast_dropped_;
     }
     fast_.push_back(std::move(m));
-    woken_ = true;
+    signal();
   }
-  cv_.notify_one();
 }
 
 void Outbox::set_state(OutMessage m) {
@@ -39,17 +63,15 @@ void Outbox::set_state(OutMessage m) {
     std::lock_guard<std::mutex> lk(mu_);
     state_ = std::move(m);
     state_dirty_ = true;
-    woken_ = true;
+    signal();
   }
-  cv_.notify_one();
 }
 
 void Outbox::wake() {
   {
     std::lock_guard<std::mutex> lk(mu_);
-    woken_ = true;
+    signal();
   }
-  cv_.notify_one();
 }
 
 std::vector<Outbox::Pending> Outbox::take_unsent(size_t n) {
@@ -97,9 +119,8 @@ void Outbox::state_again() {
 }
 
 void Outbox::wait(std::chrono::milliseconds limit) {
-  std::unique_lock<std::mutex> lk(mu_);
-  cv_.wait_for(lk, limit, [&] { return woken_; });
-  woken_ = false;
+  pollfd p{wake_fd_, POLLIN, 0};
+  if (::poll(&p, 1, static_cast<int>(limit.count())) > 0) drain_wake();
 }
 
 size_t Outbox::queued() const {

@@ -7,10 +7,11 @@
 //             oldest is dropped and counted (dropped()).
 //   fast      QoS 0 (poses): at most `fast_capacity`, the oldest dropped when full.
 //   state     the latest state message only (retained); a newer one replaces it.
+// A push makes wake_fd() (an eventfd) readable, once until the publisher's next wait or
+// drain_wake(), so the publisher can poll it next to its socket.
 #pragma once
 
 #include <chrono>
-#include <condition_variable>
 #include <cstdint>
 #include <deque>
 #include <mutex>
@@ -27,6 +28,9 @@ struct OutMessage {
 class Outbox {
  public:
   explicit Outbox(size_t capacity = 1000, size_t fast_capacity = 64);
+  ~Outbox();
+  Outbox(const Outbox&) = delete;
+  Outbox& operator=(const Outbox&) = delete;
 
   // Any thread.
   void push_reliable(OutMessage m);
@@ -44,9 +48,11 @@ class Outbox {
   void acked(uint64_t seq);  // the broker has it: forget it
   void resend_all();         // the connection is gone: everything unacknowledged goes again
   std::vector<OutMessage> take_fast();
-  std::optional<OutMessage> take_state();  // the newest state, once per set_state/state_again
-  void state_again();                      // take_state() returns the last state once more
-  void wait(std::chrono::milliseconds limit);
+  std::optional<OutMessage> take_state();      // the newest state, once per set_state/state_again
+  void state_again();                          // take_state() returns the last state once more
+  void wait(std::chrono::milliseconds limit);  // until a push or wake(), or `limit`
+  int wake_fd() const { return wake_fd_; }
+  void drain_wake();  // after wake_fd() was readable
 
   size_t capacity() const { return capacity_; }
   size_t queued() const;     // reliable messages not yet acknowledged
@@ -60,8 +66,9 @@ class Outbox {
     OutMessage msg;
   };
   const size_t capacity_, fast_capacity_;
+  void signal();  // under mu_
   mutable std::mutex mu_;
-  std::condition_variable cv_;
+  int wake_fd_ = -1;
   bool woken_ = false;
   std::deque<Item> reliable_;
   std::deque<OutMessage> fast_;

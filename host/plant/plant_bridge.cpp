@@ -1,10 +1,12 @@
 #include "plant/plant_bridge.hpp"
 
 #include <mosquitto.h>
+#include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <map>
 #include <mutex>
@@ -270,6 +272,24 @@ struct PlantBridge::Impl {
     return m;
   }
 
+  // One turn of the network loop on a connected client: poll the socket and the Outbox's
+  // eventfd, then read, write and keep alive (mosquitto_loop_read / _write / _misc).
+  int step(int timeout_ms) {
+    const int sock = mosquitto_socket(mosq.get());
+    if (sock < 0) return MOSQ_ERR_NO_CONN;
+    const short want = mosquitto_want_write(mosq.get()) ? POLLIN | POLLOUT : POLLIN;
+    pollfd fds[2] = {{sock, want, 0}, {box.wake_fd(), POLLIN, 0}};
+    if (::poll(fds, 2, timeout_ms) < 0 && errno != EINTR) return MOSQ_ERR_ERRNO;
+    if (fds[1].revents & POLLIN) box.drain_wake();
+    // Read on every turn, not only on POLLIN: with TLS, a record may hold more than the one
+    // packet a read takes; on a socket with nothing to read it returns at once (EAGAIN).
+    int rc = mosquitto_loop_read(mosq.get(), 1);
+    if (rc == MOSQ_ERR_SUCCESS && mosquitto_want_write(mosq.get()))
+      rc = mosquitto_loop_write(mosq.get(), 1);
+    if (rc == MOSQ_ERR_SUCCESS) rc = mosquitto_loop_misc(mosq.get());
+    return rc;
+  }
+
   void run() {
     while (!stopping) {
       poll_replies();
@@ -285,7 +305,10 @@ struct PlantBridge::Impl {
         connect();
         if (!mosq) continue;
       }
-      const int rc = mosquitto_loop(mosq.get(), 20, 1);
+      // Until the CONNACK, libmosquitto's own loop (it completes the non-blocking connect); then
+      // step(), which also wakes up at once when the daemon queues something.
+      const int rc =
+          link == Link::up ? step(waiting.empty() ? 100 : 10) : mosquitto_loop(mosq.get(), 20, 1);
       if (drop_requested.exchange(false) && link == Link::up)
         ::shutdown(mosquitto_socket(mosq.get()), SHUT_RDWR);
       if (rc != MOSQ_ERR_SUCCESS && lost.empty()) lost = mosq_error(rc);

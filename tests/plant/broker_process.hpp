@@ -1,13 +1,13 @@
-// A real Mosquitto broker for tests: on a free loopback port, a private config (listener on
-// 127.0.0.1 only, anonymous clients, persistence only when asked), killed on destruction.
+// A real Mosquitto broker for tests (and benchmarks): on a free loopback port, a private config
+// (listener on 127.0.0.1 only, anonymous clients, persistence only when asked), killed on
+// destruction.
 //
-//   SG_REQUIRE_MOSQUITTO();                 // skips the test, visibly, where it is not installed
+//   SG_REQUIRE_MOSQUITTO();                 // (gtest) skips the test, visibly, without mosquitto
 //   sg::test::BrokerProcess broker;         // started
 //   broker.stop(SIGTERM); broker.start();   // restarted on the same port
 #pragma once
 
 #include <arpa/inet.h>
-#include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <signal.h>
 #include <sys/socket.h>

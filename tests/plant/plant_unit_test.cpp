@@ -1,6 +1,8 @@
 // The plant bridge's parts that need no broker: addresses, command payloads, messages, the queue.
 #include <gtest/gtest.h>
 
+#include <poll.h>
+
 #include <filesystem>
 #include <fstream>
 
@@ -103,6 +105,22 @@ TEST(PlantOutbox, KeepsUnacknowledgedInOrderDropsTheOldestWhenFullAndResends) {
   EXPECT_FALSE(box.take_state());
   box.state_again();  // a reconnect republishes the newest state
   EXPECT_EQ(box.take_state()->payload, "b");
+}
+
+TEST(PlantOutbox, APushMakesTheWakeFdReadableUntilDrained) {
+  Outbox box;
+  const auto readable = [&] {
+    pollfd p{box.wake_fd(), POLLIN, 0};
+    return ::poll(&p, 1, 0) == 1;
+  };
+  EXPECT_FALSE(readable());
+  box.push_fast({"p", "1"});
+  box.push_reliable({"e", "2"});
+  EXPECT_TRUE(readable());
+  box.drain_wake();
+  EXPECT_FALSE(readable());
+  box.set_state({"s", "3"});
+  EXPECT_TRUE(readable());
 }
 
 TEST(PlantSettings, PasswordFileAndTlsAreCheckedWithTheKeyNamed) {
