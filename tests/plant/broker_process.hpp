@@ -61,7 +61,8 @@ inline bool port_accepts(int port) {
 
 class BrokerProcess {
  public:
-  explicit BrokerProcess(bool persistence = false, bool start_now = true)
+  // `extra`: more config lines (password_file, acl_file, ...); then allow_anonymous is false.
+  explicit BrokerProcess(bool persistence = false, const std::string& extra = "")
       : port_(free_tcp_port()),
         dir_(std::filesystem::temp_directory_path() /
              ("sg-broker-" + std::to_string(::getpid()) + "-" + std::to_string(port_))) {
@@ -70,11 +71,12 @@ class BrokerProcess {
     std::filesystem::permissions(dir_, std::filesystem::perms::all);
     std::ofstream(dir_ / "mosquitto.conf")
         << "listener " << port_ << " 127.0.0.1\n"
-        << "allow_anonymous true\n"
+        << "allow_anonymous " << (extra.empty() ? "true" : "false") << "\n"
         << "persistence " << (persistence ? "true" : "false") << "\n"
         << "persistence_location " << dir_.string() << "/\n"
-        << "log_dest stderr\n";
-    if (start_now) start();
+        << "log_dest stderr\n"
+        << extra;
+    start();
   }
   ~BrokerProcess() {
     proc_.reset();
@@ -102,6 +104,7 @@ class BrokerProcess {
     proc_.reset();
   }
   int port() const { return port_; }
+  const std::filesystem::path& dir() const { return dir_; }
   std::string address() const { return "127.0.0.1:" + std::to_string(port_); }
 
  private:

@@ -9,6 +9,7 @@
 #include <mosquitto.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <functional>
 #include <mutex>
@@ -31,7 +32,8 @@ class MqttTestClient {
  public:
   // clean = false with a fixed id: a persistent session (the broker keeps QoS-1 messages for it
   // while it is away).
-  explicit MqttTestClient(int port, const std::string& id = "", bool clean = true) {
+  explicit MqttTestClient(int port, const std::string& id = "", bool clean = true,
+                          const std::string& user = "", const std::string& password = "") {
     mosquitto_lib_init();
     static int n = 0;
     const std::string cid =
@@ -49,6 +51,11 @@ class MqttTestClient {
       std::lock_guard<std::mutex> lk(self->mu_);
       ++self->subacks_;
     });
+    mosquitto_publish_callback_set(m_, [](mosquitto*, void* obj, int mid) {
+      auto* self = static_cast<MqttTestClient*>(obj);
+      std::lock_guard<std::mutex> lk(self->mu_);
+      self->acked_.push_back(mid);
+    });
     mosquitto_message_callback_set(m_, [](mosquitto*, void* obj, const mosquitto_message* msg) {
       auto* self = static_cast<MqttTestClient*>(obj);
       std::lock_guard<std::mutex> lk(self->mu_);
@@ -57,6 +64,7 @@ class MqttTestClient {
            msg->retain});
     });
     mosquitto_reconnect_delay_set(m_, 1, 1, false);
+    if (!user.empty()) mosquitto_username_pw_set(m_, user.c_str(), password.c_str());
     if (mosquitto_connect(m_, "127.0.0.1", port, 10) != MOSQ_ERR_SUCCESS)
       throw std::runtime_error("test client cannot connect to port " + std::to_string(port));
     mosquitto_loop_start(m_);
@@ -88,8 +96,18 @@ class MqttTestClient {
             std::chrono::seconds(5)))
       throw std::runtime_error("no SUBACK for " + topic);
   }
-  void publish(const std::string& topic, const std::string& payload, int qos = 1) {
-    mosquitto_publish(m_, nullptr, topic.c_str(), int(payload.size()), payload.data(), qos, false);
+  // Returns once the broker has acknowledged it (QoS 1), or false after 5 s.
+  bool publish(const std::string& topic, const std::string& payload, int qos = 1) {
+    int mid = 0;
+    if (mosquitto_publish(m_, &mid, topic.c_str(), int(payload.size()), payload.data(), qos,
+                          false) != MOSQ_ERR_SUCCESS)
+      return false;
+    return wait_until(
+        [&] {
+          std::lock_guard<std::mutex> lk(mu_);
+          return std::find(acked_.begin(), acked_.end(), mid) != acked_.end();
+        },
+        std::chrono::seconds(5));
   }
   bool connected() {
     std::lock_guard<std::mutex> lk(mu_);
@@ -137,6 +155,7 @@ class MqttTestClient {
   std::mutex mu_;
   bool connected_ = false;
   int subacks_ = 0;
+  std::vector<int> acked_;  // mids of our publishes the broker acknowledged
   std::vector<std::pair<std::string, int>> subs_;
   std::vector<MqttMessage> msgs_;
 };
