@@ -100,9 +100,6 @@ void run(const RunArgs& a) {
   } catch (const std::exception& e) {
     throw sg::cli::Failure(e.what(), 2);
   }
-  g_stop = false;
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
   // The plant bridge (host/plant): an observer of the daemon, commanded from the broker.
   std::shared_ptr<sg::plant::PlantBridge> bridge;
   if (!cfg.mqtt.broker.empty()) {
@@ -114,6 +111,9 @@ void run(const RunArgs& a) {
     }
     deps.observers.push_back(bridge);
   }
+  g_stop = false;
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
   sg::daemon::CellDaemon daemon(cfg, std::move(deps), *log);
   if (bridge)
     bridge->set_command_handler([&daemon](const std::string& c) { return daemon.command(c); });
