@@ -1,10 +1,11 @@
 // `stereograsp run`: the vision daemon (host/daemon/cell_daemon.hpp) on a cell config.
 //   stereograsp run --config cell.yaml [--port DEV | --emulator] [--cycles N] [--log FILE]
-//                   [--seed N] [--json]
+//                   [--seed N] [--web ADDR:PORT] [--json]
 // Status lines on stdout, the structured log (one JSON object per line) on stderr or --log.
 // Runs until SIGINT/SIGTERM, or until --cycles grasps are over. Exit status: 0 all grasps
 // succeeded (or stopped by a signal), 1 a grasp failed, 2 bad config, 3 the cell could not run
-// (missing camera).
+// (missing camera). The web view (host/web, docs/web.md) serves when web.listen or --web is set;
+// its first line on stdout is `web: http://ADDR:PORT/`.
 #include <nlohmann/json.hpp>
 
 #include <atomic>
@@ -19,6 +20,7 @@
 #include "daemon/cell_daemon.hpp"
 #include "daemon/cell_setup.hpp"
 #include "daemon/emulator_process.hpp"
+#include "web/web_server.hpp"
 
 namespace {
 
@@ -28,7 +30,7 @@ void on_signal(int) {
 }
 
 struct RunArgs {
-  std::string config, port, log;
+  std::string config, port, log, web;
   bool emulator = false, json = false;
   int cycles = -1;
   int seed = -1;
@@ -96,11 +98,27 @@ void run(const RunArgs& a) {
   } catch (const std::exception& e) {
     throw sg::cli::Failure(e.what(), 2);
   }
+  std::shared_ptr<sg::web::WebServer> web;
+  if (!a.web.empty() || !cfg.web.listen.empty()) {
+    try {
+      web = std::make_shared<sg::web::WebServer>(sg::web::web_options(cfg, deps, a.web));
+    } catch (const sg::web::WebConfigError& e) {
+      throw sg::cli::Failure(e.what(), 2);
+    } catch (const std::exception& e) {
+      throw sg::cli::Failure(e.what(), 3);
+    }
+    deps.observers.push_back(web);
+    log->add_sink([web](const nlohmann::json& j) { web->on_log(j); });
+    std::printf("web: %s\n", web->url().c_str());
+    std::fflush(stdout);
+  }
   g_stop = false;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   sg::daemon::CellDaemon daemon(cfg, std::move(deps), *log);
+  if (web) web->start([&daemon](const std::string& c) { return daemon.command(c); });
   const sg::daemon::RunReport r = daemon.run(g_stop);
+  if (web) web->stop();
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   if (a.json) std::printf("%s\n", report_json(r).dump(2).c_str());
@@ -129,6 +147,8 @@ void add_run(CLI::App& app) {
   c->add_option("--log", a->log, "structured log file (overrides daemon.log; default stderr)");
   c->add_option("--seed", a->seed, "scene seed of the sim camera (overrides camera.seed)")
       ->check(CLI::Range(0, 1 << 30));
+  c->add_option("--web", a->web,
+                "serve the web view on ADDR:PORT, port 0 = a free one (overrides web.listen)");
   c->add_flag("--json", a->json, "print the run report as JSON instead of status lines");
   c->callback([a] { run(*a); });
 }
