@@ -1,6 +1,6 @@
 # The web view (`stereograsp run --web ADDR:PORT`): live image, state, pose, arm and log in a
 # browser, the JSON API, Prometheus metrics (docs/web.md). HTTP is Debian's cpp-httplib.
-pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
 sg_host_library(sg_web
   listen_address.cpp
   prometheus_text.cpp
