@@ -1,0 +1,6 @@
+# Web view: the cell's pipeline rate with 0 and with 20 open viewers (MJPEG + events each).
+if(TARGET sg_web)
+  sg_add_bench(bench_web SOURCES ${CMAKE_CURRENT_LIST_DIR}/bench_web.cpp LIBS sg_web)
+  target_compile_definitions(bench_web PRIVATE SG_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  add_dependencies(bench_web armfw-emu)
+endif()
