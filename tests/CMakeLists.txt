@@ -1,6 +1,6 @@
 # Test suite: tests/<module>/<thing>_test.cpp, one executable test_<module> (or
 # test_<module>_<part> where a module's tests need another label or library).
-# Labels: unit, integration, codec, fuzz, qemu, aarch64.
+# Labels: unit, integration, codec, fuzz, qemu, aarch64, browser (headless Chromium).
 # Real data: tests read $SG_DATA_DIR (default ../shared/data beside the checkout) and skip with a
 # visible message when it is absent.
 find_package(GTest REQUIRED)
