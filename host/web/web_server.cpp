@@ -113,7 +113,7 @@ struct WebServer::Impl {
   std::condition_variable sse_cv, jpeg_cv;
   std::deque<std::pair<uint64_t, std::shared_ptr<const std::string>>> ring;
   uint64_t sse_seq = 0;
-  std::shared_ptr<const std::string> jpeg;
+  std::shared_ptr<const std::string> jpeg;  // the latest multipart part (headers + JPEG)
   uint64_t jpeg_seq = 0;
 
   std::atomic<int> stream_clients{0}, event_clients{0};
@@ -279,7 +279,12 @@ struct WebServer::Impl {
       if (fr) {
         std::vector<uchar> bytes = encode_live_frame(*fr, opt.K1, opt.D1, opt.jpeg_quality);
         if (!bytes.empty()) {
-          auto j = std::make_shared<const std::string>(bytes.begin(), bytes.end());
+          // The whole multipart part, built once: each client sends it in one write.
+          std::string part = "--sgframe\r\nContent-Type: image/jpeg\r\nContent-Length: " +
+                             std::to_string(bytes.size()) + "\r\n\r\n";
+          part.append(bytes.begin(), bytes.end());
+          part += "\r\n";
+          auto j = std::make_shared<const std::string>(std::move(part));
           uint64_t seq = 0;
           {
             std::lock_guard<std::mutex> lk(out_mu);
@@ -341,9 +346,10 @@ void WebServer::Impl::serve_events(const httplib::Request& req, httplib::Respons
           sub->last = sse_seq;
         }
         if (batch.empty()) return sink.write(": keep-alive\n\n", 14);
-        for (const auto& m : batch)
-          if (!sink.write(m->data(), m->size())) return false;
-        return true;
+        if (batch.size() == 1) return sink.write(batch[0]->data(), batch[0]->size());
+        std::string all;
+        for (const auto& m : batch) all += *m;
+        return sink.write(all.data(), all.size());
       },
       [this](bool) { --event_clients; });
 }
@@ -371,10 +377,7 @@ void WebServer::Impl::serve_stream(const httplib::Request& req, httplib::Respons
           j = jpeg;
           *last = jpeg_seq;
         }
-        const std::string head = "--sgframe\r\nContent-Type: image/jpeg\r\nContent-Length: " +
-                                 std::to_string(j->size()) + "\r\n\r\n";
-        return sink.write(head.data(), head.size()) && sink.write(j->data(), j->size()) &&
-               sink.write("\r\n", 2);
+        return sink.write(j->data(), j->size());
       },
       [this](bool) { --stream_clients; });
 }
