@@ -1,54 +1,37 @@
-// What open viewers cost the cell: the daemon of tools/cell-sim (sim camera, armfw-emu, the cell
-// stopped so it processes frames without grasping) with the web view attached, its pipeline
-// rate (pairs processed per second) measured in alternating windows with no viewer and with
-// `viewers` viewers, each one an open /stream.mjpg and an open /events connection read as fast
-// as loopback allows. The peer (no viewer) is measured in the same run, interleaved. Besides the
-// rate (which other load on the machine moves), the cell's CPU time per processed pair (the
-// process's CPU time less the viewer threads' own) is reported for both.
+// What open viewers cost the cell: `stereograsp run` on tools/cell-sim (sim camera, armfw-emu,
+// the cell stopped so it processes frames without grasping) with the web view on, its pipeline
+// rate (pairs processed per second, from /api/status) measured in alternating windows with no
+// viewer and with `viewers` viewers, each one an open /stream.mjpg and an open /events
+// connection read as fast as loopback allows (by this program, not the daemon). The peer (no
+// viewer) is measured in the same run, interleaved. Besides the rate, which other load on the
+// machine moves, the daemon's CPU time (/proc/PID/stat) per processed pair is reported for both.
 //
-//   build/host/bin/bench_web --benchmark_filter=Viewers/20 --benchmark_min_time=1
-//   (SG_BENCH_WINDOW_S=8 and SG_BENCH_ROUNDS=3 by default)
+//   build/host/bin/bench_web            (SG_BENCH_WINDOW_S=8 and SG_BENCH_ROUNDS=3 by default)
 #include <benchmark/benchmark.h>
+#include <httplib.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
-
-#include <time.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
-#include "daemon/cell_config.hpp"
-#include "daemon/cell_daemon.hpp"
-#include "daemon/cell_setup.hpp"
-#include "daemon/emulator_process.hpp"
-#include "web/web_server.hpp"
+#include "child_process.hpp"
 
 namespace {
 
-struct FrameCounter : sg::daemon::CellObserver {
-  std::atomic<uint64_t> frames{0};
-  void on_frame(const sg::daemon::FrameEvent&) override { ++frames; }
-};
-
-double cpu_s(clockid_t c) {
-  timespec t{};
-  clock_gettime(c, &t);
-  return double(t.tv_sec) + double(t.tv_nsec) * 1e-9;
-}
-
-// One viewer connection: sends a GET, then reads and discards until stopped. Its own CPU time
-// (cpu()) is left out of the cell's.
+// One viewer connection: sends a GET, then reads and discards until stopped.
 class Viewer {
  public:
-  double cpu() const { return cpu_ns_.load() * 1e-9; }
-
   Viewer(int port, const std::string& path, std::atomic<uint64_t>& bytes)
       : thread_([this, port, path, &bytes] {
           fd_ = ::socket(AF_INET, SOCK_STREAM, 0);
@@ -65,7 +48,6 @@ class Viewer {
           while (!stop_) {
             const ssize_t n = ::recv(fd_, buf.data(), buf.size(), 0);
             if (n > 0) bytes += static_cast<uint64_t>(n);
-            cpu_ns_ = static_cast<uint64_t>(cpu_s(CLOCK_THREAD_CPUTIME_ID) * 1e9);
             if (n == 0) break;
           }
         }) {}
@@ -77,7 +59,6 @@ class Viewer {
 
  private:
   std::atomic<bool> stop_{false};
-  std::atomic<uint64_t> cpu_ns_{0};
   int fd_ = -1;
   std::thread thread_;
 };
@@ -92,35 +73,60 @@ double median(std::vector<double> v) {
   return v.empty() ? 0 : v[v.size() / 2];
 }
 
+// CPU seconds (user + system) of a process and its finished children.
+double cpu_of(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string s((std::istreambuf_iterator<char>(in)), {});
+  std::istringstream f(s.substr(s.rfind(')') + 2));
+  std::string x;
+  double utime = 0, stime = 0;
+  for (int field = 3; field <= 15 && f >> x; ++field) {
+    if (field == 14) utime = std::atof(x.c_str());
+    if (field == 15) stime = std::atof(x.c_str());
+  }
+  return (utime + stime) / double(sysconf(_SC_CLK_TCK));
+}
+
+uint64_t frames_of(httplib::Client& c) {
+  auto r = c.Get("/api/status");
+  if (!r || r->status != 200) return 0;
+  return nlohmann::json::parse(r->body).value("frames", uint64_t{0});
+}
+
 void BM_Viewers(benchmark::State& st) {
   const int viewers = static_cast<int>(st.range(0));
   const double window_s = env_or("SG_BENCH_WINDOW_S", 8);
   const int rounds = static_cast<int>(env_or("SG_BENCH_ROUNDS", 3));
-  sg::daemon::EmulatorProcess emu(std::string(SG_BIN_DIR) + "/armfw-emu");
-  sg::daemon::CellConfig cfg =
-      sg::daemon::load_cell_config(std::string(SG_SOURCE_DIR) + "/tools/cell-sim/cell.yaml");
-  cfg.cell.autostart = false;
-  sg::daemon::CellDeps deps = sg::daemon::load_cell(cfg, emu.port());
-  deps.status_line = false;
-  auto counter = std::make_shared<FrameCounter>();
-  sg::web::WebOptions wo;
-  wo.listen = "127.0.0.1:0";
-  wo.K1 = deps.K1;
-  wo.D1 = deps.D1;
-  wo.calibration_file = cfg.calibration;
-  auto web = std::make_shared<sg::web::WebServer>(wo);
-  deps.observers = {counter, web};
-  const std::filesystem::path logf =
-      std::filesystem::temp_directory_path() / ("bench-web-" + std::to_string(getpid()) + ".jsonl");
-  sg::daemon::JsonLog log(logf.string());
-  log.add_sink([web](const nlohmann::json& j) { web->on_log(j); });
-  sg::daemon::CellDaemon daemon(cfg, std::move(deps), log);
-  web->start([&daemon](const std::string& c) { return daemon.command(c); });
-  std::atomic<bool> stop{false};
-  std::thread run([&] { daemon.run(stop); });
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("bench-web-" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  // The shipped sim cell, waiting stopped, status every 0.25 s.
+  const std::string src = std::string(SG_SOURCE_DIR) + "/tools/cell-sim/";
+  std::ifstream shipped(src + "cell.yaml");
+  std::string yaml((std::istreambuf_iterator<char>(shipped)), {});
+  for (const char* f : {"stereo_calibration.yaml", "handeye.yaml", "workpiece.yaml.gz"}) {
+    const std::string q = std::string("\"") + f + "\"";
+    yaml.replace(yaml.find(q), q.size(), "\"" + src + f + "\"");
+  }
+  const std::string arm = "\"../../firmware/arms/desktop6.yaml\"";
+  yaml.replace(yaml.find(arm), arm.size(), "\"" + src + "../../firmware/arms/desktop6.yaml\"");
+  yaml.replace(yaml.find("  cycles: 0"), 10, "  cycles: 0\n  autostart: 0");
+  yaml.replace(yaml.find("  status_period_s: 1.0"), 22, "  status_period_s: 0.25");
+  std::ofstream((dir / "cell.yaml").string()) << yaml;
+
+  sg::test::ChildProcess daemon({std::string(SG_BIN_DIR) + "/stereograsp", "run", "--config",
+                                 (dir / "cell.yaml").string(), "--emulator", "--web", "127.0.0.1:0",
+                                 "--log", (dir / "log.jsonl").string()});
+  const std::string line = daemon.read_line(std::chrono::seconds(30));
+  if (line.rfind("web: ", 0) != 0) {
+    st.SkipWithError(("no web: line from stereograsp run, got '" + line + "'").c_str());
+    return;
+  }
+  const int port = std::stoi(line.substr(line.rfind(':') + 1));
+  httplib::Client c("127.0.0.1", port);
   std::this_thread::sleep_for(std::chrono::seconds(3));  // camera and link up, first frames
 
-  std::vector<double> rate0, rateN, cpu0, cpuN;  // pairs/s; cell CPU ms per pair
+  std::vector<double> rate0, rateN, cpu0, cpuN;  // pairs/s; daemon CPU ms per pair
   std::atomic<uint64_t> bytes{0};
   double bytes_per_s = 0;
   for (auto _ : st) {
@@ -129,33 +135,28 @@ void BM_Viewers(benchmark::State& st) {
         std::vector<std::unique_ptr<Viewer>> v;
         if (phase == 1)
           for (int i = 0; i < viewers; ++i) {
-            v.push_back(std::make_unique<Viewer>(web->port(), "/stream.mjpg", bytes));
-            v.push_back(std::make_unique<Viewer>(web->port(), "/events", bytes));
+            v.push_back(std::make_unique<Viewer>(port, "/stream.mjpg", bytes));
+            v.push_back(std::make_unique<Viewer>(port, "/events", bytes));
           }
         std::this_thread::sleep_for(std::chrono::seconds(1));  // settle
-        const auto viewers_cpu = [&] {
-          double c = 0;
-          for (const auto& x : v) c += x->cpu();
-          return c;
-        };
-        const uint64_t f0 = counter->frames, b0 = bytes;
-        const double c0 = cpu_s(CLOCK_PROCESS_CPUTIME_ID) - viewers_cpu();
+        const uint64_t f0 = frames_of(c), b0 = bytes;
+        const double c0 = cpu_of(daemon.pid());
         const auto t0 = std::chrono::steady_clock::now();
         std::this_thread::sleep_for(std::chrono::duration<double>(window_s));
+        const uint64_t f1 = frames_of(c);
+        const double c1 = cpu_of(daemon.pid());
         const double dt =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        const double c1 = cpu_s(CLOCK_PROCESS_CPUTIME_ID) - viewers_cpu();
-        const uint64_t frames = counter->frames - f0;
-        (phase == 0 ? rate0 : rateN).push_back(double(frames) / dt);
-        (phase == 0 ? cpu0 : cpuN).push_back(frames ? 1e3 * (c1 - c0) / double(frames) : 0);
+        const double frames = f1 > f0 ? double(f1 - f0) : 0;
+        (phase == 0 ? rate0 : rateN).push_back(frames / dt);
+        (phase == 0 ? cpu0 : cpuN).push_back(frames > 0 ? 1e3 * (c1 - c0) / frames : 0);
         if (phase == 1) bytes_per_s = double(bytes - b0) / dt;
       }
     }
   }
-  stop = true;
-  run.join();
-  web->stop();
-  std::filesystem::remove(logf);
+  daemon.signal(SIGINT);
+  daemon.wait(std::chrono::seconds(15));
+  std::filesystem::remove_all(dir);
   const double m0 = median(rate0), mN = median(rateN);
   st.counters["fps_no_viewer"] = m0;
   st.counters["fps_with_viewers"] = mN;
