@@ -1,12 +1,14 @@
 // The live view in a real browser: Debian's headless Chromium loads `/` from `stereograsp run`
 // (sim camera, armfw-emu); read over the DevTools protocol, the image and the pose in the page
-// change as frames come, and the page's E-STOP button reaches the emulated arm, whose telemetry
-// then reports `estop`. Skipped, with a message, where Chromium is absent.
+// change as frames come, the page's E-STOP button reaches the emulated arm, whose telemetry
+// then reports `estop`, and /calibration plots the per-view errors. Skipped, with a message,
+// where Chromium is absent. SG_WEB_SCREENSHOT=PATH saves both pages (base64 PNG, PATH*.b64).
 #include <gtest/gtest.h>
 
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "calib/stereo_calibration.hpp"
 #include "cdp_pipe.hpp"
 #include "web_cell.hpp"
 
@@ -39,7 +41,14 @@ TEST(WebBrowser, LiveViewUpdatesAndEStopReachesTheArm) {
   if (exe.empty())
     GTEST_SKIP() << "SKIPPED: chromium not found (tools/setup installs it; or set SG_CHROMIUM)";
   sg::test::WebTempDir d("browser");
-  const std::string cfg = d.write("cell.yaml", sg::test::sim_cell_yaml(""));
+  // The sim rig's calibration with a per-view error table, as `stereograsp calibrate` writes.
+  sg::calib::StereoCalibration cal = sg::calib::load_stereo_calibration(
+      sg::test::source_path("tools/cell-sim/stereo_calibration.yaml").string());
+  cal.per_view_errors = (cv::Mat_<double>(4, 3) << 0.21, 0.25, 0.3, 0.18, 0.2, 0.26, 0.4, 0.38,
+                         0.52, 0.15, 0.17, 0.22);
+  const std::string calib_file = (d.path / "stereo_calibration.yaml").string();
+  sg::calib::save_stereo_calibration(calib_file, cal);
+  const std::string cfg = d.write("cell.yaml", sg::test::sim_cell_yaml("", false, calib_file));
   sg::test::WebCell cell(cfg, "127.0.0.1:0", (d.path / "log.jsonl").string());
   sg::test::Chromium b(exe, cell.url, (d.path / "profile").string());
   const std::string s = b.attach_page();
@@ -97,4 +106,20 @@ TEST(WebBrowser, LiveViewUpdatesAndEStopReachesTheArm) {
       sg::test::wait_until([&] { return text_of(b, s, "cmd-reply") == "estop: e-stopped"; }, 20s))
       << text_of(b, s, "cmd-reply");
   EXPECT_EQ(text_of(b, s, "state"), "estop");
+
+  // The calibration report draws one bar per view and camera (4 views x left, right, stereo).
+  b.call("Page.navigate", {{"url", cell.url + "calibration"}}, s);
+  int bars = 0;
+  EXPECT_TRUE(sg::test::wait_until(
+      [&] {
+        const json n = b.eval(s, "document.querySelectorAll('#views rect.bar').length");
+        bars = n.is_number() ? n.get<int>() : 0;
+        return bars == 12;
+      },
+      20s))
+      << bars << " bars";
+  EXPECT_EQ(text_of(b, s, "views-note"), "4 views used");
+  if (const char* shot = std::getenv("SG_WEB_SCREENSHOT"); shot && *shot)
+    std::ofstream(std::string(shot) + "-calibration.b64")
+        << b.call("Page.captureScreenshot", {{"format", "png"}}, s)["data"].get<std::string>();
 }

@@ -36,15 +36,17 @@ struct WebTempDir {
 
 // The sim cell's config with `extra` top-level blocks (e.g. a web: block); the cell waits
 // stopped (autostart 0) unless `autostart`, so the arm stays still and frames keep coming.
-inline std::string sim_cell_yaml(const std::string& extra, bool autostart = false) {
+inline std::string sim_cell_yaml(const std::string& extra, bool autostart = false,
+                                 const std::string& calibration = "") {
   const std::string d = source_path("tools/cell-sim").string();
+  const std::string calib = calibration.empty() ? d + "/stereo_calibration.yaml" : calibration;
   return "%YAML:1.0\n---\ncamera:\n  backend: \"sim\"\n  width: 640\n  height: 480\n  seed: 1\n"
          "arm_file: \"" +
          source_path("firmware/arms/desktop6.yaml").string() +
          "\"\n"
          "calibration: \"" +
-         d +
-         "/stereo_calibration.yaml\"\n"
+         calib +
+         "\"\n"
          "handeye: \"" +
          d +
          "/handeye.yaml\"\n"
