@@ -30,7 +30,12 @@ ListenAddress parse_listen(const std::string& text) {
   };
   ListenAddress a;
   std::string port;
-  if (!text.empty() && text[0] == '[') {
+  const bool digits_only =
+      !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+  if (digits_only || (text.size() > 1 && text[0] == ':')) {  // "8080", ":8080": loopback
+    a.host = "127.0.0.1";
+    port = digits_only ? text : text.substr(1);
+  } else if (!text.empty() && text[0] == '[') {
     const size_t close = text.find(']');
     if (close == std::string::npos || close + 1 >= text.size() || text[close + 1] != ':')
       throw bad("unbalanced [ ]");

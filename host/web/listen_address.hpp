@@ -24,7 +24,8 @@ struct ListenAddress {
   std::string url(int bound_port) const;  // "http://127.0.0.1:8080/", "http://[::1]:8080/"
 };
 
-// "HOST:PORT" or "[V6]:PORT"; throws WebConfigError naming the text on anything else.
+// "HOST:PORT" or "[V6]:PORT"; "PORT" and ":PORT" are 127.0.0.1:PORT (loopback by default).
+// Throws WebConfigError naming the text on anything else.
 ListenAddress parse_listen(const std::string& text);
 
 // True for 127.0.0.0/8, ::1 and "localhost".

@@ -100,8 +100,11 @@ TEST(WebUnitListen, ParsesAddressesAndTellsLoopback) {
   EXPECT_FALSE(parse_listen("0.0.0.0:80").loopback());
   EXPECT_FALSE(parse_listen("192.168.1.5:80").loopback());
   EXPECT_EQ(parse_listen("[::1]:81").url(81), "http://[::1]:81/");
-  for (const char* bad :
-       {"", "127.0.0.1", ":80", "127.0.0.1:x", "127.0.0.1:70000", "::1:80", "[::1:80"})
+  EXPECT_EQ(parse_listen(":8081").host, "127.0.0.1");
+  EXPECT_EQ(parse_listen("8082").port, 8082);
+  EXPECT_TRUE(parse_listen("0").loopback());
+  for (const char* bad : {"", ":", "127.0.0.1", ":x80", "127.0.0.1:x", "127.0.0.1:70000", "::1:80",
+                          "[::1:80", "host:"})
     EXPECT_THROW(parse_listen(bad), WebConfigError) << bad;
 }
 
