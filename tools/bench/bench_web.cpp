@@ -13,25 +13,43 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <time.h>
+
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "child_process.hpp"
+#include "web/web_server.hpp"
 
 namespace {
+
+double thread_cpu_s() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) + double(t.tv_nsec) * 1e-9;
+}
+
+double process_cpu_s() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) + double(t.tv_nsec) * 1e-9;
+}
 
 // One viewer connection: sends a GET, then reads and discards until stopped.
 class Viewer {
  public:
+  double cpu() const { return double(cpu_ns_.load()) * 1e-9; }
   Viewer(int port, const std::string& path, std::atomic<uint64_t>& bytes)
       : thread_([this, port, path, &bytes] {
           fd_ = ::socket(AF_INET, SOCK_STREAM, 0);
@@ -48,6 +66,7 @@ class Viewer {
           while (!stop_) {
             const ssize_t n = ::recv(fd_, buf.data(), buf.size(), 0);
             if (n > 0) bytes += static_cast<uint64_t>(n);
+            cpu_ns_ = static_cast<uint64_t>(thread_cpu_s() * 1e9);
             if (n == 0) break;
           }
         }) {}
@@ -59,6 +78,7 @@ class Viewer {
 
  private:
   std::atomic<bool> stop_{false};
+  std::atomic<uint64_t> cpu_ns_{0};
   int fd_ = -1;
   std::thread thread_;
 };
@@ -173,6 +193,85 @@ void BM_Viewers(benchmark::State& st) {
 }
 
 BENCHMARK(BM_Viewers)->Arg(20)->Iterations(1)->Unit(benchmark::kSecond);
+
+void BM_WebViewCpu(benchmark::State& st) {
+  const int viewers = static_cast<int>(st.range(0));
+  const double seconds = env_or("SG_BENCH_WINDOW_S", 8);
+  sg::web::WebOptions o;
+  o.listen = "127.0.0.1:0";
+  o.K1 = (cv::Mat_<double>(3, 3) << 620, 0, 320, 0, 620, 240, 0, 0, 1);
+  o.D1 = cv::Mat::zeros(1, 5, CV_64F);
+  auto web = std::make_shared<sg::web::WebServer>(o);
+  web->start(nullptr);
+  // A textured frame (JPEG size like the sim cell's) and a detection in it.
+  cv::Mat left(480, 640, CV_8UC3);
+  cv::randu(left, 0, 255);
+  cv::GaussianBlur(left, left, {0, 0}, 2.0);
+  sg::locate::LocateResult r;
+  r.found = true;
+  sg::locate::Instance in;
+  in.T_cam_obj = cv::Affine3d(cv::Vec3d(0.3, 0.2, 0.1), cv::Vec3d(0.02, 0.01, 0.6));
+  in.outline_px = {{250, 180}, {390, 190}, {380, 300}, {245, 290}};
+  in.centre_px = {316, 240};
+  in.inliers = 35;
+  r.instances = {in};
+  sg::daemon::StageMetrics m;
+  for (const char* k :
+       {"locate", "locate.rectify", "locate.features", "locate.match", "locate.homography",
+        "locate.stereo", "locate.centre", "locate.pose", "locate.align"})
+    m.add(k, 5);
+  armlink_Telemetry t = armlink_Telemetry_init_zero;
+  t.q_count = 6;
+  std::atomic<uint64_t> bytes{0};
+  std::vector<std::unique_ptr<Viewer>> v;
+  for (int i = 0; i < viewers; ++i) {
+    v.push_back(std::make_unique<Viewer>(web->port(), "/stream.mjpg", bytes));
+    v.push_back(std::make_unique<Viewer>(web->port(), "/events", bytes));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  double cpu = 0, wall = 0;
+  uint64_t b = 0;
+  for (auto _ : st) {
+    const auto viewers_cpu = [&] {
+      double c = 0;
+      for (const auto& x : v) c += x->cpu();
+      return c;
+    };
+    const double c0 = process_cpu_s() - viewers_cpu();
+    const uint64_t b0 = bytes;
+    const auto t0 = std::chrono::steady_clock::now();
+    auto next = t0;
+    for (uint64_t i = 0;
+         std::chrono::steady_clock::now() - t0 < std::chrono::duration<double>(seconds); ++i) {
+      const double ts = double(i) / 50;
+      for (int k = 0; k < 6; ++k) t.q[k] = float(0.5 * std::sin(ts + k));
+      web->on_telemetry(t);
+      if (i % 2 == 0) {
+        const sg::daemon::FrameEvent f{ts, i / 2, left, &r};
+        web->on_frame(f);
+        web->on_pose(sg::daemon::PoseEvent{ts, i / 2, in});
+      }
+      if (i % 12 == 0) {
+        sg::daemon::CellStatus s;
+        s.state = "search";
+        s.frames = i / 2;
+        s.stages = m.snapshot();
+        web->on_status(s);
+      }
+      next += std::chrono::milliseconds(20);
+      std::this_thread::sleep_until(next);
+    }
+    wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    cpu = process_cpu_s() - viewers_cpu() - c0;
+    b = bytes - b0;
+  }
+  v.clear();
+  web->stop();
+  st.counters["web_cpu_ms_per_s"] = 1e3 * cpu / wall;
+  st.counters["viewer_MB_per_s"] = double(b) / wall / 1e6;
+}
+
+BENCHMARK(BM_WebViewCpu)->Arg(0)->Arg(1)->Arg(20)->Iterations(1)->Unit(benchmark::kSecond);
 
 }  // namespace
 
