@@ -1,10 +1,11 @@
 // `stereograsp run`: the vision daemon (host/daemon/cell_daemon.hpp) on a cell config.
 //   stereograsp run --config cell.yaml [--port DEV | --emulator] [--cycles N] [--log FILE]
-//                   [--seed N] [--mqtt HOST:PORT --cell NAME] [--json]
+//                   [--seed N] [--web ADDR:PORT] [--mqtt HOST:PORT --cell NAME] [--json]
 // Status lines on stdout, the structured log (one JSON object per line) on stderr or --log.
 // Runs until SIGINT/SIGTERM, or until --cycles grasps are over. Exit status: 0 all grasps
 // succeeded (or stopped by a signal), 1 a grasp failed, 2 bad config, 3 the cell could not run
-// (missing camera).
+// (missing camera). The web view (host/web, docs/web.md) serves when web.listen or --web is set;
+// its first line on stdout is `web: http://ADDR:PORT/`.
 #include <nlohmann/json.hpp>
 
 #include <atomic>
@@ -21,6 +22,7 @@
 #include "daemon/emulator_process.hpp"
 #include "plant/plant_bridge.hpp"
 #include "sim/sim_camera_backend.hpp"
+#include "web/web_server.hpp"
 
 namespace {
 
@@ -30,7 +32,7 @@ void on_signal(int) {
 }
 
 struct RunArgs {
-  std::string config, port, log;
+  std::string config, port, log, web;
   std::string mqtt, cell;  // plant bridge: override mqtt.broker / mqtt.cell
   bool emulator = false, json = false;
   int cycles = -1;
@@ -117,13 +119,29 @@ void run(const RunArgs& a) {
     }
     deps.observers.push_back(bridge);
   }
+  std::shared_ptr<sg::web::WebServer> web;
+  if (!a.web.empty() || !cfg.web.listen.empty()) {
+    try {
+      web = std::make_shared<sg::web::WebServer>(sg::web::web_options(cfg, deps, a.web));
+    } catch (const sg::web::WebConfigError& e) {
+      throw sg::cli::Failure(e.what(), 2);
+    } catch (const std::exception& e) {
+      throw sg::cli::Failure(e.what(), 3);
+    }
+    deps.observers.push_back(web);
+    log->add_sink([web](const nlohmann::json& j) { web->on_log(j); });
+    std::printf("web: %s\n", web->url().c_str());
+    std::fflush(stdout);
+  }
   g_stop = false;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   sg::daemon::CellDaemon daemon(cfg, std::move(deps), *log);
   if (bridge)
     bridge->set_command_handler([&daemon](const std::string& c) { return daemon.command(c); });
+  if (web) web->start([&daemon](const std::string& c) { return daemon.command(c); });
   const sg::daemon::RunReport r = daemon.run(g_stop);
+  if (web) web->stop();
   if (bridge) bridge->stop();
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
@@ -153,6 +171,8 @@ void add_run(CLI::App& app) {
   c->add_option("--log", a->log, "structured log file (overrides daemon.log; default stderr)");
   c->add_option("--seed", a->seed, "scene seed of the sim camera (overrides camera.seed)")
       ->check(CLI::Range(0, 1 << 30));
+  c->add_option("--web", a->web,
+                "serve the web view on ADDR:PORT, port 0 = a free one (overrides web.listen)");
   c->add_option("--mqtt", a->mqtt, "plant broker HOST:PORT (overrides mqtt.broker; docs/plant.md)");
   c->add_option("--cell", a->cell, "this cell's name on the broker (overrides mqtt.cell)");
   c->add_flag("--json", a->json, "print the run report as JSON instead of status lines");
