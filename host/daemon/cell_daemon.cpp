@@ -358,7 +358,14 @@ struct CellDaemon::Impl {
   void monitor(link::ArmClient* arm, uint32_t seq, Clock::time_point t_sent) {
     const auto deadline =
         t_sent + std::chrono::milliseconds(static_cast<long>(cfg.cell.grasp_timeout_s * 1000));
+    auto next_status = Clock::now();
     while (Clock::now() < deadline) {
+      // The observers see the arm move during the sequence, not only before and after it.
+      if (Clock::now() >= next_status) {
+        publish_status();
+        next_status = Clock::now() + std::chrono::milliseconds(
+                                         static_cast<long>(cfg.daemon.status_period_s * 1000));
+      }
       poll_commands();
       if (!running) {
         finish_grasp(false, estopped ? "estop: by command" : "stopped: by command");

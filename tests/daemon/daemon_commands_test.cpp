@@ -122,6 +122,12 @@ TEST(DaemonCommands, StoppedCellLocatesButNeverGraspsUntilStartAndEstopNeedsRese
   const auto done = std::find(names.begin(), names.end(), "grasp_succeeded");
   ASSERT_NE(started, names.end());
   EXPECT_LT(started, done);
+  // While the sequence ran, statuses kept coming with the arm moving in them.
+  int moving = 0;
+  for (const auto& status : o.statuses())
+    moving += status.value("state", "") == "monitor" && status["arm"].is_object() &&
+              status["arm"].value("state", "") == "moving";
+  EXPECT_GE(moving, 2);
   // After the run a command is refused, not queued forever.
   const CommandReply late = ask(*r.daemon, "start");
   EXPECT_FALSE(late.ok);
