@@ -25,7 +25,14 @@ namespace sg::locate {
 struct LocateOptions {
   double z_min = 0.4, z_max = 1.2;  // working depth range (m): disparity search + final check
   RecogniseOptions recognise;
-  stereo::RegionMatchOptions region;  // its disparity range is set from z_min/z_max
+  // Its disparity range is set from z_min/z_max. The depth-edge check is off here: it removes
+  // the face's points next to its outline, which a small face cannot spare (tuning seeds
+  // 7200-7223: 13/28 found with it, 15/28 without, position RMS 1.08 vs 1.04 mm).
+  stereo::RegionMatchOptions region = [] {
+    stereo::RegionMatchOptions r;
+    r.edge_shift = 0;
+    return r;
+  }();
   AlignOptions align;                 // dense alignment (models with a face image)
   features::ExtractorOptions extractor = locate_extractor_options();
   int min_stereo_points = 6;              // fewer: too_few_inliers
