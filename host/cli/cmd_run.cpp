@@ -130,8 +130,10 @@ void run(const RunArgs& a) {
     }
     deps.observers.push_back(web);
     log->add_sink([web](const nlohmann::json& j) { web->on_log(j); });
-    std::printf("web: %s\n", web->url().c_str());
-    std::fflush(stdout);
+    // With --json stdout carries only the report: the line goes to stderr then.
+    std::FILE* out = a.json ? stderr : stdout;
+    std::fprintf(out, "web: %s\n", web->url().c_str());
+    std::fflush(out);
   }
   g_stop = false;
   std::signal(SIGINT, on_signal);
