@@ -33,7 +33,7 @@ struct LocateOptions {
     r.edge_shift = 0;
     return r;
   }();
-  AlignOptions align;                 // dense alignment (models with a face image)
+  AlignOptions align;  // dense alignment (models with a face image)
   features::ExtractorOptions extractor = locate_extractor_options();
   int min_stereo_points = 6;              // fewer: too_few_inliers
   double max_plane_rms = 0.004;           // m; a less planar face is rejected: not_planar
