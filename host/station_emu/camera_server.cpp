@@ -84,7 +84,15 @@ void CameraServer::serve(int fd) {
     if (have < sizeof req) continue;
     have = 0;
     if (!station::is_camera_request(req)) return;  // not our protocol: hang up
-    // The exposure instant: the pointing now; the image shows the scene at that time.
+    // The exposure instant: the next one the camera's frame rate allows, the pointing then;
+    // the image shows the scene at that time.
+    if (const double fps = camera_.spec().fps; fps > 0 && index_ > 0) {
+      const auto next =
+          last_exposure_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                               std::chrono::duration<double>(1.0 / fps));
+      std::this_thread::sleep_until(next);
+    }
+    last_exposure_ = std::chrono::steady_clock::now();
     const Pointing at = pointing_();
     const cv::Mat img = camera_.render(at.t, at.hz, at.v, index_);
     station::CameraFrameHeader h;

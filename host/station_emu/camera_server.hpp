@@ -1,9 +1,12 @@
 // The overview camera's channel (station/camera_frame.hpp): a Unix-domain socket served by a
 // thread of its own. Per request it takes the instrument's pointing at that moment (from the
 // main loop, through `pointing`), renders it and sends the frame. One client at a time.
+// Exposures follow each other at most at the camera's rate (CameraSpec::fps, the TS16's 30
+// images/s): a request that comes sooner waits for its exposure.
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <functional>
 #include <random>
 #include <string>
@@ -38,6 +41,7 @@ class CameraServer {
   int listen_fd_ = -1;
   std::atomic<bool> stop_{false};
   uint64_t index_ = 0;
+  std::chrono::steady_clock::time_point last_exposure_{};
   std::thread thread_;
 };
 

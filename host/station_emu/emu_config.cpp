@@ -137,6 +137,9 @@ EmuConfig load_emu_config(const std::string& path) {
   if (c.camera.fov_h_deg >= 170 || c.camera.fov_v_deg >= 170)
     r.fail("camera", "field of view must be below 170 deg");
   r.vec3("camera", "offset", c.camera.offset);
+  r.number("camera", "fps", c.camera.fps);
+  if (!(c.camera.fps >= 0 && c.camera.fps <= 1000))
+    r.fail("camera.fps", "must be 0..1000 (0: no limit)");
   r.number("ground_z", "", c.ground_z);
   r.vec3("rail", "start", c.rail_start);
   r.vec3("rail", "end", c.rail_end);

@@ -16,28 +16,19 @@ cv::Matx33d overview_camera_matrix(const CameraSpec& s) {
 
 OverviewCamera::OverviewCamera(const EmuScene& scene) : scene_(scene) {
   const CameraSpec& s = scene.config().camera;
-  const cv::Mat K(overview_camera_matrix(s));
-  const cv::Mat D = cv::Mat::zeros(1, 5, CV_64F);
-  // host/sim renders stereo pairs; the overview camera is the left view (the right one is a
-  // copy 1 cm beside it and is not used).
-  const cv::Mat R = cv::Mat::eye(3, 3, CV_64F);
-  const cv::Mat T = (cv::Mat_<double>(3, 1) << -0.01, 0, 0);
-  const calib::StereoCalibration rig =
-      calib::make_stereo_calibration(cv::Size(s.width, s.height), K, D, K, D, R, T);
-  auto textures = std::make_shared<sim::TextureSet>();
+  renderer_ = std::make_unique<EmuRenderer>(overview_camera_matrix(s), cv::Size(s.width, s.height));
   for (const std::string& t :
        {scene.config().target_texture, std::string("home"), std::string("starry_night")}) {
-    if (!textures->has(t)) {
+    if (!renderer_->has(t)) {
       std::string known;
-      for (const std::string& n : textures->names()) known += (known.empty() ? "" : ", ") + n;
+      for (const std::string& n : renderer_->textures()) known += (known.empty() ? "" : ", ") + n;
       throw std::runtime_error("scene: texture '" + t + "' not found (known: " + known + ")");
     }
   }
-  renderer_ = std::make_unique<sim::StereoRenderer>(rig, textures);
 }
 
 cv::Mat OverviewCamera::render(double t, double hz, double v, uint64_t frame) const {
-  return renderer_->render(scene_.seen_from_camera(t, hz, v), frame, 1).left;
+  return renderer_->render(scene_.seen_from_camera(t, hz, v), frame);
 }
 
 }  // namespace sg::station_emu

@@ -12,7 +12,7 @@ edm: { static_mm: 1.0, static_ppm: 1.5, tracking_mm: 3.0, tracking_ppm: 1.5,
 camera: { width: 640, height: 480, fov_h_deg: 15.5, fov_v_deg: 11.7, offset: [ 0.0, -0.045, 0.0 ] }
 ground_z: -1.6
 rail: { start: [ 10.0, -2.0, -1.45 ], end: [ 10.0, 2.0, -1.45 ] }
-target: { size: [ 0.25, 0.25, 0.02 ], texture: "baboon", texel_m: 0.00066 }
+target: { size: [ 0.5, 0.5, 0.02 ], texture: "baboon", texel_m: 0.0013 }
 # time (s), distance along the rail (m): 0.25 m/s, a 2 s stop, 0.5 m/s, back at 0.4 m/s
 script: [ 0.0, 0.0,   2.0, 0.0,   6.0, 1.0,   8.0, 1.0,   12.0, 3.0,   13.0, 3.0,   20.5, 0.0 ]
 loop: 1

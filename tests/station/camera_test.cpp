@@ -7,10 +7,13 @@
 
 #include <cmath>
 #include <numbers>
+#include <tuple>
 
 #include "emu_config.hpp"
+#include "emu_renderer.hpp"
 #include "emu_scene.hpp"
 #include "overview_camera.hpp"
+#include "sim/renderer.hpp"
 #include "station/camera_client.hpp"
 #include "station/station_error.hpp"
 #include "station_emu_fixture.hpp"
@@ -42,7 +45,7 @@ TEST(EmuCamera, FramesShowWhereTheTelescopePointsWhenItPointsThere) {
   const cv::Mat again = local.render(f.header.t, f.header.hz_true, f.header.v_true, f.header.index);
   EXPECT_EQ(cv::norm(f.image, again, cv::NORM_INF), 0.0);
 
-  // The target (25 cm at 10.2 m: ~57 px wide) sits at the centre, ~10 px low: the camera is
+  // The target (50 cm at 10.2 m: ~115 px wide) sits at the centre, ~10 px low: the camera is
   // 4.5 cm above the line of sight.
   cv::Mat grey;
   cv::cvtColor(f.image, grey, cv::COLOR_BGR2GRAY);
@@ -56,6 +59,35 @@ TEST(EmuCamera, FramesShowWhereTheTelescopePointsWhenItPointsThere) {
   EXPECT_GT(sky.header.index, f.header.index);
   EXPECT_GT(sky.header.t, f.header.t);
   EXPECT_GT(cv::norm(sky.image, f.image, cv::NORM_L1) / double(f.image.total()), 10.0);
+}
+
+// The emulator's own renderer (one view, precomputed rays, the target's region of interest)
+// draws what host/sim's stereo renderer draws in its left view: same scene, same shading,
+// textures, blur and noise seed, so the same image to float rounding.
+TEST(EmuRenderer, MatchesHostSimRenderer) {
+  sg::station_emu::EmuConfig cfg;
+  cfg.script.keys = {{0.0, 0.0}, {10.0, 4.0}};
+  const sg::station_emu::EmuScene scene(cfg);
+  const cv::Matx33d K = sg::station_emu::overview_camera_matrix(cfg.camera);
+  const cv::Size size(cfg.camera.width, cfg.camera.height);
+  const cv::Mat D = cv::Mat::zeros(1, 5, CV_64F);
+  const cv::Mat T = (cv::Mat_<double>(3, 1) << -0.01, 0, 0);
+  const auto rig = sg::calib::make_stereo_calibration(size, cv::Mat(K), D, cv::Mat(K), D,
+                                                      cv::Mat::eye(3, 3, CV_64F), T);
+  const sg::sim::StereoRenderer sim(rig, std::make_shared<sg::sim::TextureSet>());
+  const sg::station_emu::EmuRenderer fast(K, size);
+  const double hz0 = std::atan2(-2.0, 10.0) + 2 * kPi;
+  const double v0 = std::acos(-1.45 / std::sqrt(100 + 4 + 1.45 * 1.45));
+  // On the target at the rail's start, following it at 5 s, and pointed up at the sky.
+  for (const auto& [t, hz, v] :
+       {std::tuple{0.0, hz0, v0}, std::tuple{5.0, 2 * kPi, v0 + 0.01}, std::tuple{1.0, hz0, 1.4}}) {
+    const sg::sim::SimScene s = scene.seen_from_camera(t, hz, v);
+    const cv::Mat a = sim.render(s, 7, 1).left, b = fast.render(s, 7);
+    cv::Mat diff;
+    cv::absdiff(a, b, diff);
+    EXPECT_LE(cv::norm(diff, cv::NORM_INF), 1.0) << "t " << t;
+    EXPECT_LT(cv::sum(diff)[0] / double(diff.total()), 0.01) << "t " << t;  // a rare 1-level flip
+  }
 }
 
 TEST(EmuCamera, MissingSocketIsAClearError) {
