@@ -51,6 +51,8 @@ struct TrackArgs {
   std::string station, camera, log;
   int baud = 115200, frames = 0;
   double duration_s = 10, max_speed = 0.5;
+  st::LoopOptions loop;  // the distance step's settings
+  std::string face = "plumb";
 };
 
 cv::Rect parse_crop(const std::string& s) {
@@ -314,7 +316,10 @@ void run_loop(const TrackArgs& a) {
     sg::station::TotalStation ts(a.station, co);
     sg::station::CameraClient cam(cam_cfg.socket);
     st::Tracker tracker(std::move(target));
-    st::LoopOptions lo;
+    st::LoopOptions lo = a.loop;
+    lo.face = a.face == "sight" ? st::Face::sight
+              : a.face == "any" ? st::Face::any
+                                : st::Face::plumb;
     lo.duration_s = a.duration_s;
     lo.max_frames = a.frames;
     lo.max_speed = a.max_speed;
@@ -332,6 +337,7 @@ void run_loop(const TrackArgs& a) {
       {"lost_events", r.lost_events},
       {"jumps", r.jumps},
       {"distances", r.distances},
+      {"distance_readings", r.readings},
       {"duration_s", r.duration_s},
       {"rate_hz", r.rate_hz},
       {"log", a.log},
@@ -419,6 +425,23 @@ void add_track(CLI::App& app) {
   r->add_option("--duration", a->duration_s, "run time in seconds");
   r->add_option("--frames", a->frames, "stop after this many frames (0: no limit)");
   r->add_option("--max-speed", a->max_speed, "speed limit of each axis, rad/s (<= 0.79)");
+  r->add_option("--distance-readings", a->loop.distance_readings,
+                "reflectorless readings averaged per point")
+      ->check(CLI::Range(1, 50))
+      ->capture_default_str();
+  r->add_option("--centred-px", a->loop.centred_px,
+                "a distance only with the target this close to the crosshair across (px)")
+      ->check(CLI::Range(0.1, 100.0))
+      ->capture_default_str();
+  r->add_option("--centred-v-px", a->loop.centred_v_px,
+                "... and this close in V (px; the face is seen obliquely in V)")
+      ->check(CLI::Range(0.05, 100.0))
+      ->capture_default_str();
+  r->add_option("--face", a->face,
+                "the target's face, to reduce a range to the tracked point: plumb (vertical, "
+                "turned to the instrument), sight (square to the line of sight), any")
+      ->check(CLI::IsMember({"plumb", "sight", "any"}))
+      ->capture_default_str();
   r->add_flag("--json", a->json, "print the summary as JSON");
   r->callback([a] { run_loop(*a); });
 

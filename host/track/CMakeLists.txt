@@ -12,6 +12,7 @@ sg_host_library(sg_track
   camera_calibration.cpp
   camera_config.cpp
   pointing_controller.cpp
+  range_reduction.cpp
   tracking_loop.cpp
   track_eval.cpp)
 target_link_libraries(sg_track PUBLIC sg_features sg_station ${OpenCV_LIBS} Eigen3::Eigen)

@@ -38,6 +38,8 @@ void PointingController::filter(Axis& a, double z, double t) const {
 SpeedCommand PointingController::update(double t, double hz, double v, double e_hz, double e_v,
                                         double latency_s) {
   SpeedCommand c;
+  if (t > t_last_ && t_last_ > 0) frame_dt_ = t - t_last_;
+  t_last_ = t;
   filter(h_, hz, t);
   filter(v_, v, t);
   if (std::hypot(e_hz, e_v) > o_.jump_rad) {
@@ -47,8 +49,10 @@ SpeedCommand PointingController::update(double t, double hz, double v, double e_
   }
   // Since the exposure the target moved at w, the telescope at the speed last commanded.
   const double eh = e_hz + latency_s * (h_.w - cmd_h_), ev = e_v + latency_s * (v_.w - cmd_v_);
-  cmd_h_ = std::clamp(h_.w + eh / o_.time_constant_s, -o_.max_speed, o_.max_speed);
-  cmd_v_ = std::clamp(v_.w + ev / o_.time_constant_s, -o_.max_speed, o_.max_speed);
+  const double tau =
+      o_.time_constant_s > 0 ? o_.time_constant_s : std::max(o_.min_time_constant_s, 2 * frame_dt_);
+  cmd_h_ = std::clamp(h_.w + eh / tau, -o_.max_speed, o_.max_speed);
+  cmd_v_ = std::clamp(v_.w + ev / tau, -o_.max_speed, o_.max_speed);
   c.hz_speed = cmd_h_;
   c.v_speed = cmd_v_;
   return c;
@@ -58,6 +62,7 @@ void PointingController::reset() {
   h_ = {};
   v_ = {};
   cmd_h_ = cmd_v_ = 0;
+  t_last_ = frame_dt_ = 0;
 }
 
 }  // namespace sg::track

@@ -5,6 +5,10 @@
 //   speed = w + e_now / time_constant, e_now the error extrapolated from the exposure to now,
 //   bounded by max_speed; an error beyond jump_rad asks for a positioning instead.
 //
+// The time constant is, by default, twice the interval between frames (at least
+// `min_time_constant_s`): the shortest that a loop of that rate approaches a step with without
+// passing it (each frame removes at most half the error), so a fast loop is a tight one.
+//
 // No overshoot on a step: the filter treats an innovation larger than `gate_rad` plus what
 // the current speed explains as a jump of the target, not a velocity (its velocity is not
 // fed by it), so after a step the speed law is first order and approaches without passing. A
@@ -15,10 +19,13 @@
 namespace sg::track {
 
 struct ControllerOptions {
-  double time_constant_s = 0.4;
+  double time_constant_s = 0;  // s; 0: twice the frame interval, at least min_time_constant_s
+  double min_time_constant_s = 0.1;
   double max_speed = 0.5;  // rad/s
   double jump_rad = 0.03;
-  double alpha = 0.6, beta = 0.2;
+  // The filter of the target's angles: its velocity comes from frame-to-frame differences
+  // that the tracker makes to ~0.03 mrad, so it needs little smoothing.
+  double alpha = 0.85, beta = 0.5;
   double gate_rad = 0.004;  // innovations beyond this (and the speed's share) are steps
 };
 
@@ -52,6 +59,7 @@ class PointingController {
   ControllerOptions o_;
   Axis h_, v_;
   double cmd_h_ = 0, cmd_v_ = 0;
+  double t_last_ = 0, frame_dt_ = 0;  // the last frame's time and the interval before it
 };
 
 }  // namespace sg::track

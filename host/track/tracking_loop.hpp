@@ -2,20 +2,23 @@
 // rate): keep the taught target on the crosshair and log its 3-D track.
 //
 // Per frame of the instrument's camera:
-//   1. a reflectorless distance first (TMC_DoMeasure + TMC_GetSimpleMea), so that it and the
-//      exposure that follows see the target at nearly the same time;
-//   2. the frame (with the angles read at its exposure), the tracker's target centre, and the
+//   1. the frame (with the angles read at its exposure), the tracker's target centre, and the
 //      angles to the target (CameraConfig: the exact model at the last distance, or eqs. 7-8);
-//   3. the controller (PointingController, pointing_controller.hpp): the target's angular
+//   2. the controller (PointingController, pointing_controller.hpp): the target's angular
 //      velocity fed forward plus the remaining error over `time_constant_s`, bounded by
 //      `max_speed` (MOT_SetVelocity), no overshoot on a step; an error beyond `jump_rad` is a
 //      jump: stop, AUT_MakePositioning to the target, and restart the velocity controller;
-//   4. a log row: the frame's time, the target's angles, the distance when the line of sight
-//      was on the target's face (else none), and x, y, z of eqs. 9-11.
-// Loss of the target: the motors stop (MOT_SetVelocity 0, 0), the tracker searches every
-// frame whole until the target is back, then tracking resumes. A station or camera that fails
-// (no reply, an error code) ends the loop: the motors are stopped if the instrument still
-// answers, and the result says why.
+//   3. when the target is centred (within `centred_px` across and `centred_v_px` in V), the
+//      reflectorless distance: `distance_readings` readings (TMC_DoMeasure + TMC_GetSimpleMea
+//      each) taken just before the exposure, reduced to it and to the tracked point on the
+//      face (`face`), and averaged (RangeReducer, range_reduction.hpp);
+//   4. a log row: the frame's time, the target's angles, the distance when there is one, and
+//      x, y, z of eqs. 9-11.
+// Until the first distance (the parallax of the eccentric camera needs one) the readings are
+// taken whenever the target is found. Loss of the target: the motors stop (MOT_SetVelocity 0,
+// 0), the tracker searches every frame whole until the target is back, then tracking resumes.
+// A station or camera that fails (no reply, an error code) ends the loop: the motors are
+// stopped if the instrument still answers, and the result says why.
 #pragma once
 
 #include <functional>
@@ -24,18 +27,23 @@
 #include "station/camera_client.hpp"
 #include "station/total_station.hpp"
 #include "track/camera_config.hpp"
+#include "track/range_reduction.hpp"
 #include "track/tracker.hpp"
 
 namespace sg::track {
 
 struct LoopOptions {
-  double duration_s = 10;  // wall-clock run time
-  int max_frames = 0;      // 0: no limit
-  double time_constant_s = 0.4;
-  double max_speed = 0.5;  // rad/s (<= station::kMaxVelocity)
-  double jump_rad = 0.03;  // a larger error is corrected by AUT_MakePositioning
-  double alpha = 0.6, beta = 0.2;
+  double duration_s = 10;      // wall-clock run time
+  int max_frames = 0;          // 0: no limit
+  double time_constant_s = 0;  // 0: twice the frame interval (PointingController)
+  double max_speed = 0.5;      // rad/s (<= station::kMaxVelocity)
+  double jump_rad = 0.03;      // a larger error is corrected by AUT_MakePositioning
+  double alpha = 0.85, beta = 0.5;
   bool measure_distance = true;
+  int distance_readings = 8;  // reflectorless readings averaged per point
+  double centred_px = 2.0;    // |offset| across (Hz) for a distance, image pixels
+  double centred_v_px = 2.0;  // |offset| in V for a distance, image pixels
+  Face face = Face::plumb;    // the target's face, to reduce a range to the tracked point
 };
 
 struct LogRow {
@@ -48,6 +56,7 @@ struct LogRow {
 
 struct LoopResult {
   int frames = 0, found = 0, lost_events = 0, jumps = 0, distances = 0;
+  int readings = 0;  // reflectorless readings taken (distance_readings per attempt)
   double duration_s = 0, rate_hz = 0;  // frames per wall-clock second
   std::string error;                   // empty: ended normally
 };

@@ -17,14 +17,19 @@ sg_add_gtest(test_track
   pixel_angles_test.cpp
   calibration_test.cpp
   pointing_controller_test.cpp
+  range_reduction_test.cpp
   track_eval_test.cpp
   cli_test.cpp
   emu_test.cpp
+  emu_accuracy_test.cpp
   LIBS sg_track nlohmann_json::nlohmann_json
   SUITE_LABELS "-Emu*:Cli*" unit 120
                "Emu*:Cli*" integration 120)
 # The station tests' fixture: station-emu on a pty, the CLI runner.
 target_include_directories(test_track PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../station)
+if(TARGET sg_station_emu)
+  target_link_libraries(test_track PRIVATE sg_station_emu)
+endif()
 if(TARGET station-emu)
   add_dependencies(test_track station-emu)
 endif()

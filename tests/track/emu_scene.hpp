@@ -3,6 +3,7 @@
 // emulator's own camera.
 #pragma once
 
+#include <Eigen/Core>
 #include <opencv2/imgcodecs.hpp>
 
 #include <cmath>
@@ -16,9 +17,9 @@
 
 namespace sg::test {
 
-// A scene file: the default rail 10 m away with a 50 x 50 cm target (the default 25 cm one shows
-// ~57 px of blurred texture in the TS16's camera at 10 m, too few features for SURF), moved by
-// `script` (pairs of time s, distance m along the rail; empty: held still).
+// A scene file: the default rail 10 m away with the default 50 x 50 cm target (~115 px in the
+// TS16's camera at 10 m), moved by `script` (pairs of time s, distance m along the rail; empty:
+// held still).
 inline std::string write_rail_scene(const std::string& path, const std::string& script = "") {
   std::ofstream f(path);
   f << "%YAML:1.0\n"
@@ -29,10 +30,20 @@ inline std::string write_rail_scene(const std::string& path, const std::string& 
   return path;
 }
 
-// The pointing at the target's centre at the rail's start.
+// The centre of the target's face at the rail's start: the trolley's centre line runs through
+// (10, -2, -1.45) m, the face is half the box's depth (1 cm) nearer the instrument.
+inline Eigen::Vector3d rail_start_face_centre() {
+  const double r = std::sqrt(104.0);
+  return {10.0 - 0.01 * 10.0 / r, -2.0 + 0.01 * 2.0 / r, -1.45};
+}
+
+// The pointing at the centre of the target's face at the rail's start (the point the loop
+// then tracks: the one on the crosshair when the camera is calibrated). Not at the box's
+// centre: that line of sight, 8 deg below the horizon, crosses the face 1.4 mm higher.
 inline void rail_start_angles(double& hz, double& v) {
-  hz = std::atan2(-2.0, 10.0) + 2 * std::numbers::pi;
-  v = std::acos(-1.45 / std::sqrt(100 + 4 + 1.45 * 1.45));
+  const Eigen::Vector3d c = rail_start_face_centre();
+  hz = std::atan2(c.y(), c.x()) + 2 * std::numbers::pi;
+  v = std::atan2(std::hypot(c.x(), c.y()), c.z());
 }
 
 // Aims at the rail's start, grabs a frame and teaches the target from it (the face is ~115 px

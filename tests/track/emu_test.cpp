@@ -5,6 +5,8 @@
 // track with one line, the motors stopped as far as it answers, and the log closed.
 #include <gtest/gtest.h>
 
+#include <Eigen/Core>
+
 #include <nlohmann/json.hpp>
 
 #include <signal.h>
@@ -143,10 +145,59 @@ TEST(EmuLoop, KeepsTheMovingTargetOnTheCrosshairAndLogsItsTrack) {
     EXPECT_GT(r.y, y_last - 0.02);  // the trolley only moves forward here
     y_last = r.y;
   }
-  EXPECT_GE(points, static_cast<int>(rows.size()) * 3 / 4);
+  // A distance only with the target centred (LoopOptions::centred_px): at camera rate most
+  // frames, at the few Hz of a loaded machine the stops and the steady stretches.
+  EXPECT_GE(points, 5);
   EXPECT_GT(y_last, -1.0);  // it followed the target to near its end at 1.5 m
   if (!std::getenv("SG_KEEP_LOG"))
     for (const std::string& f : {scene, target_file, camera_file, log}) ::unlink(f.c_str());
+}
+
+// The point the loop logs is the one that was on the crosshair when the camera was calibrated
+// (calibrate-camera takes the taught target there as the line of sight): aimed at the centre
+// of the target's face, the log holds the face's centre, in Z too. The tools/demo --station of
+// 9d9ab07 aimed at the box's centre instead (1 cm behind the face), whose line of sight,
+// 8 deg below the horizon, crosses the face 1.4 mm above its centre: the "1.4 mm bias in Z on
+// our side" of issue 16, which this test would have shown as 1.4 mm.
+TEST(EmuLoop, StillTargetLogsTheFaceCentre) {
+  const std::string scene = sg::test::write_rail_scene(tmp("still3.yaml"));
+  sg::test::StationEmu emu({"--scene", scene, "--seed", "11"}, true);
+  const std::string target_file = tmp("t3.yaml"), camera_file = tmp("cam3.yaml"),
+                    log = tmp("log3.csv");
+  {
+    sg::station::TotalStation ts(emu.port);
+    sg::station::CameraClient cam(emu.camera_socket);
+    sg::track::save_target(sg::test::teach_from_emulator(ts, cam), target_file);
+  }
+  std::string out, err;
+  ASSERT_EQ(sg::test::run_stereograsp("station --port " + emu.port + " calibrate-camera --target " +
+                                          target_file + " --camera-socket " + emu.camera_socket +
+                                          " -o " + camera_file + " --json",
+                                      &out, &err),
+            0)
+      << err;
+  ASSERT_EQ(sg::test::run_stereograsp("track run --station " + emu.port + " --camera " +
+                                          camera_file + " --target " + target_file + " --log " +
+                                          log + " --duration 4 --json",
+                                      &out, &err),
+            0)
+      << err;
+  std::string header;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (const CsvRow& r : read_log(log, &header)) {
+    if (!std::isfinite(r.x)) continue;
+    sum += Eigen::Vector3d(r.x, r.y, r.z);
+    ++n;
+  }
+  ASSERT_GE(n, 5) << out;
+  const Eigen::Vector3d d = sum / n - sg::test::rail_start_face_centre();
+  // The calibration fixes the aim to ~0.04 px (0.2 mm at 10 m); 4 readings per point, 1 mm
+  // each, across; the mean of >= 5 points.
+  EXPECT_LT(std::abs(d.z()), 0.4e-3) << "dz " << d.z() * 1e3 << " mm over " << n << " points";
+  EXPECT_LT(std::abs(d.y()), 0.4e-3) << "dy " << d.y() * 1e3 << " mm";
+  EXPECT_LT(std::abs(d.x()), 0.6e-3) << "dx " << d.x() * 1e3 << " mm";
+  for (const std::string& f : {scene, target_file, camera_file, log}) ::unlink(f.c_str());
 }
 
 TEST(EmuLoop, StationThatStopsAnsweringEndsTheTrackCleanly) {
