@@ -1,9 +1,11 @@
 #include "track/detect.hpp"
 
 #include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 namespace sg::track {
@@ -28,6 +30,63 @@ bool convex(const std::array<cv::Point2f, 4>& c) {
     if ((z > 0) != (sign > 0)) return false;
   }
   return true;
+}
+
+// The taught patch aligned to the frame by ECC (an affine warp, or a homography for that model,
+// started from the feature fit H: photo -> frame). The patch's pixel q sits at photo pixel q + crop
+// origin; the frame is used at full resolution around the fit. Returns the refined photo -> frame
+// map, or nullopt when ECC does not converge, correlates below min_cc, or the image lacks the
+// patch's area.
+std::optional<cv::Matx33d> refine_by_intensity(const cv::Mat& frame, const Target& t,
+                                               const cv::Matx33d& H, bool homography, double min_cc,
+                                               double* cc_out) {
+  // The patch's footprint in the frame, with a margin for the warp to move.
+  cv::Rect2f box;
+  {
+    float x0 = 1e9f, y0 = 1e9f, x1 = -1e9f, y1 = -1e9f;
+    for (const cv::Point2f& c : t.corners) {
+      const cv::Point2f p = map_point(H, c);
+      x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x),
+      y1 = std::max(y1, p.y);
+    }
+    box = cv::Rect2f(x0, y0, x1 - x0, y1 - y0);
+  }
+  const int m = 8;
+  const cv::Rect all(0, 0, frame.cols, frame.rows);
+  const cv::Rect roi =
+      cv::Rect(static_cast<int>(std::floor(box.x)) - m, static_cast<int>(std::floor(box.y)) - m,
+               static_cast<int>(std::ceil(box.width)) + 2 * m,
+               static_cast<int>(std::ceil(box.height)) + 2 * m) &
+      all;
+  if (roi.width < 16 || roi.height < 16) return std::nullopt;
+  cv::Mat input;
+  if (frame.channels() == 3)
+    cv::cvtColor(frame(roi), input, cv::COLOR_BGR2GRAY);
+  else if (frame.channels() == 4)
+    cv::cvtColor(frame(roi), input, cv::COLOR_BGRA2GRAY);
+  else
+    input = frame(roi);
+  // patch q -> photo (q + crop origin) -> frame (H) -> roi (- roi origin).
+  const cv::Matx33d Tq(1, 0, t.crop.x, 0, 1, t.crop.y, 0, 0, 1);
+  const cv::Matx33d Tr(1, 0, -roi.x, 0, 1, -roi.y, 0, 0, 1);
+  const cv::Matx33d W0 = Tr * H * Tq;
+  cv::Mat warp;
+  cv::Mat(W0 * (1.0 / W0(2, 2))).rowRange(0, homography ? 3 : 2).convertTo(warp, CV_32F);
+  double cc = 0;
+  try {
+    cc = cv::findTransformECC(
+        t.patch, input, warp, homography ? cv::MOTION_HOMOGRAPHY : cv::MOTION_AFFINE,
+        cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 30, 1e-5), cv::noArray(),
+        3);
+  } catch (const cv::Exception&) {
+    return std::nullopt;  // did not converge (or the images are degenerate)
+  }
+  if (cc_out) *cc_out = cc;
+  if (!(cc >= min_cc)) return std::nullopt;
+  cv::Matx33d W = cv::Matx33d::eye();
+  for (int i = 0; i < warp.rows; ++i)
+    for (int j = 0; j < 3; ++j) W(i, j) = warp.at<float>(i, j);
+  return Tr.inv() * W * Tq.inv();
 }
 
 }  // namespace
@@ -129,6 +188,21 @@ Detection TargetDetector::detect(const cv::Mat& frame, cv::Rect region, int leve
   }
   d.found = true;
   d.confidence = ratio * std::min(1.0, d.inliers / (3.0 * options_.min_inliers));
+  // The intensity refinement, at the frame's resolution, when the search level is near the
+  // taught one (a coarse search's fit is only the start of a finer one).
+  if (options_.refine && !target_.patch.empty() && level <= std::max(0, target_.level + 1)) {
+    if (const auto Hr =
+            refine_by_intensity(frame, target_, d.H, options_.model == sf::Model::homography,
+                                options_.refine_min_cc, &d.refine_cc)) {
+      const cv::Point2f c = map_point(*Hr, target_.centre);
+      if (cv::norm(c - d.centre) <= options_.refine_max_shift_px) {
+        d.H = *Hr;
+        d.centre = c;
+        for (int i = 0; i < 4; ++i) d.corners[i] = map_point(*Hr, target_.corners[i]);
+        d.refined = true;
+      }
+    }
+  }
   return d;
 }
 

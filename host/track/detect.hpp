@@ -3,6 +3,9 @@
 //   features of the frame (within a region, optionally at a coarser pyramid level)
 //   -> nearest neighbours among the target's descriptors (TargetIndex: FLANN k-d trees / popcount)
 //   -> MSAC on the affine model of eq. 5 (or a homography) + least squares on the inliers
+//   -> refined by intensity: the taught crop's pixels aligned to the frame (ECC, an affine warp
+//      started from the feature fit), which removes the features' own localisation errors
+//      (~0.05-0.1 px, and as much again that changes with the target's scale and shading)
 //   -> the target's centre and corners in the frame, its inliers, a confidence
 //
 //   TargetDetector det(target);
@@ -33,6 +36,11 @@ struct DetectOptions {
   double min_inlier_ratio = 0.2;                    // inliers / tentative matches
   double min_scale = 0.1, max_scale = 10.0;         // frame size / taught size of the target
   double max_anisotropy = 4.0;                      // ratio of the mapping's singular values
+  // The intensity refinement (targets taught with their patch): kept when the correlation
+  // reaches refine_min_cc and the centre moves by at most refine_max_shift_px.
+  bool refine = true;
+  double refine_min_cc = 0.8;
+  double refine_max_shift_px = 1.5;
   IndexOptions index;
   features::ExtractorOptions extractor;
 };
@@ -47,6 +55,8 @@ struct Detection {
   int inliers = 0;
   double confidence = 0;  // in [0, 1]: inlier ratio x min(1, inliers / (3 min_inliers)); 0 if lost
   double scale = 0;       // sqrt |det| of the mapping's linear part
+  bool refined = false;   // the intensity refinement was applied
+  double refine_cc = 0;   // its correlation coefficient (when tried)
   std::string why;        // when not found: what failed
 };
 

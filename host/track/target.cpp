@@ -79,6 +79,12 @@ Target teach(const cv::Mat& image, const cv::Rect& crop, const TeachOptions& opt
   t.hessian_threshold = threshold;
   t.keypoints = std::move(f.keypoints);
   t.descriptors = f.descriptors;
+  if (image.channels() == 3)
+    cv::cvtColor(image(crop), t.patch, cv::COLOR_BGR2GRAY);
+  else if (image.channels() == 4)
+    cv::cvtColor(image(crop), t.patch, cv::COLOR_BGRA2GRAY);
+  else
+    image(crop).convertTo(t.patch, CV_8U);
   return t;
 }
 
@@ -105,6 +111,7 @@ void save_target(const Target& t, const std::string& path) {
   fs << "hessian_threshold" << t.hessian_threshold;
   cv::write(fs, "keypoints", t.keypoints);
   fs << "descriptors" << t.descriptors;
+  if (!t.patch.empty()) fs << "patch" << t.patch;
 }
 
 Target load_target(const std::string& path) {
@@ -144,9 +151,14 @@ Target load_target(const std::string& path) {
       throw std::runtime_error("target file " + path + ": 'level' must be in -4..0");
     cv::read(need("keypoints"), t.keypoints);
     need("descriptors") >> t.descriptors;
+    if (!fs["patch"].empty()) fs["patch"] >> t.patch;
   } catch (const cv::Exception& ex) {
     throw std::runtime_error("target file " + path + ": malformed (" + ex.err + ")");
   }
+  if (!t.patch.empty() &&
+      (t.patch.type() != CV_8UC1 || t.patch.cols != t.crop.width || t.patch.rows != t.crop.height))
+    throw std::runtime_error("target file " + path + ": 'patch' must be 8-bit grey, " +
+                             std::to_string(t.crop.width) + "x" + std::to_string(t.crop.height));
   if (t.keypoints.empty() || t.descriptors.rows != static_cast<int>(t.keypoints.size()))
     throw std::runtime_error("target file " + path + ": " + std::to_string(t.keypoints.size()) +
                              " keypoints but " + std::to_string(t.descriptors.rows) +

@@ -9,7 +9,8 @@
 // x - 0.5 ... x + w - 0.5 and its centre x + (w - 1) / 2); a
 // detection maps them into a frame. The YAML (OpenCV FileStorage) holds the detector and
 // descriptor names, the photo's size, the crop, its corners (top-left, top-right,
-// bottom-right, bottom-left), the centre (the point to aim at), keypoints and descriptors.
+// bottom-right, bottom-left), the centre (the point to aim at), keypoints and descriptors, and
+// the crop's grey pixels (`patch`).
 #pragma once
 
 #include <opencv2/core.hpp>
@@ -38,6 +39,9 @@ struct Target {
   int level = 0;
   // SURF's det(H) threshold the features were taken with (detection uses the same).
   float hessian_threshold = 40.f;
+  // The crop's own pixels (8-bit grey, at the photo's resolution): the template that refines a
+  // detection by intensity (DetectOptions::refine). Empty in target files written before it.
+  cv::Mat patch;
 };
 
 struct TeachOptions {

@@ -1,12 +1,12 @@
 // The tracker on station-emu's own frames, against the emulator's ground truth: the taught
 // point (the centre of the crop) is found where it projects, at every place along the rail.
 // With the telescope on the face's centre the target sits ~10 px below the image centre (the
-// camera's parallax), and the taught crop's centre lies ~0.23 px above the face's centre; that
+// camera's parallax), and the taught crop's centre lies ~0.24 px above the face's centre; that
 // offset must stay what it was when the target was taught, as the target moves along the rail,
-// turns to the instrument, changes its scale by 3 % and its shading with the fixed sun. It does
-// to 0.05-0.08 px in V (8 frames a place: -0.25 px taught at y = -2 m; -0.33, -0.25, -0.32 px at
-// -1, 0, +1 m; with the shading off -0.27, -0.29, -0.30): 0.2-0.3 mm in Z at 10 m, the
-// systematic left in the simulated experiment (BENCHMARKS.md, Tracking).
+// turns to the instrument, changes its scale by 3 % and its shading with the fixed sun.
+// Features alone (SURF keypoints, affine least squares) held it to 0.05-0.08 px in V between
+// places (4 frames each: -0.25 px taught, -0.33, -0.25, -0.32 at y = -1, 0, +1 m), 0.2-0.3 mm
+// in Z at 10 m; refined by intensity (ECC of the taught patch) it holds to 0.01 px.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -61,10 +61,11 @@ TEST(EmuAccuracy, TaughtPointIsFoundWhereItProjectsAlongTheRail) {
     return sum;
   };
   const cv::Point2d taught = offset(5);
-  EXPECT_NEAR(taught.y, -0.23, 0.06);  // 249.5 (crop centre) against 239.5 + fy 0.045 / s
+  EXPECT_NEAR(taught.y, -0.24, 0.03);  // 249.5 (crop centre) against 239.5 + fy 0.045 / s
+  EXPECT_NEAR(taught.x, 0.0, 0.03);
   for (const double t : {15.0, 25.0, 35.0}) {
     const cv::Point2d o = offset(t);
-    EXPECT_NEAR(o.x, taught.x, 0.1) << "y " << scene.target_position(t)[1];
-    EXPECT_NEAR(o.y, taught.y, 0.12) << "y " << scene.target_position(t)[1];
+    EXPECT_NEAR(o.x, taught.x, 0.03) << "y " << scene.target_position(t)[1];
+    EXPECT_NEAR(o.y, taught.y, 0.02) << "y " << scene.target_position(t)[1];
   }
 }

@@ -47,3 +47,30 @@ TEST(Tracker, ResetSearchesTheWholeFrame) {
   EXPECT_TRUE(r.found);
   EXPECT_THROW(tr.step(cv::Mat(), 1.0), std::invalid_argument);
 }
+
+// The intensity refinement (ECC of the taught patch, DetectOptions::refine) on the same
+// sequence: the centre's median error shrinks from the features' own to a small fraction of
+// a pixel.
+TEST(Tracker, IntensityRefinementTightensTheCentre) {
+  const auto seq = sg::test::generate_sequence(60);
+  auto median_error = [&](bool refine) {
+    st::TrackOptions o;
+    o.detect.refine = refine;
+    st::Tracker tr(st::teach(seq.frames[0].image, seq.crop), o);
+    std::vector<double> err;
+    int refined = 0;
+    for (size_t i = 0; i < seq.frames.size(); ++i) {
+      const st::TrackResult r = tr.step(seq.frames[i].image, seq.frames[i].t);
+      EXPECT_TRUE(r.found) << "frame " << i;
+      if (!r.found) continue;
+      refined += r.detection.refined;
+      err.push_back(cv::norm(r.centre - cv::Point2f(seq.centre(i))));
+    }
+    EXPECT_EQ(refined, refine ? static_cast<int>(seq.frames.size()) : 0);
+    std::nth_element(err.begin(), err.begin() + err.size() / 2, err.end());
+    return err[err.size() / 2];
+  };
+  const double features = median_error(false), refined = median_error(true);
+  EXPECT_LT(refined, 0.5 * features);  // measured: 0.096 px with features alone, 0.034 refined
+  EXPECT_LT(refined, 0.06);
+}
