@@ -76,7 +76,7 @@ std::optional<cv::Matx33d> refine_by_intensity(const cv::Mat& frame, const Targe
   try {
     cc = cv::findTransformECC(
         t.patch, input, warp, homography ? cv::MOTION_HOMOGRAPHY : cv::MOTION_AFFINE,
-        cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 30, 1e-5), cv::noArray(),
+        cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 5, 1e-4), cv::noArray(),
         3);
   } catch (const cv::Exception&) {
     return std::nullopt;  // did not converge (or the images are degenerate)

@@ -71,6 +71,6 @@ TEST(Tracker, IntensityRefinementTightensTheCentre) {
     return err[err.size() / 2];
   };
   const double features = median_error(false), refined = median_error(true);
-  EXPECT_LT(refined, 0.5 * features);  // measured: 0.096 px with features alone, 0.034 refined
+  EXPECT_LT(refined, 0.5 * features);  // measured: 0.096 px with features alone, 0.035 refined
   EXPECT_LT(refined, 0.06);
 }
