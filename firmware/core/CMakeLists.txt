@@ -6,4 +6,7 @@ target_include_directories(armfw_core PUBLIC ${PROJECT_SOURCE_DIR}/firmware)
 target_link_libraries(armfw_core PUBLIC armlink_codec)
 target_compile_definitions(armfw_core PUBLIC ARMFW_BUILD_ID="${PROJECT_VERSION}")
 sg_warnings(armfw_core)
+# The MCU's FPU is single precision: a float silently promoted to double is software
+# floating point there (~20x slower). Explicit double() stays allowed (printf arguments).
+target_compile_options(armfw_core PRIVATE -Wdouble-promotion)
 sg_portable(armfw_core)

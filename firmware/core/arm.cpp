@@ -14,6 +14,28 @@ float clampf(float v, float lo, float hi) {
   return v < lo ? lo : (v > hi ? hi : v);
 }
 
+// The Nack detail of a grasp refusal (its value is the NackReason).
+const char* refusal_text(GraspRefusal r) {
+  switch (r) {
+    case GraspRefusal::kMalformed:
+      return "malformed";
+    case GraspRefusal::kOutOfLimits:
+      return "outside the joint limits";
+    case GraspRefusal::kUnreachable:
+      return "out of reach";
+    case GraspRefusal::kOrientation:
+      return "orientation unreachable";
+    case GraspRefusal::kAllBranchesLimited:
+      return "every IK branch outside the limits";
+    case GraspRefusal::kSingularPath:
+      return "line passes a singularity or flips branch";  // <= 47 characters
+    case GraspRefusal::kNone:
+    case GraspRefusal::kChecking:
+      break;
+  }
+  return "refused";
+}
+
 }  // namespace
 
 Arm::Arm() {
@@ -160,29 +182,55 @@ void Arm::start_grasp(uint32_t seq, const armlink_MoveToPose& m, armlink_Reply* 
     nack(reply, seq, armlink_NackReason_NACK_BUSY, "arm is moving: stop it first");
     return;
   }
-  const GraspRefusal r = grasp_.start(model_, cfg_, q_, req);
-  if (r != GraspRefusal::kNone) {
-    static const char* why[] = {"",
-                                "malformed",
-                                "",
-                                "outside the joint limits",
-                                "out of reach",
-                                "orientation unreachable",
-                                "every IK branch outside the limits",
-                                "",
-                                "",
-                                "",
-                                "straight line crosses a singularity or leaves the workspace"};
-    const int k = int(r);
-    nack(reply, seq, armlink_NackReason(k), k < 11 ? why[k] : "refused");
+  // Accepted for checking: a check still under way is superseded by this one.
+  end_check(seq);
+  // The pre-grasp IK and the joint move to it now; the two line walks (256 IK solutions, far
+  // more than a control tick) in slices from tick(), while the arm holds still.
+  const GraspRefusal r = grasp_.begin(model_, cfg_, q_, req);
+  if (r == GraspRefusal::kChecking) {
+    check_seq_ = seq;  // no reply now: take_deferred_reply() has it when the check is over
+    check_grips_ = m.grip;
     return;
   }
-  grasp_active_ = true;
-  grasp_grips_ = m.grip;
-  state_ = armlink_ArmState_STATE_MOVING;
-  phase_ = armlink_MotionPhase_PHASE_TO_PREGRASP;
-  clear_transient_fault();
-  ack(reply, seq);
+  nack(reply, seq, armlink_NackReason(int(r)), refusal_text(r));
+}
+
+void Arm::defer_reply(uint32_t seq, armlink_NackReason why, const char* detail) {
+  deferred_.ready = true;
+  deferred_.seq = seq;
+  deferred_.reason = why;
+  std::snprintf(deferred_.detail, sizeof deferred_.detail, "%s", detail);
+}
+
+void Arm::end_check(uint32_t by_seq) {
+  if (check_seq_ == 0) return;
+  grasp_.cancel();
+  char d[48];
+  if (by_seq != 0)
+    std::snprintf(d, sizeof d, "check cancelled by seq %lu", static_cast<unsigned long>(by_seq));
+  else
+    std::snprintf(d, sizeof d, "check cancelled: host watchdog");
+  defer_reply(check_seq_, armlink_NackReason_NACK_CANCELLED, d);
+  check_seq_ = 0;
+}
+
+void Arm::drop_check() {
+  if (check_seq_ == 0) return;
+  grasp_.cancel();
+  check_seq_ = 0;
+  deferred_.ready = false;
+}
+
+bool Arm::take_deferred_reply(uint32_t* seq, armlink_Reply* reply) {
+  if (!deferred_.ready) return false;
+  deferred_.ready = false;
+  *reply = armlink_Reply_init_zero;
+  *seq = deferred_.seq;
+  if (deferred_.reason == armlink_NackReason_NACK_NONE)
+    ack(reply, deferred_.seq);
+  else
+    nack(reply, deferred_.seq, deferred_.reason, deferred_.detail);
+  return true;
 }
 
 bool Arm::start_joint_move(const float* target, float speed_scale, armlink_MotionPhase phase,
@@ -231,6 +279,7 @@ bool Arm::start_joint_move(const float* target, float speed_scale, armlink_Motio
   }
   traj_ = plan_;
   traj_t_ = 0;
+  end_check(seq);
   end_grasp();  // a new motion command ends a running grasp sequence
   state_ = armlink_ArmState_STATE_MOVING;
   phase_ = phase;
@@ -297,6 +346,7 @@ void Arm::execute(uint32_t seq, const armlink_Command& cmd, uint32_t now_ms, arm
     case armlink_Command_grip_tag:
       // The grasp sequence owns the gripper while it runs: a Grip ends it (controlled stop), so
       // the gripper does what this command says and the arm does not carry on with the grasp.
+      end_check(seq);
       if (grasp_active_) begin_stop();
       gripper_closed_ = cmd.body.grip.close;
       gripper_timer_ = cfg_.gripper_time_s;
@@ -306,11 +356,13 @@ void Arm::execute(uint32_t seq, const armlink_Command& cmd, uint32_t now_ms, arm
       start_grasp(seq, cmd.body.move_to_pose, reply);
       return;
     case armlink_Command_stop_tag:
+      end_check(seq);
       begin_stop();
       ack(reply, seq);
       return;
     case armlink_Command_estop_tag:
       // Immediate hold: the command freezes where it is, no deceleration.
+      end_check(seq);
       end_grasp();
       for (int i = 0; i < kMaxJoints; ++i) v_[i] = a_[i] = 0;
       state_ = armlink_ArmState_STATE_ESTOP;
@@ -318,6 +370,7 @@ void Arm::execute(uint32_t seq, const armlink_Command& cmd, uint32_t now_ms, arm
       ack(reply, seq);
       return;
     case armlink_Command_reset_tag:
+      end_check(seq);
       if (state_ == armlink_ArmState_STATE_ESTOP || state_ == armlink_ArmState_STATE_FAULT ||
           state_ == armlink_ArmState_STATE_STOPPED) {
         state_ = armlink_ArmState_STATE_IDLE;
@@ -355,6 +408,7 @@ void Arm::execute(uint32_t seq, const armlink_Command& cmd, uint32_t now_ms, arm
           return;
         }
       }
+      end_check(seq);  // the check was against the old model and limits
       configure(c);
       ack(reply, seq);
       return;
@@ -388,6 +442,7 @@ bool Arm::tick(float dt, uint32_t now_ms) {
       uint32_t(now_ms - last_host_ms_) > timeout &&
       fault_ != armlink_FaultCode_FAULT_HOST_TIMEOUT) {
     fault_ = armlink_FaultCode_FAULT_HOST_TIMEOUT;
+    end_check(0);
     begin_stop();
   }
 
@@ -449,6 +504,24 @@ bool Arm::tick(float dt, uint32_t now_ms) {
       break;
   }
 
+  // A MoveToPose check under way takes its next slice; the arm holds still until the verdict.
+  // Every state change ends a check (end_check), so it only runs in IDLE or STOPPED.
+  if (check_seq_ != 0) {
+    const GraspRefusal r = grasp_.check(kCheckSolvesPerTick);
+    if (r == GraspRefusal::kNone) {
+      grasp_active_ = true;
+      grasp_grips_ = check_grips_;
+      state_ = armlink_ArmState_STATE_MOVING;
+      phase_ = armlink_MotionPhase_PHASE_TO_PREGRASP;
+      clear_transient_fault();
+      defer_reply(check_seq_, armlink_NackReason_NACK_NONE, "");
+      check_seq_ = 0;
+    } else if (r != GraspRefusal::kChecking) {
+      defer_reply(check_seq_, armlink_NackReason(int(r)), refusal_text(r));
+      check_seq_ = 0;
+    }
+  }
+
   // Never command outside the limits: a violation is a fault, the output holds at the limit.
   for (int i = 0; i < n; ++i) {
     const JointConfig& j = cfg_.joints[i];
@@ -487,7 +560,9 @@ void Arm::telemetry(uint32_t now_ms, armlink_Telemetry* t) const {
   }
   t->gripper_closed = gripper_closed_;
   t->fault = fault_;
-  t->last_seq = last_seq_;
+  // last_seq >= N tells a host that command N has taken effect: not yet for a MoveToPose under
+  // check (nor for what came after it), whose effect is its verdict.
+  t->last_seq = check_seq_ != 0 && last_seq_ >= check_seq_ ? check_seq_ - 1 : last_seq_;
   const Transform<float> tcp = fk_tcp(model_, q_);
   const Quat<float> tq = to_quat(tcp.R);
   t->has_tcp = true;
@@ -496,6 +571,7 @@ void Arm::telemetry(uint32_t now_ms, armlink_Telemetry* t) const {
   t->tcp.has_orientation = true;
   t->tcp.orientation = {tq.w, tq.x, tq.y, tq.z};
   t->rx_overruns = rx_overruns_;
+  t->checking_seq = check_seq_;
   t->motion_remaining_s =
       state_ == armlink_ArmState_STATE_MOVING ? traj_.duration() - traj_t_ : 0.0f;
 }

@@ -9,7 +9,12 @@
 // Motion commands are refused (Nack with a reason) in DISCONNECTED, FAULT and ESTOP. A new
 // joint move while MOVING retargets from the current state (position, velocity, acceleration).
 // MoveToPose runs the grasp sequence (core/motion/grasp_sequence.hpp); every IK and both
-// straight lines are checked before the arm moves, so a refusal leaves it where it is.
+// straight lines are checked before the arm moves, so a refusal leaves it where it is. The
+// check is spread over the control ticks (kCheckSolvesPerTick IK solutions of the line walks
+// per tick) while the arm holds still; the command's reply is deferred until it is over: Ack
+// and motion from the tick that ends it, or the refusal. Any other accepted command (all but GetStatus and
+// GetConfig), a stop and the watchdog end a check under way: its reply is then
+// NACK_CANCELLED. See docs/protocol.md §5.
 // Every numeric field of a command is range-checked before anything else happens; a refused
 // command changes nothing. An accepted command ends the one before it: a stop, an e-stop, a
 // fault, a watchdog stop, a new joint move, Home or Grip ends a running grasp sequence for good.
@@ -52,7 +57,24 @@ class Arm {
   void feed_watchdog(uint32_t now_ms) { last_host_ms_ = now_ms; }
 
   // Executes a verified command; fills `reply` (Ack/Nack, or data for Get*). `seq` is echoed.
+  // A MoveToPose that passes its field checks is not answered here: checking_seq() == seq
+  // afterwards, and its reply comes from take_deferred_reply() once its check is over.
   void execute(uint32_t seq, const armlink_Command& cmd, uint32_t now_ms, armlink_Reply* reply);
+
+  // The MoveToPose whose check is under way (its reply is still to come), 0 = none.
+  uint32_t checking_seq() const { return check_seq_; }
+  // The reply of a deferred command, once it is ready (check over, or cancelled): true and
+  // seq/reply filled, once per reply. Ask after every execute() and every tick().
+  bool take_deferred_reply(uint32_t* seq, armlink_Reply* reply);
+  // A new session: a check under way is dropped without a reply (its seq was the old
+  // session's; the new one numbers its commands from 1 again).
+  void drop_check();
+
+  // The work of a MoveToPose check per control tick, in one-branch IK solutions (a line-walk
+  // point that tracks its branch is one, one that solves every branch three; see
+  // CartesianLine::plan_steps): the 2 x 128 points take 68 ticks, the steps between checks
+  // included (tools/mcu-cost measures the worst such tick, telemetry included).
+  static constexpr int kCheckSolvesPerTick = 4;
 
   // One control period of dt seconds at time now_ms. Returns true when something happened
   // that the host should hear of at once (a state change: telemetry is sent immediately).
@@ -82,6 +104,10 @@ class Arm {
                         uint32_t seq, armlink_Reply* reply);
   void begin_stop();
   void end_grasp();
+  // Ends a check under way with NACK_CANCELLED (by_seq: the command that ended it; 0: the
+  // watchdog).
+  void end_check(uint32_t by_seq);
+  void defer_reply(uint32_t seq, armlink_NackReason why, const char* detail);
   void clear_transient_fault();
   bool check_speed_scale(float s, uint32_t seq, armlink_Reply* reply, float* out) const;
 
@@ -113,6 +139,14 @@ class Arm {
   GraspSequence<float> grasp_;
   bool grasp_active_ = false;
   bool grasp_grips_ = true;  // MoveToPose.grip: false = the GRIP phase leaves the gripper alone
+  uint32_t check_seq_ = 0;   // the MoveToPose being checked (reply deferred), 0 = none
+  bool check_grips_ = true;  // its grip field
+  struct Deferred {          // a deferred reply, ready to be sent
+    bool ready = false;
+    uint32_t seq = 0;
+    armlink_NackReason reason = armlink_NackReason_NACK_NONE;  // NONE = Ack
+    char detail[48] = {};
+  } deferred_;
   JointTrajectory<float> traj_;
   JointTrajectory<float> plan_;  // a new move is planned here first: a refusal keeps traj_
   float traj_t_ = 0;

@@ -33,6 +33,7 @@ void Firmware::tick() {
   }
   // A state, phase or fault change is told at once.
   const bool changed = arm_.tick(0.001f, uptime_ms_) || arm_.fault() != fault_before;
+  protocol_.flush_deferred(arm_, uptime_ms_);  // a MoveToPose check over: its reply, then telemetry
 
   const ArmConfig& cfg = arm_.config();
   // Servo outputs at the servo frame rate, sampled from the 1 kHz interpolation.

@@ -66,7 +66,10 @@ void Protocol::handle(const armlink_Packet& p, Arm& arm, uint32_t now_ms) {
         return;
       }
       const bool fresh = session_.on_hello(hello.session_id);
-      if (fresh) executed_ = digest_ = 0;
+      if (fresh) {
+        executed_ = digest_ = 0;
+        arm.drop_check();  // its reply would carry an old session's seq
+      }
       arm.feed_watchdog(now_ms);
       arm.on_connect(fresh, hello.heartbeat_timeout_ms);
       send_hello_reply(arm, hello.session_id, now_ms);
@@ -92,6 +95,13 @@ void Protocol::handle(const armlink_Packet& p, Arm& arm, uint32_t now_ms) {
           ++executed_;
           digest_ = armlink::crc32c(deframer_.payload(), deframer_.size(), digest_);
           arm.execute(p.seq, p.body.command, now_ms, &reply_);
+          // A check this command cancelled is answered first, in order.
+          if (arm.checking_seq() == p.seq) {
+            flush_deferred(arm, now_ms);
+            session_.defer(p.seq);  // answered when its check is over (flush_deferred)
+            return;
+          }
+          flush_deferred(arm, now_ms);
           if (p.body.command.which_body == armlink_Command_set_config_tag &&
               p.body.command.body.set_config.persist && reply_.which_body == armlink_Reply_ack_tag)
             persist(p.body.command.body.set_config.config, p.seq);
@@ -107,6 +117,7 @@ void Protocol::handle(const armlink_Packet& p, Arm& arm, uint32_t now_ms) {
           send_reply(p.seq, *session_.cached(p.seq), now_ms);
           return;
         case armlink::McuSession::Verdict::kIgnore:
+        case armlink::McuSession::Verdict::kPending:  // its reply follows when the check ends
           return;
       }
       return;
@@ -115,6 +126,17 @@ void Protocol::handle(const armlink_Packet& p, Arm& arm, uint32_t now_ms) {
       ++decode_errors_;  // a packet type the MCU never receives
       return;
   }
+}
+
+void Protocol::flush_deferred(Arm& arm, uint32_t now_ms) {
+  // Built in tx_packet_, not reply_: reply_ may hold the answer of the command being executed.
+  uint32_t seq = 0;
+  armlink_Reply& r = tx_packet_.body.reply;
+  if (!arm.take_deferred_reply(&seq, &r)) return;
+  session_.complete(seq, r);
+  tx_packet_.ack = seq;
+  tx_packet_.which_body = armlink_Packet_reply_tag;
+  send(tx_packet_, now_ms);
 }
 
 // The stored blob is the configuration's wire form (nanopb armlink.ArmConfig); the board adds

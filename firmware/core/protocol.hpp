@@ -24,6 +24,10 @@ class Protocol {
   // Bytes from the serial port; complete frames are executed against `arm` at once.
   void on_rx(const uint8_t* data, size_t n, Arm& arm, uint32_t now_ms);
 
+  // Sends the reply of a deferred command (a MoveToPose whose check ended), if one is ready.
+  // Firmware::tick calls it after every Arm::tick; on_rx after every command.
+  void flush_deferred(Arm& arm, uint32_t now_ms);
+
   // Telemetry to the host (unsolicited, ack = 0).
   void send_telemetry(const Arm& arm, uint32_t now_ms);
   void send_heartbeat(uint32_t now_ms);

@@ -38,6 +38,8 @@ const char* nack_name(armlink_NackReason r) {
       return "flash_write_failed";
     case armlink_NackReason_NACK_NOT_CONNECTED:
       return "not_connected";
+    case armlink_NackReason_NACK_CANCELLED:
+      return "cancelled";
   }
   return "unknown";
 }

@@ -37,7 +37,7 @@ bool reply_member(const armlink_Reply& r, const pb_msgdesc_t** fields, const voi
 
 // ---- Telemetry by hand -----------------------------------------------------------------------
 // The controller sends a Telemetry every 50 ms from its 1 kHz tick; nanopb's generic walk over
-// its 15 fields costs ~10k instructions on the M4, a direct writer a fraction of that. It writes
+// its 16 fields costs ~10k instructions on the M4, a direct writer a fraction of that. It writes
 // exactly what pb_encode writes for armlink.Telemetry (proto/armlink.proto field numbers; proto3
 // scalars omitted when all their bytes are zero, as nanopb decides; repeated floats packed; the
 // optional tcp Pose when has_tcp). tests/firmware/packet_encode_test.cpp compares the two on
@@ -140,6 +140,7 @@ bool encode_telemetry(const armlink_Telemetry& t, uint8_t* out, size_t cap, size
   w.u32(13, t.executed);
   w.u32(14, t.command_digest);
   w.u32(15, t.rx_overruns);
+  w.u32(16, t.checking_seq);
   *len = w.n;
   return w.ok;
 }

@@ -13,20 +13,39 @@ bool McuSession::on_hello(uint32_t session_id) {
 McuSession::Verdict McuSession::classify(uint32_t seq) const {
   if (seq == 0 || !connected()) return Verdict::kIgnore;
   if (seq == last_ + 1) return Verdict::kExecute;
-  if (seq <= last_ && cached(seq) != nullptr) return Verdict::kDuplicate;
+  if (seq <= last_) {
+    const Entry& e = cache_[seq % kReplyCache];
+    if (e.seq == seq && e.pending) return Verdict::kPending;
+    if (cached(seq) != nullptr) return Verdict::kDuplicate;
+  }
   return Verdict::kIgnore;
 }
 
 void McuSession::record(uint32_t seq, const armlink_Reply& reply) {
   Entry& e = cache_[seq % kReplyCache];
   e.seq = seq;
+  e.pending = false;
   e.reply = reply;
   last_ = seq;
 }
 
+void McuSession::defer(uint32_t seq) {
+  Entry& e = cache_[seq % kReplyCache];
+  e.seq = seq;
+  e.pending = true;
+  last_ = seq;
+}
+
+void McuSession::complete(uint32_t seq, const armlink_Reply& reply) {
+  Entry& e = cache_[seq % kReplyCache];
+  if (e.seq != seq || !e.pending) return;  // overwritten meanwhile, or not deferred
+  e.pending = false;
+  e.reply = reply;
+}
+
 const armlink_Reply* McuSession::cached(uint32_t seq) const {
   const Entry& e = cache_[seq % kReplyCache];
-  return (e.seq == seq && seq != 0) ? &e.reply : nullptr;
+  return (e.seq == seq && seq != 0 && !e.pending) ? &e.reply : nullptr;
 }
 
 bool HostWindow::full() const {

@@ -7,6 +7,9 @@
 // cache is a duplicate (a retransmission whose first answer was lost): the cached answer is
 // sent again and nothing is executed. Anything else (a gap) is ignored; the host's
 // retransmission fills it. A Hello with a new session_id resets the sequence.
+// A command whose reply comes later (a MoveToPose is answered once its check is over) is
+// defer()red: it counts as executed, and until complete() gives its reply a retransmission of
+// it is kPending (send nothing: the reply follows).
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -25,6 +28,7 @@ class McuSession {
     kExecute,    // new, in order: execute, then record() the reply
     kDuplicate,  // already executed: resend cached() reply, execute nothing
     kIgnore,     // out of order or stale beyond the cache: drop silently
+    kPending,    // executed, its reply not ready yet (defer()): send nothing, execute nothing
   };
 
   // A Hello. Returns true when it starts a new session (sequence reset), false for a duplicate
@@ -33,6 +37,10 @@ class McuSession {
 
   Verdict classify(uint32_t seq) const;
   void record(uint32_t seq, const armlink_Reply& reply);
+  // seq is executed, its reply comes later: complete(seq, reply) records it (if seq is still
+  // within the cache: a host keeps at most 4 commands outstanding, so it is).
+  void defer(uint32_t seq);
+  void complete(uint32_t seq, const armlink_Reply& reply);
   const armlink_Reply* cached(uint32_t seq) const;
 
   bool connected() const { return session_id_ != 0; }
@@ -43,6 +51,7 @@ class McuSession {
  private:
   struct Entry {
     uint32_t seq = 0;
+    bool pending = false;  // defer()red, no reply yet
     armlink_Reply reply = armlink_Reply_init_zero;
   };
   uint32_t session_id_ = 0;

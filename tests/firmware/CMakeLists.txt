@@ -5,5 +5,6 @@ sg_add_gtest(test_firmware
           heartbeat_timeout_test.cpp rx_overflow_test.cpp
           protocol_model_test.cpp joint_blend_test.cpp
           config_record_test.cpp packet_encode_test.cpp ik_branch_test.cpp
+          deferred_check_test.cpp
   LIBS armfw_core
   LABELS unit)

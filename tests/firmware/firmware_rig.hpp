@@ -123,19 +123,42 @@ class Rig {
   // Sends `c` with the next sequence number; returns the reply that answers it.
   armlink_Reply command(const armlink_Command& c) { return command_seq(++seq_, c); }
 
+  // A MoveToPose is answered when its check is over, a few dozen ticks later (docs/protocol.md
+  // §5): for one, the rig runs the ticks (with heartbeats) until its reply arrives.
   armlink_Reply command_seq(uint32_t seq, const armlink_Command& c) {
+    const size_t from = hal.out.size();
+    std::optional<armlink_Reply> r = post(seq, c);
+    for (int t = 0; !r && c.which_body == armlink_Command_move_to_pose_tag && t < kMaxCheckMs;
+         ++t) {
+      ticks(1);
+      r = reply_to(seq, from);
+    }
+    if (r) return *r;
+    armlink_Reply none = armlink_Reply_init_zero;
+    return none;
+  }
+
+  // Sends `c` with `seq` and returns at once: the reply, if it came at once (not for a
+  // MoveToPose under check).
+  std::optional<armlink_Reply> post(uint32_t seq, const armlink_Command& c) {
     armlink_Packet p = armlink_Packet_init_zero;
     p.seq = seq;
     p.which_body = armlink_Packet_command_tag;
     p.body.command = c;
     const size_t from = hal.out.size();
     send(p);
+    return reply_to(seq, from);
+  }
+  // The first reply with ack == seq among the frames sent since index `from`.
+  std::optional<armlink_Reply> reply_to(uint32_t seq, size_t from = 0) const {
     for (size_t i = from; i < hal.out.size(); ++i)
       if (hal.out[i].which_body == armlink_Packet_reply_tag && hal.out[i].ack == seq)
         return hal.out[i].body.reply;
-    armlink_Reply none = armlink_Reply_init_zero;
-    return none;
+    return std::nullopt;
   }
+  // Takes the next sequence number (for post()).
+  uint32_t next_seq() { return ++seq_; }
+  static constexpr int kMaxCheckMs = 200;
 
   // n control ticks; with `host_alive` a heartbeat every 100 ms, as the host sends.
   void ticks(int n, bool host_alive = true) {

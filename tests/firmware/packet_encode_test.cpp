@@ -42,7 +42,7 @@ TEST(PacketEncode, ReplyFastPathMatchesNanopb) {
       case 1:
         r.which_body = armlink_Reply_nack_tag;
         r.body.nack.seq = uint32_t(rng());
-        r.body.nack.reason = armlink_NackReason(rng() % 14);
+        r.body.nack.reason = armlink_NackReason(rng() % 15);
         std::snprintf(r.body.nack.detail, sizeof r.body.nack.detail, "detail %d", k);
         break;
       case 2:
@@ -60,6 +60,7 @@ TEST(PacketEncode, ReplyFastPathMatchesNanopb) {
         t.executed = uint32_t(rng());
         t.command_digest = uint32_t(rng());
         t.rx_overruns = k % 3 ? 0 : uint32_t(rng());
+        t.checking_seq = k % 4 ? 0 : uint32_t(rng()) >> (rng() % 32);
         t.gripper_closed = k % 3 == 1;
         t.fault = armlink_FaultCode(rng() % 7);
         t.phase = armlink_MotionPhase(rng() % 10);

@@ -5,9 +5,12 @@
 // drops, corrupted frames, silences longer than the watchdog, reconnects, SetConfig mid-motion,
 // receiver overruns.
 //
-// The model predicts every session verdict (execute / resend cached reply / ignore), every
-// refusal the rules determine, the watchdog to the millisecond, and the state, phase and fault
-// after every command and tick. What only the kinematics can know (whether a pose is reachable,
+// The model predicts every session verdict (execute / resend cached reply / ignore / pending),
+// every refusal the rules determine, the watchdog to the millisecond, and the state, phase and
+// fault after every command and tick. A MoveToPose is answered when its check, spread over the
+// ticks, is over: the model expects no reply at once, nothing moving meanwhile, the reply
+// within kCheckDeadlineMs, retransmissions of it unanswered until then, and NACK_CANCELLED for
+// it, before their own reply, when an accepted command or the watchdog ends the check. What only the kinematics can know (whether a pose is reachable,
 // when a trajectory arrives) it takes from the core and checks for being allowed: a refusal
 // from the documented set, forward progress through the grasp phases, arrival exactly at the
 // commanded target. Invariants, every tick: every output inside its joint limits; no output
@@ -97,7 +100,12 @@ struct Model {
   struct Cached {
     uint32_t seq = 0;
     std::vector<uint8_t> reply;
+    bool pending = false;  // a MoveToPose under check: no reply yet
   } cache[8];
+  // The MoveToPose whose check runs (reply deferred), 0 = none; when it began; its grip field.
+  uint32_t check_seq = 0;
+  uint32_t check_since_ms = 0;
+  bool check_grips = false;
   uint32_t session_timeout = 0;  // from Hello, 0 = configured
   uint32_t last_host_ms = 0;
   uint32_t executed = 0, digest = 0;
@@ -138,6 +146,7 @@ struct Model {
       last_exec = 0;
       for (auto& c : cache) c.seq = 0;
       executed = digest = 0;
+      check_seq = 0;  // dropped without a reply: its seq belongs to the old session
     }
     if (state == armlink_ArmState_STATE_DISCONNECTED ||
         (state == armlink_ArmState_STATE_STOPPED && fault == armlink_FaultCode_FAULT_HOST_TIMEOUT))
@@ -163,6 +172,12 @@ class ModelRun {
 
   // One random step; "" or what went wrong.
   std::string step() {
+    // A MoveToPose under check: most of the time the host waits for its reply (so grasps run),
+    // else it carries on and the next command ends the check.
+    if (m_.check_seq != 0) {
+      if (chance(60)) return run_ticks(int(kCheckDeadlineMs), true);
+      if (chance(20)) return duplicate();  // a host whose answer is late resends it
+    }
     const int r = int(rng_() % 1000);
     if (r < 520) return run_ticks(1 + int(rng_() % 20), true);
     if (r < 545) return silence();
@@ -185,6 +200,9 @@ class ModelRun {
   uint64_t grasps_accepted() const { return grasps_; }
   uint64_t moves_done() const { return moves_done_; }
   uint64_t watchdog_stops() const { return watchdogs_; }
+  uint64_t checks_done() const { return checks_done_; }
+  uint64_t checks_cancelled() const { return checks_cancelled_; }
+  uint64_t pending_duplicates() const { return pending_dups_; }
   uint64_t limit_faults() const { return limit_faults_; }
   uint64_t blend_refusals() const { return blend_refusals_; }
 
@@ -255,6 +273,7 @@ class ModelRun {
       watchdog = true;
       ++watchdogs_;
     }
+    const uint32_t check_cancelled = watchdog ? m_.check_seq : 0;
     const bool gripper_before = arm().gripper_closed();
     const armlink_ArmState s0 = arm().state();  // after the commands since the last tick
     fw_->tick();
@@ -304,6 +323,27 @@ class ModelRun {
         m_.state = s;
         m_.fault = arm().fault();
         ++limit_faults_;
+      }
+    }
+    // The reply of a MoveToPose under check: NACK_CANCELLED if the watchdog ended it, else the
+    // verdict once the check is over (and not later than kCheckDeadlineMs).
+    if (m_.check_seq != 0) {
+      const uint32_t cs = m_.check_seq;
+      const armlink_Reply* r = nullptr;
+      for (const armlink_Packet& q : hal_.inbox)
+        if (q.which_body == armlink_Packet_reply_tag && q.ack == cs) r = &q.body.reply;
+      if (check_cancelled == cs) {
+        std::string err = expect_cancelled(r, cs, "watchdog");
+        if (!err.empty()) return err;
+      } else if (r) {
+        m_.check_seq = 0;
+        std::string err = check_reply(*r, {Expect::kIkDependent}, check_gen_, true);
+        if (!err.empty()) return "MoveToPose " + std::to_string(cs) + ": " + err;
+        m_.cache[cs % 8] = {cs, encode_reply(*r), false};
+        ++checks_done_;
+      } else if (now - m_.check_since_ms > kCheckDeadlineMs) {
+        return "MoveToPose " + std::to_string(cs) + " still unanswered after " +
+               std::to_string(now - m_.check_since_ms) + " ms of checking";
       }
     }
     std::string e = compare("after tick");
@@ -383,6 +423,12 @@ class ModelRun {
                std::to_string(m_.executed) +
                " (digest differs: " + (t.command_digest != m_.digest ? "yes" : "no") + ")";
       if (t.rx_overruns != m_.overruns) return "telemetry rx_overruns differs";
+      if (t.checking_seq != m_.check_seq)
+        return "telemetry checking_seq " + std::to_string(t.checking_seq) + ", model " +
+               std::to_string(m_.check_seq);
+      if (m_.check_seq != 0 && t.last_seq >= m_.check_seq)
+        return "telemetry last_seq " + std::to_string(t.last_seq) +
+               " claims the MoveToPose under check took effect";
     }
     hal_.inbox.clear();
     return "";
@@ -670,22 +716,30 @@ class ModelRun {
     std::copy(arm().q_cmd(), arm().q_cmd() + kMaxJoints, q_before);
 
     // The model's session verdict (§4.3).
-    enum { kExec, kDup, kIgnore, kNotConnected } verdict;
+    enum { kExec, kDup, kIgnore, kNotConnected, kPending } verdict;
     if (!m_.connected()) {
       verdict = kNotConnected;
     } else if (seq == m_.last_exec + 1) {
       verdict = kExec;
     } else if (seq <= m_.last_exec && seq != 0 && m_.cache[seq % 8].seq == seq) {
-      verdict = kDup;
+      verdict = m_.cache[seq % 8].pending ? kPending : kDup;
     } else {
       verdict = kIgnore;
     }
     const bool gripper_before = m_.gripper;
     Expect e;
+    uint32_t cancels = 0;  // the check this command ends, if it is accepted
     if (verdict == kExec) {
       ++m_.executed;
       m_.digest = armlink::crc32c(payload, plen, m_.digest);
       e = execute_in_model(g);
+      // Every accepted command but GetStatus and GetConfig ends a check under way (a SetConfig
+      // answered FLASH was applied: accepted).
+      const bool accepted =
+          e.kind != Expect::kNack || e.reason == armlink_NackReason_NACK_FLASH;
+      if (m_.check_seq != 0 && accepted && e.kind != Expect::kTelemetry &&
+          e.kind != Expect::kConfig)
+        cancels = m_.check_seq;
     }
     hal_.inbox.clear();
     send(p, m_.connected());
@@ -699,7 +753,24 @@ class ModelRun {
     for (int i = 0; i < kMaxJoints; ++i)
       if (arm().q_cmd()[i] != q_before[i]) return "a command moved an output at once";
 
+    if (cancels) {
+      const armlink_Reply* c = nullptr;
+      size_t at_c = 0, at_r = 0;
+      for (size_t i = 0; i < hal_.inbox.size(); ++i) {
+        const armlink_Packet& q = hal_.inbox[i];
+        if (q.which_body != armlink_Packet_reply_tag) continue;
+        if (q.ack == cancels) c = &q.body.reply, at_c = i;
+        if (q.ack == seq) at_r = i;
+      }
+      std::string err = expect_cancelled(c, cancels, ("seq " + std::to_string(seq)).c_str());
+      if (!err.empty()) return err + " (command " + std::to_string(g.cmd.which_body) + ")";
+      if (reply && at_r < at_c) return "a cancelled check answered after the command that ended it";
+    }
     switch (verdict) {
+      case kPending:
+        if (reply) return "a retransmission of a MoveToPose under check was answered";
+        ++pending_dups_;
+        break;
       case kNotConnected:
         if (!reply || reply->which_body != armlink_Reply_nack_tag ||
             reply->body.nack.reason != armlink_NackReason_NACK_NOT_CONNECTED)
@@ -714,8 +785,21 @@ class ModelRun {
           return "a duplicate's answer differs from the first";
         break;
       case kExec: {
+        if (!reply && e.kind == Expect::kIkDependent) {
+          // Accepted for checking: the reply comes from a later tick.
+          m_.last_exec = seq;
+          m_.cache[seq % 8] = {seq, {}, true};
+          m_.check_seq = seq;
+          m_.check_since_ms = fw_->uptime_ms();
+          m_.check_grips = g.grips;
+          check_gen_ = g;
+          last_.cmd[seq % 16] = g.cmd;
+          ++last_.count;
+          if (fresh) ++next_seq_;
+          break;
+        }
         if (!reply) return "an executed command got no answer";
-        std::string err = check_reply(*reply, e, g);
+        std::string err = check_reply(*reply, e, g, false);
         if (!err.empty()) return err + " (command " + std::to_string(g.cmd.which_body) + ")";
         m_.last_exec = seq;
         m_.cache[seq % 8] = {seq, encode_reply(*reply)};
@@ -732,7 +816,25 @@ class ModelRun {
     return "";
   }
 
-  std::string check_reply(const armlink_Reply& r, const Expect& e, const Generated& g) {
+  // A NACK_CANCELLED for the check `cs`, naming what ended it; the model drops the check and
+  // caches the reply.
+  std::string expect_cancelled(const armlink_Reply* r, uint32_t cs, const char* by) {
+    if (!r) return "the check of MoveToPose " + std::to_string(cs) + " ended without a reply";
+    if (r->which_body != armlink_Reply_nack_tag ||
+        r->body.nack.reason != armlink_NackReason_NACK_CANCELLED)
+      return "the ended check of MoveToPose " + std::to_string(cs) + " not answered CANCELLED";
+    if (std::string(r->body.nack.detail).find(by) == std::string::npos)
+      return std::string("CANCELLED detail '") + r->body.nack.detail + "' does not name " + by;
+    m_.check_seq = 0;
+    if (m_.cache[cs % 8].seq == cs) m_.cache[cs % 8] = {cs, encode_reply(*r), false};
+    ++checks_cancelled_;
+    return "";
+  }
+
+  // deferred: the reply of a MoveToPose whose check ran over the ticks (else it came at once:
+  // then it can only be a refusal, the check cannot have run yet).
+  std::string check_reply(const armlink_Reply& r, const Expect& e, const Generated& g,
+                          bool deferred) {
     switch (e.kind) {
       case Expect::kAck:
         if (r.which_body != armlink_Reply_ack_tag)
@@ -749,6 +851,10 @@ class ModelRun {
         return "";
       case Expect::kTelemetry:
         if (r.which_body != armlink_Reply_telemetry_tag) return "GetStatus: no telemetry";
+        if (r.body.telemetry.checking_seq != m_.check_seq)
+          return "GetStatus: checking_seq differs from the model";
+        if (m_.check_seq != 0 && r.body.telemetry.last_seq >= m_.check_seq)
+          return "GetStatus: last_seq claims the MoveToPose under check took effect";
         if (r.body.telemetry.executed != m_.executed ||
             r.body.telemetry.command_digest != m_.digest)
           return "GetStatus: executed/digest differ from the model";
@@ -777,6 +883,7 @@ class ModelRun {
         return "a blended joint move got neither Ack nor a braking refusal";
       case Expect::kIkDependent:
         if (r.which_body == armlink_Reply_ack_tag) {
+          if (!deferred) return "MoveToPose acked before its check ran";
           m_.state = armlink_ArmState_STATE_MOVING;
           m_.phase = armlink_MotionPhase_PHASE_TO_PREGRASP;
           m_.motion = Motion::kGrasp;
@@ -806,7 +913,8 @@ class ModelRun {
     // A retransmission of one of the last commands (some beyond the reply cache).
     const uint32_t back = uint32_t(rng_() % 10);
     if (back >= m_.last_exec) return "";
-    const uint32_t seq = m_.last_exec - back;
+    // Often the MoveToPose under check, as a host whose answer is late resends it.
+    const uint32_t seq = m_.check_seq != 0 && chance(50) ? m_.check_seq : m_.last_exec - back;
     Generated g = generate();  // the body is irrelevant to a duplicate: never executed
     g.cmd = last_.cmd[seq % 16];
     return send_command(seq, g, false);
@@ -901,6 +1009,9 @@ class ModelRun {
   } last_;
   uint64_t limit_faults_ = 0, blend_refusals_ = 0;
   Generated pending_;
+  Generated check_gen_;  // the MoveToPose under check
+  uint64_t checks_done_ = 0, checks_cancelled_ = 0, pending_dups_ = 0;
+  static constexpr uint32_t kCheckDeadlineMs = 100;
   uint64_t ticks_ = 0, executed_total_ = 0, grasps_ = 0, moves_done_ = 0, watchdogs_ = 0;
 };
 
@@ -928,15 +1039,20 @@ TEST(ProtocolModel, RandomCommandSequencesAgreeWithTheModel) {
     ASSERT_EQ(e, "") << "step " << k << " of seed " << seed << " (SG_MODEL_SEED=" << seed << ")";
   }
   std::printf(
-      "protocol model: %llu ticks, %llu commands sent, %llu grasps, %llu moves done, %llu "
+      "protocol model: %llu ticks, %llu commands sent, %llu MoveToPose checks answered (%llu "
+      "grasps), %llu checks cancelled, %llu retransmissions of one under check, %llu moves done, %llu "
       "watchdog stops, %llu limit faults while stopping, %llu blends refused (braking past a "
       "limit)\n",
       (unsigned long long)run.ticks(), (unsigned long long)run.executed_total(),
-      (unsigned long long)run.grasps_accepted(), (unsigned long long)run.moves_done(),
+      (unsigned long long)run.checks_done(), (unsigned long long)run.grasps_accepted(),
+      (unsigned long long)run.checks_cancelled(), (unsigned long long)run.pending_duplicates(),
+      (unsigned long long)run.moves_done(),
       (unsigned long long)run.watchdog_stops(), (unsigned long long)run.limit_faults(),
       (unsigned long long)run.blend_refusals());
   // The run exercised what it claims to.
   EXPECT_GT(run.grasps_accepted(), 0u);
+  EXPECT_GT(run.checks_cancelled(), 0u);
+  EXPECT_GT(run.pending_duplicates(), 0u);
   EXPECT_GT(run.moves_done(), 0u);
   EXPECT_GT(run.watchdog_stops(), 0u);
 }

@@ -1,7 +1,8 @@
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(orocos_kdl QUIET)
 sg_add_gtest(test_kinematics
-  SOURCES ik_roundtrip_test.cpp ik_singular_test.cpp classify_test.cpp arm_yaml_test.cpp
+  SOURCES ik_roundtrip_test.cpp ik_singular_test.cpp ik_float_test.cpp classify_test.cpp
+          arm_yaml_test.cpp
   LIBS sg_arm armfw_core Eigen3::Eigen
   LABELS unit)
 if(orocos_kdl_FOUND)

@@ -145,3 +145,64 @@ TEST(CartesianLine, RefusesBeforeMoving) {
 }
 
 }  // namespace
+
+namespace {
+
+// The walk in slices (plan_begin, plan_steps(k), plan_end) is the walk of plan(): the same
+// verdict, duration and goal joints, and the same motion; pose_at() with its slerp constants
+// worked out once is slerp() exactly.
+TEST(CartesianLine, WalkInSlicesEqualsPlan) {
+  const armfw::ArmConfig cfg = sg::test::shipped_arm("desktop6");
+  armfw::ArmModel<float> m;
+  ASSERT_TRUE(m.load(cfg));
+  const float q0[kMaxJoints] = {0.2f, 0.4f, -0.5f, 0.3f, 0.8f, -0.2f};
+  const armfw::Pose<float> start = armfw::fk_tcp(m, q0);
+  armfw::Pose<float> goals[3] = {start, start, start};
+  goals[0].p = start.p + armfw::Vec3<float>{0.02f, -0.03f, -0.04f};
+  goals[1].R = armfw::to_matrix(armfw::Quat<float>{0.96f, 0.2f, -0.1f, 0.15f}) * start.R;
+  goals[2].p = start.p + armfw::Vec3<float>{0.4f, 0, 0};  // leaves the workspace
+  for (const armfw::Pose<float>& goal : goals) {
+    armfw::CartesianLine<float> one;
+    const armfw::LineStatus want = one.plan(m, q0, goal);
+    for (int s = 0; s <= 16; ++s) {
+      const float u = float(s) / 16;
+      const armfw::Quat<float> a = armfw::to_quat(start.R), b = armfw::to_quat(goal.R);
+      const armfw::Mat3<float> ref = armfw::to_matrix(armfw::slerp(a, b, u));
+      const armfw::Mat3<float> got = one.pose_at(u).R;
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) ASSERT_EQ(got.m[i][j], ref.m[i][j]) << "s " << u;
+    }
+    for (int k : {1, 4, 7, 128}) {
+      armfw::CartesianLine<float> sliced;
+      armfw::LineStatus st = sliced.plan_begin(m, q0, goal);
+      ASSERT_EQ(st, armfw::LineStatus::kOk);
+      int calls = 0;
+      while (sliced.plan_steps(k)) ++calls;
+      st = sliced.plan_end();
+      ASSERT_EQ(st, want) << "slices of " << k;
+      if (want != armfw::LineStatus::kOk) continue;
+      // The first point solves every branch (kFullSolveCost), the others track one.
+      const int full = armfw::CartesianLine<float>::kFullSolveCost;
+      const int first = k >= full ? k - full + 1 : 1;  // points of the first call
+      EXPECT_EQ(calls, (128 - first + k - 1) / k);
+      EXPECT_EQ(sliced.duration(), one.duration());
+      for (int i = 0; i < kMaxJoints; ++i)
+        EXPECT_EQ(sliced.goal_joints()[i], one.goal_joints()[i]);
+      float qa[kMaxJoints], qb[kMaxJoints], va[kMaxJoints], vb[kMaxJoints];
+      armfw::CartesianLine<float> a = one;
+      bool more = true;
+      for (int t = 0; more && t < 100000; ++t) {
+        more = a.tick(1e-3f, qa, va);
+        ASSERT_EQ(sliced.tick(1e-3f, qb, vb), more);
+        for (int i = 0; i < kMaxJoints; ++i) ASSERT_EQ(qa[i], qb[i]);
+      }
+    }
+  }
+  // plan_end() before the walk is over refuses.
+  armfw::CartesianLine<float> early;
+  ASSERT_EQ(early.plan_begin(m, q0, goals[0]), armfw::LineStatus::kOk);
+  early.plan_steps(3);
+  EXPECT_EQ(early.plan_end(), armfw::LineStatus::kBadInput);
+}
+
+}  // namespace

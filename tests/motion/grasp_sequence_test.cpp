@@ -159,4 +159,70 @@ TEST(GraspSequence, RefusesBeforeMoving) {
   EXPECT_EQ(g.phase(), GraspPhase::kNone);
 }
 
+// The check spread over ticks (begin() + check(k), what the firmware runs) reaches the same
+// verdict and plans the same motion, bit for bit, as start() in one call, for any slice size;
+// the refusal of a grasp whose retreat leaves the workspace comes from the same walk.
+TEST(GraspSequence, CheckInSlicesEqualsTheCheckInOneCall) {
+  const armfw::ArmConfig cfg = sg::test::shipped_arm("desktop6");
+  armfw::ArmModel<float> m;
+  ASSERT_TRUE(m.load(cfg));
+  const float home[kMaxJoints] = {0, 0, 0, 0, 0, 0};
+  for (int variant = 0; variant < 3; ++variant) {
+    armfw::GraspRequest<float> req;
+    req.target = pointing_down(0.20f, 0.05f, 0.05f);
+    req.has_place = variant == 1;
+    req.place = pointing_down(0.10f, -0.20f, 0.08f);
+    if (variant == 2) req.retreat = 0.5f;  // out of reach: refused by the retreat walk
+    armfw::GraspSequence<float> one;
+    const GraspRefusal want = one.start(m, cfg, home, req);
+    EXPECT_EQ(want, variant == 2 ? GraspRefusal::kUnreachable : GraspRefusal::kNone);
+    for (int k : {1, 3, 4, 8, 128}) {
+      armfw::GraspSequence<float> sliced;
+      GraspRefusal r = sliced.begin(m, cfg, home, req);
+      int calls = 0;
+      while (r == GraspRefusal::kChecking) {
+        EXPECT_TRUE(sliced.checking());
+        EXPECT_EQ(sliced.phase(), GraspPhase::kNone) << "nothing may run before the verdict";
+        r = sliced.check(k);
+        ++calls;
+      }
+      ASSERT_EQ(r, want) << "slices of " << k;
+      EXPECT_FALSE(sliced.checking());
+      if (want != GraspRefusal::kNone) continue;
+      EXPECT_GE(calls, 2 * (128 / k));
+      float qa[kMaxJoints], qb[kMaxJoints], va[kMaxJoints], vb[kMaxJoints];
+      bool ca = false, cb = false;
+      GraspPhase pa = GraspPhase::kToPregrasp, pb = pa;
+      armfw::GraspSequence<float> ref = one;
+      for (int t = 0; t < 60000 && pa != GraspPhase::kDone; ++t) {
+        pa = ref.tick(1e-3f, qa, va, &ca);
+        pb = sliced.tick(1e-3f, qb, vb, &cb);
+        ASSERT_EQ(pa, pb) << "tick " << t;
+        ASSERT_EQ(ca, cb);
+        for (int i = 0; i < kMaxJoints; ++i) ASSERT_EQ(qa[i], qb[i]) << "tick " << t;
+      }
+      EXPECT_EQ(pa, GraspPhase::kDone);
+    }
+  }
+}
+
+TEST(GraspSequence, ACancelledCheckLeavesTheSequenceIdle) {
+  const armfw::ArmConfig cfg = sg::test::shipped_arm("desktop6");
+  armfw::ArmModel<float> m;
+  ASSERT_TRUE(m.load(cfg));
+  const float home[kMaxJoints] = {0, 0, 0, 0, 0, 0};
+  armfw::GraspRequest<float> req;
+  req.target = pointing_down(0.20f, 0.05f, 0.05f);
+  armfw::GraspSequence<float> g;
+  ASSERT_EQ(g.begin(m, cfg, home, req), GraspRefusal::kChecking);
+  ASSERT_EQ(g.check(4), GraspRefusal::kChecking);
+  g.cancel();
+  EXPECT_FALSE(g.checking());
+  EXPECT_FALSE(g.active());
+  EXPECT_EQ(g.check(4), GraspRefusal::kMalformed);  // nothing to check any more
+  float q[kMaxJoints], qd[kMaxJoints];
+  bool closed = false;
+  EXPECT_EQ(g.tick(1e-3f, q, qd, &closed), GraspPhase::kNone);
+}
+
 }  // namespace

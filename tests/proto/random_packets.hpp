@@ -156,7 +156,7 @@ class PacketGen {
       case 1:
         r->which_body = armlink_Reply_nack_tag;
         r->body.nack.seq = u();
-        r->body.nack.reason = armlink_NackReason(u(13));
+        r->body.nack.reason = armlink_NackReason(u(14));
         str(r->body.nack.detail, sizeof r->body.nack.detail);
         break;
       case 2: {
@@ -180,6 +180,8 @@ class PacketGen {
         t.motion_remaining_s = f();
         t.executed = u();
         t.command_digest = u();
+        t.rx_overruns = u();
+        t.checking_seq = u();
         break;
       }
       default:

@@ -128,13 +128,15 @@ bool QemuMachine::running() {
   return true;
 }
 
-GuestRun run_semihosting_guest(const std::filesystem::path& elf, std::chrono::seconds timeout) {
+GuestRun run_semihosting_guest(const std::filesystem::path& elf, std::chrono::seconds timeout,
+                               const std::vector<std::string>& extra) {
   GuestRun r;
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error("pipe failed");
   std::vector<std::string> argv = base_args(elf);
   for (const char* a : {"-serial", "null", "-semihosting-config", "enable=on,target=native"})
     argv.push_back(a);
+  argv.insert(argv.end(), extra.begin(), extra.end());
   const pid_t pid = spawn(argv, fds[1]);
   ::close(fds[1]);
   const auto deadline = std::chrono::steady_clock::now() + timeout;

@@ -63,7 +63,10 @@ struct GuestRun {
   int status = -1;  // exit code, -1 when it did not exit within the timeout
   std::string output;
 };
-GuestRun run_semihosting_guest(const std::filesystem::path& elf, std::chrono::seconds timeout);
+// extra: more qemu arguments, e.g. {"-icount", "shift=0,align=off,sleep=off"} for the
+// deterministic instruction counts of tools/mcu-cost.
+GuestRun run_semihosting_guest(const std::filesystem::path& elf, std::chrono::seconds timeout,
+                               const std::vector<std::string>& extra = {});
 
 struct LineFaults {
   double drop = 0;     // probability that a byte is dropped

@@ -127,10 +127,10 @@ void test_q(int k, float q[armfw::kMaxJoints]) {
 
 template <class T>
 void bench_ik(const armfw::ArmConfig& cfg, const char* solve_name, const char* best_name,
-              float* max_residual) {
+              const char* branch_name, float* max_residual) {
   armfw::ArmModel<T> m;
   m.load(cfg);
-  Stat solve, both;
+  Stat solve, both, branch;
   T worst = 0;
   static armfw::IkSolution<T> sol[armfw::kMaxIkSolutions];
   for (int k = 0; k < kPoses; ++k) {
@@ -153,6 +153,16 @@ void bench_ik(const armfw::ArmConfig& cfg, const char* solve_name, const char* b
     t1 = now();
     both.add(elapsed(t0, t1));
     asm volatile("" ::"r"(best) : "memory");
+    if (best >= 0) {  // the one branch a Cartesian line solves per tick, and its choice
+      static armfw::IkSolution<T> one[armfw::kMaxIkSolutions];
+      const uint8_t mask = uint8_t(1u << sol[best].branch);
+      t0 = now();
+      const int n1 = armfw::solve_ik(m, target, seed, one, &st, mask);
+      const int b1 = armfw::best_solution(m, one, n1, seed);
+      t1 = now();
+      branch.add(elapsed(t0, t1));
+      asm volatile("" ::"r"(b1) : "memory");
+    }
     for (int s = 0; s < n; ++s) {  // FK of every branch lands on the target
       const armfw::Transform<T> back = armfw::fk_tcp(m, sol[s].q);
       const T d = armfw::norm(back.p - target.p);
@@ -161,6 +171,7 @@ void bench_ik(const armfw::ArmConfig& cfg, const char* solve_name, const char* b
   }
   report(solve_name, solve);
   report(best_name, both);
+  if (branch_name) report(branch_name, branch);
   if (max_residual) *max_residual = float(worst);
 }
 
@@ -198,9 +209,10 @@ void bench_trajectory(const armfw::ArmConfig& cfg) {
   report("trajectory_sample_6_joints", sample);
 }
 
-// The libm calls the IK is built from (newlib, single precision), for attribution.
+// The libm calls the IK is built from (newlib, single precision), for attribution, and the
+// IK's own atan2 (core/kinematics/inverse.hpp) that replaces libm's there.
 void bench_libm() {
-  Stat at2, sc, sq;
+  Stat at2, ik2, sc, sq;
   volatile float sink = 0;
   for (int k = 0; k < 100; ++k) {
     float x = 0.37f * float(k) - 18.0f, y = 0.11f * float(k) + 0.5f, r;
@@ -211,6 +223,12 @@ void bench_libm() {
     r = std::atan2(y, x);
     asm volatile("" ::"t"(r));
     at2.add(elapsed(t0, now()));
+    sink = r;
+    t0 = now();
+    asm volatile("" : "+t"(x), "+t"(y));
+    r = armfw::detail::ik_atan2(y, x);
+    asm volatile("" ::"t"(r));
+    ik2.add(elapsed(t0, now()));
     sink = r;
     t0 = now();
     asm volatile("" : "+t"(x));
@@ -227,6 +245,7 @@ void bench_libm() {
   }
   (void)sink;
   report("libm_atan2f", at2);
+  report("ik_atan2", ik2);
   report("libm_sinf_plus_cosf", sc);
   report("sqrtf", sq);
 }
@@ -394,6 +413,17 @@ void bench_frames_and_loop() {
   command.add(elapsed(t0, now()));
   hal.inspect();
   report("move_to_pose_command", command);
+  // The check runs in slices from the ticks while the arm holds still (telemetry included);
+  // the Ack comes from the tick that ends it.
+  Stat check;
+  for (uint32_t k = 0; k < 1000 && fw->arm().checking_seq() != 0; ++k) {
+    heartbeat(*fw, k);
+    t0 = now();
+    fw->tick();
+    check.add(elapsed(t0, now()));
+  }
+  hal.inspect();
+  report("control_tick_grasp_check", check);
   if (fw->arm().state() != armlink_ArmState_STATE_MOVING) {
     char why[160];
     std::snprintf(why, sizeof why, "refused move_to_pose state=%d reason=%d detail=%s\n",
@@ -434,9 +464,10 @@ int main() {
   put(line);
   const armfw::ArmConfig cfg = armfw::default_arm_config();
   float residual_f = 0;
-  bench_ik<float>(cfg, "ik_all_branches_float", "ik_all_branches_and_choice_float", &residual_f);
+  bench_ik<float>(cfg, "ik_all_branches_float", "ik_all_branches_and_choice_float",
+                  "ik_one_branch_and_choice_float", &residual_f);
   bench_ik<double>(cfg, "ik_all_branches_double_softfp", "ik_all_branches_and_choice_double_softfp",
-                   nullptr);
+                   nullptr, nullptr);
   report_value("ik_fk_residual_max_um_float", residual_f * 1e6f);
   bench_libm();
   bench_trajectory(cfg);

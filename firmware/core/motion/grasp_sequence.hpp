@@ -16,6 +16,17 @@
 // start() solves every IK and walks both lines before the arm moves; a refusal carries the
 // reason (values mirror NackReason in proto/armlink.proto), and the sequence stays idle.
 // Phases mirror MotionPhase. The model must outlive the sequence.
+//
+// The same checks spread over control ticks (a line walk is 128 IK solutions, too much for one
+// 1 ms tick on the MCU): begin() checks the request, solves the pre-grasp pose and plans the
+// joint move there; then check(k), once per tick, walks as many points of the lines as k IK
+// solutions pay for (or takes the next step between them) and returns kChecking until the
+// verdict: kNone = every check passed and the sequence is at TO_PREGRASP, anything else the
+// refusal. start() is begin() plus check() until the verdict; both give the same answer and
+// the same motion.
+//
+//   GraspRefusal r = g.begin(model, cfg, q_now, request);
+//   while (r == GraspRefusal::kChecking) r = g.check(4);   // one call per tick
 #pragma once
 
 #include <cstdint>
@@ -47,6 +58,7 @@ enum class GraspRefusal : uint8_t {
   kOrientation = 5,
   kAllBranchesLimited = 6,
   kSingularPath = 10,
+  kChecking = 0xFF,  // not a verdict: check() has more to do
 };
 
 template <class T>
@@ -65,7 +77,17 @@ class GraspSequence {
  public:
   GraspRefusal start(const ArmModel<T>& m, const ArmConfig& cfg, const T q_now[kMaxJoints],
                      const GraspRequest<T>& req) {
+    GraspRefusal r = begin(m, cfg, q_now, req);
+    while (r == GraspRefusal::kChecking) r = check(CartesianLine<T>::kCheckSteps);
+    return r;
+  }
+
+  // The cheap part of start(): the request's fields, the pre-grasp IK and the joint move to
+  // it. kChecking: the lines are left to check(); any other value is the refusal.
+  GraspRefusal begin(const ArmModel<T>& m, const ArmConfig& cfg, const T q_now[kMaxJoints],
+                     const GraspRequest<T>& req) {
     phase_ = GraspPhase::kNone;
+    stage_ = Stage::kIdle;
     model_ = &m;
     gripper_time_ = cfg.gripper_time_s;
     has_place_ = req.has_place;
@@ -79,27 +101,75 @@ class GraspSequence {
       qd_[i] = 0;
       lim_[i] = {m.v_max[i], m.a_max[i], m.j_max[i]};
     }
-    // Pre-grasp joints.
+    // Pre-grasp joints, and the joint move there.
     T q_pre[kMaxJoints];
     GraspRefusal r = from_ik(ik_nearest(m, offset(req.target, req.approach), q_now, q_pre));
     if (r != GraspRefusal::kNone) return r;
-    // Approach and retreat lines, walked now.
-    LineLimits<T> ll = req.line;
-    ll.speed_scale = speed_;
-    r = from_line(approach_.plan(m, q_pre, req.target, ll));
-    if (r != GraspRefusal::kNone) return r;
-    r = from_line(retreat_.plan(m, approach_.goal_joints(), offset(req.target, req.retreat), ll));
-    if (r != GraspRefusal::kNone) return r;
-    if (has_place_) {
-      r = from_ik(ik_nearest(m, req.place, retreat_.goal_joints(), q_place_));
-      if (r != GraspRefusal::kNone) return r;
-    }
     if (!move_.plan(kMaxJoints, q_now, nullptr, nullptr, q_pre, lim_, speed_))
       return GraspRefusal::kMalformed;
+    // The approach line from there; check() walks it, then the retreat line.
+    line_ = req.line;
+    line_.speed_scale = speed_;
+    retreat_goal_ = offset(req.target, req.retreat);
+    place_ = req.place;
+    r = from_line(approach_.plan_begin(m, q_pre, req.target, line_));
+    if (r != GraspRefusal::kNone) return r;
+    stage_ = Stage::kApproach;
+    return GraspRefusal::kChecking;
+  }
+
+  // One slice of the checks begin() left: as much of a line walk as `budget` one-branch IK
+  // solutions pay for (CartesianLine::plan_steps), or the step from one check to the next.
+  // kChecking while there is more; then the verdict (kNone: the sequence is ready at
+  // TO_PREGRASP). A refusal leaves the sequence idle.
+  GraspRefusal check(int budget) {
+    GraspRefusal r = GraspRefusal::kNone;
+    switch (stage_) {
+      case Stage::kIdle:
+        return GraspRefusal::kMalformed;  // nothing begun
+      case Stage::kApproach:
+        if (approach_.plan_steps(budget)) return GraspRefusal::kChecking;
+        stage_ = Stage::kApproachEnd;
+        return GraspRefusal::kChecking;
+      case Stage::kApproachEnd:
+        r = from_line(approach_.plan_end());
+        if (r == GraspRefusal::kNone)
+          r = from_line(retreat_.plan_begin(*model_, approach_.goal_joints(), retreat_goal_, line_));
+        if (r != GraspRefusal::kNone) return refuse(r);
+        stage_ = Stage::kRetreat;
+        return GraspRefusal::kChecking;
+      case Stage::kRetreat:
+        if (retreat_.plan_steps(budget)) return GraspRefusal::kChecking;
+        stage_ = Stage::kRetreatEnd;
+        return GraspRefusal::kChecking;
+      case Stage::kRetreatEnd:
+        r = from_line(retreat_.plan_end());
+        if (r != GraspRefusal::kNone) return refuse(r);
+        if (has_place_) {
+          stage_ = Stage::kPlace;
+          return GraspRefusal::kChecking;
+        }
+        break;
+      case Stage::kPlace:
+        r = from_ik(ik_nearest(*model_, place_, retreat_.goal_joints(), q_place_));
+        if (r != GraspRefusal::kNone) return refuse(r);
+        break;
+      case Stage::kReady:
+        return GraspRefusal::kNone;
+    }
+    stage_ = Stage::kReady;
     t_ = 0;
     gripper_closed_ = false;
     phase_ = GraspPhase::kToPregrasp;
     return GraspRefusal::kNone;
+  }
+
+  // A check under way (begin() accepted, no verdict yet).
+  bool checking() const { return stage_ != Stage::kIdle && stage_ != Stage::kReady; }
+  // Drops a check under way; the sequence is idle afterwards (a running one is left alone:
+  // the caller ends that by not ticking it).
+  void cancel() {
+    if (checking()) stage_ = Stage::kIdle;
   }
 
   // One control step. Returns the phase after the step (kDone at the end; kNone if idle or
@@ -189,6 +259,12 @@ class GraspSequence {
     return GraspRefusal::kMalformed;
   }
 
+  GraspRefusal refuse(GraspRefusal r) {
+    stage_ = Stage::kIdle;
+    phase_ = GraspPhase::kNone;
+    return r;
+  }
+
   void next() {
     t_ = 0;
     for (int i = 0; i < kMaxJoints; ++i) qd_[i] = 0;
@@ -222,7 +298,20 @@ class GraspSequence {
     }
   }
 
+  enum class Stage : uint8_t {
+    kIdle,         // nothing begun, or refused
+    kApproach,     // walking the approach line
+    kApproachEnd,  // approach limits; the retreat line's ends
+    kRetreat,      // walking the retreat line
+    kRetreatEnd,   // retreat limits
+    kPlace,        // the place pose's IK
+    kReady,        // every check passed
+  };
+
   const ArmModel<T>* model_ = nullptr;
+  Stage stage_ = Stage::kIdle;
+  LineLimits<T> line_;
+  Pose<T> retreat_goal_, place_;
   GraspPhase phase_ = GraspPhase::kNone;
   bool fault_ = false, has_place_ = false, gripper_closed_ = false;
   T t_ = 0, gripper_time_ = 0, speed_ = 1;
