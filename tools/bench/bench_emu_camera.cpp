@@ -3,7 +3,9 @@
 // the TS16's field of view, the telescope on the target at the rail's start, the scene at a
 // new time per frame. default: the emulator's default scene (50 cm target, ~115 px); small: a
 // 25 cm one (tools/demo-station --target small). Wall time per frame (the render uses
-// cv::parallel_for_); OPENCV_FOR_THREADS_NUM=1 for one core.
+// cv::parallel_for_); OPENCV_FOR_THREADS_NUM=1 for one core. render_linear: the ray casting
+// alone; host_sim_stereo: the same frame through host/sim's stereo renderer, which station-emu
+// used before EmuRenderer.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -12,6 +14,7 @@
 #include "emu_config.hpp"
 #include "emu_scene.hpp"
 #include "overview_camera.hpp"
+#include "sim/renderer.hpp"
 
 namespace {
 
@@ -54,8 +57,31 @@ void render_linear(benchmark::State& state) {
   }
 }
 
+// The same scene through host/sim's stereo renderer, as station-emu rendered it before
+// EmuRenderer (a pair, of which the camera used the left view).
+void host_sim_stereo(benchmark::State& state) {
+  sg::station_emu::EmuConfig cfg;
+  const sg::station_emu::EmuScene scene(cfg);
+  const cv::Matx33d K = sg::station_emu::overview_camera_matrix(cfg.camera);
+  const cv::Size size(cfg.camera.width, cfg.camera.height);
+  const cv::Mat D = cv::Mat::zeros(1, 5, CV_64F);
+  const cv::Mat T = (cv::Mat_<double>(3, 1) << -0.01, 0, 0);
+  const sim::StereoRenderer r(sg::calib::make_stereo_calibration(size, cv::Mat(K), D, cv::Mat(K), D,
+                                                                 cv::Mat::eye(3, 3, CV_64F), T),
+                              std::make_shared<sim::TextureSet>());
+  const double hz = std::atan2(-2.0, 10.0) + 2 * std::numbers::pi;
+  const double v = std::acos(-1.45 / std::sqrt(100 + 4 + 1.45 * 1.45));
+  uint64_t i = 0;
+  for (auto _ : state) {
+    const auto pair = r.render(scene.seen_from_camera(0.033 * double(i), hz, v), i, 1);
+    benchmark::DoNotOptimize(pair.left.data);
+    ++i;
+  }
+}
+
 }  // namespace
 
+BENCHMARK(host_sim_stereo)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(render_linear)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(render, default_scene, false)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(render, small_target, true)->Unit(benchmark::kMillisecond)->UseRealTime();
