@@ -10,8 +10,9 @@
 //      jump: stop, AUT_MakePositioning to the target, and restart the velocity controller;
 //   3. when the target is centred (within `centred_px` across and `centred_v_px` in V), the
 //      reflectorless distance: `distance_readings` readings (TMC_DoMeasure + TMC_GetSimpleMea
-//      each) taken just before the exposure, reduced to it and to the tracked point on the
-//      face (`face`), and averaged (RangeReducer, range_reduction.hpp);
+//      each) taken just before the exposure (when the frame before had the target centred),
+//      reduced to it and to the tracked point on the face (`face`), and averaged
+//      (RangeReducer, range_reduction.hpp);
 //   4. a log row: the frame's time, the target's angles, the distance when there is one, and
 //      x, y, z of eqs. 9-11.
 // Until the first distance (the parallax of the eccentric camera needs one) the readings are
