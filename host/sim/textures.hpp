@@ -21,6 +21,9 @@ class TextureSet {
   // Throws std::invalid_argument naming the texture, the folder and the known names when
   // `name` is not one of them (sample() throws the same).
   void require(const std::string& name) const;
+  // The mip pyramid of `name` (CV_32FC3, level 0 full resolution, then cv::pyrDown), for a
+  // renderer that resolves its textures once per frame. Throws as require().
+  const std::vector<cv::Mat>& levels(const std::string& name) const { return get(name).levels; }
 
   // BGR colour (0..1) at texture coordinates (u, v) in texels of level 0, wrapped (repeating),
   // filtered for a footprint of `texels_per_px` level-0 texels per pixel (trilinear).

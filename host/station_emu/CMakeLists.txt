@@ -19,8 +19,6 @@ target_include_directories(sg_station_emu PUBLIC ${PROJECT_SOURCE_DIR}/host
                                                  ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(sg_station_emu PUBLIC cxx_std_20)
 target_link_libraries(sg_station_emu PUBLIC sg_station sg_sim Threads::Threads)
-target_compile_definitions(sg_station_emu PRIVATE
-  SG_EMU_TEXTURE_DIR="${PROJECT_SOURCE_DIR}/tools/assets/textures")
 sg_warnings(sg_station_emu)
 
 # The pty and the UART pacing are armfw-emu's (firmware/emu), reused as they are.

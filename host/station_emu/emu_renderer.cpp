@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "sim/ray_cast.hpp"
+#include "sim/textures.hpp"
 
 namespace sg::station_emu {
 
@@ -85,31 +86,9 @@ double lambert(const sim::Lighting& l, const cv::Vec3d& n, const cv::Vec3d& ligh
 
 EmuRenderer::EmuRenderer(const cv::Matx33d& K, cv::Size size, const std::string& folder)
     : K_(K), size_(size) {
-  std::string dir = folder;
-  if (dir.empty()) {
-    const char* e = std::getenv("SG_TEXTURE_DIR");
-    dir = (e && *e) ? e : SG_EMU_TEXTURE_DIR;
-  }
-  std::map<std::string, Mip> loaded;
-  std::error_code ec;
-  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
-    const std::string ext = entry.path().extension().string();
-    if (ext != ".jpg" && ext != ".png") continue;
-    const cv::Mat img = cv::imread(entry.path().string(), cv::IMREAD_COLOR);
-    if (img.empty()) continue;
-    Mip m;
-    cv::Mat f;
-    img.convertTo(f, CV_32FC3, 1.0 / 255.0);
-    m.levels.push_back(f);
-    while (m.levels.back().cols > 8 && m.levels.back().rows > 8) {
-      cv::Mat d;
-      cv::pyrDown(m.levels.back(), d);
-      m.levels.push_back(d);
-    }
-    loaded[entry.path().stem().string()] = std::move(m);
-  }
-  if (loaded.empty()) throw std::runtime_error("textures: no readable image in " + dir);
-  for (auto& [k, v] : loaded) tex_.emplace_back(k, std::move(v));
+  // host/sim's textures (its folder rules and its pyramids); the Mats share their pixels.
+  const sim::TextureSet set(folder);
+  for (const std::string& n : set.names()) tex_.emplace_back(n, Mip{set.levels(n)});
 
   // The warp map of the camera: one unit ray per pixel centre.
   rays_.create(size, CV_64FC3);
@@ -126,7 +105,9 @@ EmuRenderer::EmuRenderer(const cv::Matx33d& K, cv::Size size, const std::string&
 const Mip* EmuRenderer::find(const std::string& name) const {
   for (const auto& [k, m] : tex_)
     if (k == name) return &m;
-  return &tex_.front().second;  // as sim::TextureSet: an unknown name takes the first texture
+  std::string known;
+  for (const auto& t : tex_) known += (known.empty() ? "" : ", ") + t.first;
+  throw std::invalid_argument("texture '" + name + "' is not one of " + known);
 }
 
 bool EmuRenderer::has(const std::string& name) const {

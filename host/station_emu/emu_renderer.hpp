@@ -24,9 +24,10 @@ namespace sg::station_emu {
 
 class EmuRenderer {
  public:
-  // A pinhole camera K (no distortion) of `size`. Loads every *.jpg / *.png of `folder` (empty:
-  // $SG_TEXTURE_DIR, else the project's tools/assets/textures) as host/sim does. Throws
-  // std::runtime_error when the folder holds no readable image.
+  // A pinhole camera K (no distortion) of `size`, with the textures of sim::TextureSet(folder)
+  // (empty: sim::default_texture_dir()). Throws std::runtime_error when the folder holds no
+  // readable image; rendering a scene that names an unknown texture throws
+  // std::invalid_argument naming it.
   EmuRenderer(const cv::Matx33d& K, cv::Size size, const std::string& folder = "");
 
   bool has(const std::string& texture) const;

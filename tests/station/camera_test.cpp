@@ -90,6 +90,24 @@ TEST(EmuRenderer, MatchesHostSimRenderer) {
   }
 }
 
+// The emulator's renderer takes host/sim's textures: an unknown name is an error naming it, as
+// there, never a silent substitute.
+TEST(EmuRenderer, UnknownTextureIsAnError) {
+  sg::station_emu::EmuConfig cfg;
+  const sg::station_emu::EmuScene scene(cfg);
+  const sg::station_emu::EmuRenderer r(sg::station_emu::overview_camera_matrix(cfg.camera),
+                                       cv::Size(cfg.camera.width, cfg.camera.height));
+  EXPECT_EQ(r.textures(), sg::sim::TextureSet().names());
+  sg::sim::SimScene s = scene.seen_from_camera(0.0, 0.0, 1.4);
+  s.table_texture = "no_such_texture";
+  try {
+    r.render(s, 1);
+    FAIL() << "rendered an unknown texture";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("no_such_texture"), std::string::npos) << e.what();
+  }
+}
+
 TEST(EmuCamera, MissingSocketIsAClearError) {
   try {
     CameraClient c("/tmp/sg-no-such-camera.sock");
