@@ -19,6 +19,7 @@ const std::vector<LocateOptionInfo>& locate_option_table() {
     SG_OPT("z_min_m", "m", false, 0.05, 10, o.z_min, "nearest working depth (disparity search, final check)"),
     SG_OPT("z_max_m", "m", false, 0.05, 20, o.z_max, "farthest working depth"),
     SG_OPT("upsample", "", false, 1, 4, o.upsample, "left image resampled by this before features (1: off)"),
+    SG_OPT("retry_upsample", "", false, 0, 4, o.retry_upsample, "nothing found: the image again at this resampling (0: no second pass)"),
     SG_OPT("threads", "", true, 1, 2, o.threads, "2: the right image is prepared on a second thread"),
     SG_OPT("min_stereo_points", "", true, 3, 1000, o.min_stereo_points, "fewer stereo matches: few_stereo_matches"),
     SG_OPT("max_plane_rms_m", "m", false, 1e-05, 0.05, o.max_plane_rms, "RMS off the face plane; more: not_planar"),

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <future>
+#include <optional>
 #include <stdexcept>
 
 #include <opencv2/flann.hpp>
@@ -59,6 +61,12 @@ int stage_of(Reason r) {
   return 0;
 }
 
+std::string format_factor(double k) {
+  char b[16];
+  std::snprintf(b, sizeof b, "%g", k);
+  return b;
+}
+
 }  // namespace
 
 struct Locator::Impl {
@@ -110,6 +118,8 @@ Locator::Locator(WorkpieceModel model, const calib::StereoCalibration& calib,
     throw std::invalid_argument("locate: the calibration has no intrinsics or image size");
   if (!(options.upsample >= 1.0) || options.upsample > 4.0)
     throw std::invalid_argument("locate: upsample must be within 1..4");
+  if (!(options.retry_upsample >= 0.0) || options.retry_upsample > 4.0)
+    throw std::invalid_argument("locate: retry_upsample must be within 0..4");
   if (!(options.z_min > 0) || !(options.z_max > options.z_min))
     throw std::invalid_argument("locate: depth range needs 0 < z_min < z_max");
   impl_ = std::make_unique<Impl>(std::move(model), calib, T_base_cam, std::move(options));
@@ -180,229 +190,243 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv
   auto t0 = Clock::now();
   const cv::Mat left_rect = s.rectifier.rectify_grey(stereo::Rectifier::Camera::left, left, rows);
   tm.rectify = ms_since(t0);
-  t0 = Clock::now();
   res.searched = area;
-  features::Features f;
-  // SURF's finest filter (9 px) is coarse for a face of 60-100 px: resampled, the image shows it
-  // the finer texture (seen: 73 % -> 98 % of the parts found at 1.5x, BENCHMARKS.md).
-  const double k = o.upsample;
-  if (k > 1.0) {
-    cv::resize(left_rect(area), s.upsampled, {}, k, k, cv::INTER_LINEAR);
-    f = s.extractor.extract(s.upsampled);
-  } else {
-    f = s.extractor.extract(left_rect(area));
-  }
-  // Back to rectified pixels (pixel centres: x = (x_k + 0.5) / k - 0.5, then the area's offset).
-  const float inv = static_cast<float>(1.0 / k);
-  const cv::Point2f off(static_cast<float>(area.x), static_cast<float>(area.y));
-  for (auto& kp : f.keypoints) {
-    kp.pt = (kp.pt + cv::Point2f(0.5f, 0.5f)) * inv - cv::Point2f(0.5f, 0.5f) + off;
-    kp.size *= inv;
-  }
-  tm.features = ms_since(t0);
-  res.features = static_cast<int>(f.keypoints.size());
-  t0 = Clock::now();
-  const std::vector<cv::DMatch> matches =
-      match_to_model(s.model, f, s.extractor.norm(), o.recognise, s.index.get());
-  tm.match = ms_since(t0);
-  res.matches = static_cast<int>(matches.size());
-  t0 = Clock::now();
+  std::optional<stereo::RegionMatcher> matcher;  // made when the first candidate needs it
   Reason why = Reason::none;
-  const std::vector<Detection> dets =
-      recognise(s.model, f, matches, left_rect.size(), o.recognise, &why);
-  tm.homography = ms_since(t0);
-
-  if (!dets.empty()) {
-    if (right_future.valid()) {
-      right_rect = right_future.get();
-    } else {
-      right_rect = prepare_right();
-      tm.rectify += right_ms;
-    }
+  bool first_reject = true;
+  // One pass: features of the left image resampled by k, matched, recognised, and every
+  // candidate verified; the instances and rejections are added to res.
+  auto run_pass = [&](double k) {
     t0 = Clock::now();
-    const stereo::RegionMatcher matcher(left_rect, right_rect, s.region);
-    tm.stereo += ms_since(t0);
-    int cand = 0;
-    // A candidate turned down: a line for the user; the farthest one's reason is the result's.
-    bool first_reject = true;
-    auto reject = [&](Reason r, const std::string& what) {
-      if (first_reject || stage_of(r) > stage_of(why)) why = r;
-      first_reject = false;
-      res.rejected.push_back("candidate " + std::to_string(cand) + ": " + to_string(r) + ": " +
-                             what);
-      res.rejected_reasons.push_back(r);
-    };
-    for (const Detection& det : dets) {
-      ++cand;
-      // Dense alignment of the face in the left image: verifies the detection (a wrong
-      // homography does not correlate) and makes its outline exact for the edge centre.
-      const bool dense = !s.model.face_image.empty();
-      Detection d = det;
-      FaceAlignment left_al;
-      if (dense) {
-        t0 = Clock::now();
-        left_al = align_face(s.model, left_rect, det.H, o.align);
-        tm.align += ms_since(t0);
-        if (!left_al.ok) {
-          reject(Reason::left_alignment_failed, "face not aligned in the left image (correlation " +
-                                                    std::to_string(left_al.correlation) + ")");
-          continue;
-        }
-        d.H = left_al.H;
-        d.outline = face_outline(s.model, d.H);
-        d.region = cv::boundingRect(d.outline) & cv::Rect(0, 0, left_rect.cols, left_rect.rows);
-      }
-      t0 = Clock::now();
-      StereoCounts counts;
-      std::vector<StereoObservation> st =
-          stereo_in_region(matcher, f, d, &counts, s.cam.baseline());
-      if (dense) {
-        // The aligned face also gives points between the keypoints to match along the rows.
-        const std::vector<StereoObservation> g = stereo_on_face_grid(matcher, s.model, d, st);
-        st.insert(st.end(), g.begin(), g.end());
-      }
-      tm.stereo += ms_since(t0);
-      if (static_cast<int>(st.size()) < o.min_stereo_points) {
-        reject(counts.out_of_range * 2 > counts.tried ? Reason::out_of_depth_range
-                                                      : Reason::few_stereo_matches,
-               std::to_string(st.size()) + " stereo points (need " +
-                   std::to_string(o.min_stereo_points) + ")");
-        continue;
-      }
-      t0 = Clock::now();
-      const std::optional<cv::Point2f> centre = edge_centre(left_rect, d);
-      tm.centre += ms_since(t0);
-      t0 = Clock::now();
-      std::vector<cv::Point2f> lp;
-      std::vector<int> li;
-      for (const auto& m : d.inliers) {
-        lp.push_back(f.keypoints[static_cast<size_t>(m.queryIdx)].pt);
-        li.push_back(m.trainIdx);
-      }
-      PoseEstimate pe = estimate_pose(s.model, d, st, lp, li, s.cam);
-      tm.pose += ms_since(t0);
-      if (!pe.ok) {
-        reject(Reason::no_pose, "no pose from the " + std::to_string(st.size()) + " stereo points");
-        continue;
-      }
-      std::string source = "stereo_points";  // a model without a face image
-      double lr = -1;
-      if (dense) {
-        // Left-right agreement: the right face aligned from the disparity plane; when it does not
-        // align or fits no rigid pose with the left one, aligned again from the keypoint pose;
-        // then the pose from the left face and the stereo matches alone.
-        t0 = Clock::now();
-        PoseEstimate dp;
-        bool right_aligned = false;
-        double right_corr = -1, fallback_rms = -1;
-        auto try_right = [&](const cv::Matx33d& seed) {
-          const FaceAlignment al = align_face(s.model, right_rect, seed, o.align);
-          right_corr = std::max(right_corr, al.correlation);
-          if (!al.ok) return false;
-          right_aligned = true;
-          const PoseEstimate q =
-              refine_pose_dense(s.model, d.H, al.H, s.cam, pe, o.max_lr_disagreement_px);
-          if (q.misfit_px > 0 && (lr < 0 || q.misfit_px < lr)) lr = q.misfit_px;
-          if (q.ok) dp = q;
-          return q.ok;
-        };
-        if (try_right(right_homography(d.H, st)))
-          source = "both_faces";
-        else if (try_right(right_homography_from_pose(s.model, pe.T_rect_obj, s.cam)))
-          source = "both_faces_reseeded";
-        else if (o.stereo_fallback) {
-          const PoseEstimate q =
-              refine_pose_left_stereo(s.model, d.H, st, s.cam, pe, o.max_fallback_rms_px);
-          fallback_rms = q.misfit_px;
-          if (q.ok) {
-            dp = q;
-            source = "left_face_and_stereo_points";
-          }
-        }
-        tm.align += ms_since(t0);
-        if (!dp.ok) {
-          if (right_aligned)
-            reject(Reason::stereo_disagreement,
-                   "the two aligned faces fit no rigid pose (left-right disagreement " +
-                       std::to_string(lr) + " px RMS, limit " +
-                       std::to_string(o.max_lr_disagreement_px) + "; left face + stereo points " +
-                       std::to_string(fallback_rms) + " px RMS)");
-          else
-            reject(Reason::right_alignment_failed,
-                   "face not aligned in the right image (correlation " +
-                       std::to_string(right_corr) + "; left face + stereo points " +
-                       std::to_string(fallback_rms) + " px RMS)");
-          continue;
-        }
-        pe.T_rect_obj = dp.T_rect_obj;
-        pe.covariance = dp.covariance;
-        // The inlier keypoints' left reprojection under the final pose.
-        double sq = 0;
-        for (size_t i = 0; i < lp.size(); ++i) {
-          const cv::Point3f& q = s.model.object_points[static_cast<size_t>(li[i])];
-          const cv::Point2d p = s.cam.project(pe.T_rect_obj * cv::Vec3d(q.x, q.y, q.z));
-          sq += std::pow(p.x - lp[i].x, 2) + std::pow(p.y - lp[i].y, 2);
-        }
-        pe.reprojection_px = std::sqrt(sq / static_cast<double>(std::max<size_t>(1, lp.size())));
-      }
-      const double z = pe.T_rect_obj.translation()[2];
-      if (z < o.z_min || z > o.z_max) {
-        reject(Reason::out_of_depth_range,
-               "depth " + std::to_string(z) + " m outside the working range");
-        continue;
-      }
-      const double size_px = std::sqrt(std::max(1.0, cv::contourArea(d.outline)));
-      const cv::Point2d fc = s.cam.project(pe.feature_centroid);
-      const double check = centre ? std::hypot(centre->x - fc.x, centre->y - fc.y) : 0.0;
-      if (pe.plane_rms_m > o.max_plane_rms) {
-        reject(Reason::not_planar, "plane rms " + std::to_string(pe.plane_rms_m) + " m (limit " +
-                                       std::to_string(o.max_plane_rms) + ")");
-        continue;
-      }
-      if (pe.reprojection_px > o.max_reprojection_px) {
-        reject(Reason::high_reprojection, "reprojection " + std::to_string(pe.reprojection_px) +
-                                              " px RMS (limit " +
-                                              std::to_string(o.max_reprojection_px) + ")");
-        continue;
-      }
-      if (check > o.max_centre_disagreement * size_px) {
-        reject(Reason::centre_mismatch, "centre check " + std::to_string(check) + " px (limit " +
-                                            std::to_string(o.max_centre_disagreement * size_px) +
-                                            ")");
-        continue;
-      }
-      Instance in;
-      const cv::Affine3d T_cam_rect(s.cam.R1().t(), cv::Vec3d(0, 0, 0));
-      in.T_cam_obj = T_cam_rect * pe.T_rect_obj;
-      in.T_base_obj = s.T_base_cam * in.T_cam_obj;
-      in.T_base_grasp = in.T_base_obj * s.model.T_obj_grasp;
-      in.inliers = static_cast<int>(d.inliers.size());
-      in.stereo_points = pe.points;
-      in.reprojection_px = pe.reprojection_px;
-      in.correlation = left_al.correlation;
-      in.plane_rms_m = pe.plane_rms_m;
-      cv::Matx33d Sw, Swv, Sv;
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) {
-          Sw(i, j) = pe.covariance(i, j);
-          Swv(i, j) = pe.covariance(i, j + 3);
-          Sv(i, j) = pe.covariance(i + 3, j + 3);
-        }
-      // The origin moves by -[t]x w + v under the perturbation (w, v).
-      const cv::Matx33d A = -skew(pe.T_rect_obj.translation());
-      const cv::Matx33d St = A * Sw * A.t() + A * Swv + Swv.t() * A.t() + Sv;
-      in.sigma_position = sqrt_diag(s.cam.R1().t() * St * s.cam.R1());
-      in.sigma_rotation = sqrt_diag(s.cam.R1().t() * Sw * s.cam.R1());
-      const cv::Point2f c =
-          centre ? *centre : cv::Point2f(static_cast<float>(fc.x), static_cast<float>(fc.y));
-      in.centre_px = s.rectifier.unrectify_left_points({c})[0];
-      in.centre_check_px = check;
-      in.outline_px = s.rectifier.unrectify_left_points(d.outline);
-      in.lr_disagreement_px = lr;
-      in.pose_source = source;
-      res.instances.push_back(std::move(in));
+    features::Features f;
+    // SURF's finest filter (9 px) is coarse for a face of 60-100 px: resampled, the image shows it
+    // the finer texture (seen: 73 % -> 98 % of the parts found at 1.5x, BENCHMARKS.md).
+    if (k > 1.0) {
+      cv::resize(left_rect(area), s.upsampled, {}, k, k, cv::INTER_LINEAR);
+      f = s.extractor.extract(s.upsampled);
+    } else {
+      f = s.extractor.extract(left_rect(area));
     }
-  }
+    // Back to rectified pixels (pixel centres: x = (x_k + 0.5) / k - 0.5, then the area's offset).
+    const float inv = static_cast<float>(1.0 / k);
+    const cv::Point2f off(static_cast<float>(area.x), static_cast<float>(area.y));
+    for (auto& kp : f.keypoints) {
+      kp.pt = (kp.pt + cv::Point2f(0.5f, 0.5f)) * inv - cv::Point2f(0.5f, 0.5f) + off;
+      kp.size *= inv;
+    }
+    tm.features += ms_since(t0);
+    res.features += static_cast<int>(f.keypoints.size());
+    t0 = Clock::now();
+    const std::vector<cv::DMatch> matches =
+        match_to_model(s.model, f, s.extractor.norm(), o.recognise, s.index.get());
+    tm.match += ms_since(t0);
+    res.matches += static_cast<int>(matches.size());
+    t0 = Clock::now();
+    Reason pass_why = Reason::none;
+    const std::vector<Detection> dets =
+        recognise(s.model, f, matches, left_rect.size(), o.recognise, &pass_why);
+    tm.homography += ms_since(t0);
+    if (first_reject && stage_of(pass_why) >= stage_of(why)) why = pass_why;
+
+    if (!dets.empty()) {
+      if (!matcher) {
+        if (right_future.valid()) {
+          right_rect = right_future.get();
+        } else {
+          right_rect = prepare_right();
+          tm.rectify += right_ms;
+        }
+        t0 = Clock::now();
+        matcher.emplace(left_rect, right_rect, s.region);
+        tm.stereo += ms_since(t0);
+      }
+      // A candidate turned down: a line for the user; the farthest one's reason is the result's.
+      auto reject = [&](Reason r, const std::string& what) {
+        if (first_reject || stage_of(r) > stage_of(why)) why = r;
+        first_reject = false;
+        res.rejected.push_back("candidate " + std::to_string(++res.candidates) + " (x" +
+                               format_factor(k) + "): " + to_string(r) + ": " + what);
+        res.rejected_reasons.push_back(r);
+      };
+      for (const Detection& det : dets) {
+        // Dense alignment of the face in the left image: verifies the detection (a wrong
+        // homography does not correlate) and makes its outline exact for the edge centre.
+        const bool dense = !s.model.face_image.empty();
+        Detection d = det;
+        FaceAlignment left_al;
+        if (dense) {
+          t0 = Clock::now();
+          left_al = align_face(s.model, left_rect, det.H, o.align);
+          tm.align += ms_since(t0);
+          if (!left_al.ok) {
+            reject(Reason::left_alignment_failed,
+                   "face not aligned in the left image (correlation " +
+                       std::to_string(left_al.correlation) + ")");
+            continue;
+          }
+          d.H = left_al.H;
+          d.outline = face_outline(s.model, d.H);
+          d.region = cv::boundingRect(d.outline) & cv::Rect(0, 0, left_rect.cols, left_rect.rows);
+        }
+        t0 = Clock::now();
+        StereoCounts counts;
+        std::vector<StereoObservation> st =
+            stereo_in_region(*matcher, f, d, &counts, s.cam.baseline());
+        if (dense) {
+          // The aligned face also gives points between the keypoints to match along the rows.
+          const std::vector<StereoObservation> g = stereo_on_face_grid(*matcher, s.model, d, st);
+          st.insert(st.end(), g.begin(), g.end());
+        }
+        tm.stereo += ms_since(t0);
+        if (static_cast<int>(st.size()) < o.min_stereo_points) {
+          reject(counts.out_of_range * 2 > counts.tried ? Reason::out_of_depth_range
+                                                        : Reason::few_stereo_matches,
+                 std::to_string(st.size()) + " stereo points (need " +
+                     std::to_string(o.min_stereo_points) + ")");
+          continue;
+        }
+        t0 = Clock::now();
+        const std::optional<cv::Point2f> centre = edge_centre(left_rect, d);
+        tm.centre += ms_since(t0);
+        t0 = Clock::now();
+        std::vector<cv::Point2f> lp;
+        std::vector<int> li;
+        for (const auto& m : d.inliers) {
+          lp.push_back(f.keypoints[static_cast<size_t>(m.queryIdx)].pt);
+          li.push_back(m.trainIdx);
+        }
+        PoseEstimate pe = estimate_pose(s.model, d, st, lp, li, s.cam);
+        tm.pose += ms_since(t0);
+        if (!pe.ok) {
+          reject(Reason::no_pose,
+                 "no pose from the " + std::to_string(st.size()) + " stereo points");
+          continue;
+        }
+        std::string source = "stereo_points";  // a model without a face image
+        double lr = -1;
+        if (dense) {
+          // Left-right agreement: the right face aligned from the disparity plane; when it does not
+          // align or fits no rigid pose with the left one, aligned again from the keypoint pose;
+          // then the pose from the left face and the stereo matches alone.
+          t0 = Clock::now();
+          PoseEstimate dp;
+          bool right_aligned = false;
+          double right_corr = -1, fallback_rms = -1;
+          auto try_right = [&](const cv::Matx33d& seed) {
+            const FaceAlignment al = align_face(s.model, right_rect, seed, o.align);
+            right_corr = std::max(right_corr, al.correlation);
+            if (!al.ok) return false;
+            right_aligned = true;
+            const PoseEstimate q =
+                refine_pose_dense(s.model, d.H, al.H, s.cam, pe, o.max_lr_disagreement_px);
+            if (q.misfit_px > 0 && (lr < 0 || q.misfit_px < lr)) lr = q.misfit_px;
+            if (q.ok) dp = q;
+            return q.ok;
+          };
+          if (try_right(right_homography(d.H, st)))
+            source = "both_faces";
+          else if (try_right(right_homography_from_pose(s.model, pe.T_rect_obj, s.cam)))
+            source = "both_faces_reseeded";
+          else if (o.stereo_fallback) {
+            const PoseEstimate q =
+                refine_pose_left_stereo(s.model, d.H, st, s.cam, pe, o.max_fallback_rms_px);
+            fallback_rms = q.misfit_px;
+            if (q.ok) {
+              dp = q;
+              source = "left_face_and_stereo_points";
+            }
+          }
+          tm.align += ms_since(t0);
+          if (!dp.ok) {
+            if (right_aligned)
+              reject(Reason::stereo_disagreement,
+                     "the two aligned faces fit no rigid pose (left-right disagreement " +
+                         std::to_string(lr) + " px RMS, limit " +
+                         std::to_string(o.max_lr_disagreement_px) + "; left face + stereo points " +
+                         std::to_string(fallback_rms) + " px RMS)");
+            else
+              reject(Reason::right_alignment_failed,
+                     "face not aligned in the right image (correlation " +
+                         std::to_string(right_corr) + "; left face + stereo points " +
+                         std::to_string(fallback_rms) + " px RMS)");
+            continue;
+          }
+          pe.T_rect_obj = dp.T_rect_obj;
+          pe.covariance = dp.covariance;
+          // The inlier keypoints' left reprojection under the final pose.
+          double sq = 0;
+          for (size_t i = 0; i < lp.size(); ++i) {
+            const cv::Point3f& q = s.model.object_points[static_cast<size_t>(li[i])];
+            const cv::Point2d p = s.cam.project(pe.T_rect_obj * cv::Vec3d(q.x, q.y, q.z));
+            sq += std::pow(p.x - lp[i].x, 2) + std::pow(p.y - lp[i].y, 2);
+          }
+          pe.reprojection_px = std::sqrt(sq / static_cast<double>(std::max<size_t>(1, lp.size())));
+        }
+        const double z = pe.T_rect_obj.translation()[2];
+        if (z < o.z_min || z > o.z_max) {
+          reject(Reason::out_of_depth_range,
+                 "depth " + std::to_string(z) + " m outside the working range");
+          continue;
+        }
+        const double size_px = std::sqrt(std::max(1.0, cv::contourArea(d.outline)));
+        const cv::Point2d fc = s.cam.project(pe.feature_centroid);
+        const double check = centre ? std::hypot(centre->x - fc.x, centre->y - fc.y) : 0.0;
+        if (pe.plane_rms_m > o.max_plane_rms) {
+          reject(Reason::not_planar, "plane rms " + std::to_string(pe.plane_rms_m) + " m (limit " +
+                                         std::to_string(o.max_plane_rms) + ")");
+          continue;
+        }
+        if (pe.reprojection_px > o.max_reprojection_px) {
+          reject(Reason::high_reprojection, "reprojection " + std::to_string(pe.reprojection_px) +
+                                                " px RMS (limit " +
+                                                std::to_string(o.max_reprojection_px) + ")");
+          continue;
+        }
+        if (check > o.max_centre_disagreement * size_px) {
+          reject(Reason::centre_mismatch, "centre check " + std::to_string(check) + " px (limit " +
+                                              std::to_string(o.max_centre_disagreement * size_px) +
+                                              ")");
+          continue;
+        }
+        Instance in;
+        const cv::Affine3d T_cam_rect(s.cam.R1().t(), cv::Vec3d(0, 0, 0));
+        in.T_cam_obj = T_cam_rect * pe.T_rect_obj;
+        in.T_base_obj = s.T_base_cam * in.T_cam_obj;
+        in.T_base_grasp = in.T_base_obj * s.model.T_obj_grasp;
+        in.inliers = static_cast<int>(d.inliers.size());
+        in.stereo_points = pe.points;
+        in.reprojection_px = pe.reprojection_px;
+        in.correlation = left_al.correlation;
+        in.plane_rms_m = pe.plane_rms_m;
+        cv::Matx33d Sw, Swv, Sv;
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j) {
+            Sw(i, j) = pe.covariance(i, j);
+            Swv(i, j) = pe.covariance(i, j + 3);
+            Sv(i, j) = pe.covariance(i + 3, j + 3);
+          }
+        // The origin moves by -[t]x w + v under the perturbation (w, v).
+        const cv::Matx33d A = -skew(pe.T_rect_obj.translation());
+        const cv::Matx33d St = A * Sw * A.t() + A * Swv + Swv.t() * A.t() + Sv;
+        in.sigma_position = sqrt_diag(s.cam.R1().t() * St * s.cam.R1());
+        in.sigma_rotation = sqrt_diag(s.cam.R1().t() * Sw * s.cam.R1());
+        const cv::Point2f c =
+            centre ? *centre : cv::Point2f(static_cast<float>(fc.x), static_cast<float>(fc.y));
+        in.centre_px = s.rectifier.unrectify_left_points({c})[0];
+        in.centre_check_px = check;
+        in.outline_px = s.rectifier.unrectify_left_points(d.outline);
+        in.lr_disagreement_px = lr;
+        in.pose_source = source;
+        in.upsample = k;
+        ++res.candidates;
+        res.instances.push_back(std::move(in));
+      }
+    }
+  };
+  run_pass(o.upsample);
+  // Coarse to fine: a small or far face shows SURF too few of its fine features at the first
+  // pass's resampling; when that pass found nothing, the image is searched again finer.
+  if (res.instances.empty() && o.retry_upsample > o.upsample) run_pass(o.retry_upsample);
   if (right_future.valid()) right_future.get();
   std::sort(res.instances.begin(), res.instances.end(),
             [](const Instance& a, const Instance& b) { return a.inliers > b.inliers; });

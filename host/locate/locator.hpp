@@ -47,6 +47,11 @@ struct LocateOptions {
   double max_fallback_rms_px = 1.0;
   int threads = 1;        // 2: the right image is prepared on a second thread
   double upsample = 1.5;  // left image resampled by this before feature extraction (1: off)
+  // When nothing is found at `upsample`, the whole search area again at this resampling (0 or
+  // <= upsample: no second pass): a small or far face shows SURF more of its fine texture (tuning
+  // seeds 7200-7247: far/small parts found 12 -> 15 of 40). Costs about (retry / upsample)^2 the
+  // features stage again, on the images where the first pass found nothing.
+  double retry_upsample = 3.0;
   // Binary descriptors: the model's k nearest neighbours from an LSH index built once in the
   // constructor (cv::FlannBasedMatcher, 12 tables, 20-bit keys, multi-probe 2) instead of brute
   // force. Approximate: off by default.
@@ -74,6 +79,7 @@ struct Instance {
   // "both_faces_reseeded" (aligned from the keypoint pose), "left_face_and_stereo_points" (the
   // right alignment failed or disagreed) or "stereo_points" (model without a face image).
   std::string pose_source;
+  double upsample = 0;  // the resampling of the pass that found it (LocateOptions)
 };
 
 // Milliseconds per stage of the last locate() call.
@@ -89,6 +95,7 @@ struct LocateResult {
   std::vector<Instance> instances;  // best first (most inliers)
   StageTimings timings_ms;
   int features = 0, matches = 0;         // left keypoints, ratio-test matches to the model
+  int candidates = 0;                    // recognised candidates verified (both passes)
   cv::Rect searched;                     // the rectified left image area the features came from
   std::vector<std::string> rejected;     // why each rejected candidate was rejected, in order
   std::vector<Reason> rejected_reasons;  // the same, as reasons

@@ -77,6 +77,12 @@ std::vector<cv::Point2f> WorkpieceModel::face_points() const {
   return out;
 }
 
+int directions_at_tilt(int base, double tilt_deg) {
+  const double t = std::cos(tilt_deg * CV_PI / 180.0);
+  if (base <= 0 || !(t > 0.05)) return base;
+  return std::max(base, static_cast<int>(std::ceil(0.5 * base / t - 1e-9)));
+}
+
 WorkpieceModel build_model(const std::vector<ReferenceView>& views, const ModelSpec& spec) {
   if (views.empty()) throw std::invalid_argument("workpiece model: no reference view given");
   if (!(spec.face_width > 0) || !(spec.face_height > 0) || !(spec.thickness >= 0))
@@ -120,10 +126,11 @@ WorkpieceModel build_model(const std::vector<ReferenceView>& views, const ModelS
     for (double sc : spec.scales) {
       if (!(sc > 0)) throw std::invalid_argument("workpiece model: scales must be > 0");
       warps.emplace_back(sc, 0, 0, 0, sc, 0);
-      for (double tilt : spec.tilts_deg)
-        for (int k = 0; k < spec.tilt_directions && tilt > 0; ++k) {
-          const double phi = CV_PI * k / spec.tilt_directions, c = std::cos(phi), s = std::sin(phi);
-          const double t = std::cos(tilt * CV_PI / 180.0);
+      for (double tilt : spec.tilts_deg) {
+        const double t = std::cos(tilt * CV_PI / 180.0);
+        const int n = directions_at_tilt(spec.tilt_directions, tilt);
+        for (int k = 0; k < n && tilt > 0; ++k) {
+          const double phi = CV_PI * k / n, c = std::cos(phi), s = std::sin(phi);
           // Compress by cos(tilt) along direction phi: R(phi) diag(t, 1) R(-phi).
           const cv::Matx22d L =
               sc * cv::Matx22d(c, -s, s, c) * cv::Matx22d(t, 0, 0, 1) * cv::Matx22d(c, s, -s, c);
@@ -131,6 +138,7 @@ WorkpieceModel build_model(const std::vector<ReferenceView>& views, const ModelS
           const cv::Vec2d off = sc * centre - L * centre;
           warps.emplace_back(L(0, 0), L(0, 1), off[0], L(1, 0), L(1, 1), off[1]);
         }
+      }
     }
     for (const cv::Matx23d& A : warps) {
       // Fresh outputs for every warp: img/msk must never alias grey/face_mask, or one view's

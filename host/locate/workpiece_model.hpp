@@ -50,9 +50,11 @@ struct ModelSpec {
   features::Descriptor descriptor = features::Descriptor::freak;
   features::ExtractorOptions extractor = locate_extractor_options();  // for the reference views
   // Simulated views (affine view synthesis): each reference view is also warped as seen from
-  // every tilt (deg, away from the face normal) in `tilts_deg` x `tilt_directions` directions,
-  // so the model holds the face's keypoints as an oblique camera sees them.
-  std::vector<double> tilts_deg{35.0, 55.0};
+  // every tilt (deg, away from the face normal) in `tilts_deg`, in directions_at_tilt() directions
+  // over 180 deg, so the model holds the face's keypoints as an oblique camera sees them.
+  // 68 deg: a table tilted 30-70 deg seen across a 60 deg field shows faces up to about 75 deg
+  // (tuning seeds 7200-7247: 26 -> 27 of 57 parts found, near 14 -> 15 of 17).
+  std::vector<double> tilts_deg{35.0, 55.0, 68.0};
   int tilt_directions = 4;
   std::vector<double> scales{1.0};  // each view (and its tilted copies) resampled by these
 };
@@ -81,6 +83,11 @@ struct WorkpieceModel {
   std::vector<cv::Point2f> face_points() const;
   int size() const { return static_cast<int>(keypoints.size()); }
 };
+
+// The directions a simulated tilt is seen from: `base` up to 60 deg, more beyond, where a view's
+// compression (cos tilt) makes the descriptors sensitive to the direction (about base / (2 cos
+// tilt), as affine view synthesis samples the longitude; 65 deg: 5, 72 deg: 7 for base 4).
+int directions_at_tilt(int base, double tilt_deg);
 
 // Builds a model. Throws std::invalid_argument (one line naming the view and the problem) for a
 // non-positive size, an empty image or crop, or a model with fewer than 8 keypoints.

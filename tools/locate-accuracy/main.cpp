@@ -120,6 +120,17 @@ int main(int argc, char** argv) {
   app.add_option("--model-min-px", model_min_px,
                  "the model's reference view: at least this many px across the face's shorter "
                  "side (and 1500 px/m)");
+  std::vector<double> model_tilts;
+  app.add_option("--model-tilts", model_tilts,
+                 "the model's simulated view tilts (deg; default: the model spec's)")
+      ->delimiter(',');
+  std::vector<double> model_scales;
+  app.add_option("--model-scales", model_scales,
+                 "each model view also resampled by these (default: the model spec's)")
+      ->delimiter(',');
+  int model_directions = 0;
+  app.add_option("--model-directions", model_directions,
+                 "tilt directions per simulated tilt (default: the model spec's)");
   std::vector<std::string> kv_options;
   app.add_option("--option", kv_options,
                  "KEY=VALUE, any locate option by its cell.yaml key (SI, lengths in metres)");
@@ -142,6 +153,11 @@ int main(int argc, char** argv) {
   }
 
   lo.extractor.surf.hessian_threshold = hessian;
+  // The pool's distance is the camera's to the part's centre along the ray: off the optical axis
+  // (up to 33 deg at the image corners) and with the face nearer than the centre, a part drawn at
+  // --min-distance lies up to 20 % nearer in depth. The locators' depth range covers that (a
+  // --option z_min_m=... still overrides).
+  lo.z_min = std::min(lo.z_min, 0.8 * zmin);
   try {
     for (const std::string& kv : kv_options) {
       const auto eq = kv.find('=');
@@ -172,6 +188,9 @@ int main(int argc, char** argv) {
       spec.detector = ms[k].det;
       spec.descriptor = ms[k].des;
       spec.extractor = lo.extractor;
+      if (!model_tilts.empty()) spec.tilts_deg = model_tilts;
+      if (!model_scales.empty()) spec.scales = model_scales;
+      if (model_directions > 0) spec.tilt_directions = model_directions;
       // The reference view at 1500 px/m (what the model's views are made for), at least
       // --model-min-px across the face's shorter side; twice as fine when that gives too few
       // keypoints (a small face).

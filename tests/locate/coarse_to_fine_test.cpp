@@ -1,0 +1,82 @@
+// Scale-aware locate: the model's simulated views reach the steep tilts a tilted table shows, and
+// a second, finer pass searches the image again when the first one found nothing (small or far
+// faces). Scenes from the accuracy benchmark's varied pool, tuning seeds where the first pass
+// alone misses the part; the true rig, so only the pass makes the difference.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+
+#include "locate/locator.hpp"
+#include "scene_pool.hpp"
+#include "seed_sets.hpp"
+#include "sim/default_rig.hpp"
+#include "sim/locate_score.hpp"
+#include "sim/renderer.hpp"
+#include "sim/scene_generator.hpp"
+#include "sim/workpiece_reference.hpp"
+
+namespace {
+
+TEST(ModelViews, MoreDirectionsAtSteepTilts) {
+  EXPECT_EQ(sg::locate::directions_at_tilt(4, 0), 4);
+  EXPECT_EQ(sg::locate::directions_at_tilt(4, 35), 4);
+  EXPECT_EQ(sg::locate::directions_at_tilt(4, 55), 4);
+  EXPECT_EQ(sg::locate::directions_at_tilt(4, 65), 5);
+  EXPECT_EQ(sg::locate::directions_at_tilt(4, 68), 6);
+  EXPECT_EQ(sg::locate::directions_at_tilt(4, 72), 7);
+  for (double t = 0; t < 85; t += 1)
+    EXPECT_LE(sg::locate::directions_at_tilt(4, t), sg::locate::directions_at_tilt(4, t + 1));
+}
+
+TEST(ModelViews, SteepTiltAddsKeypoints) {
+  const auto tex = std::make_shared<const sg::sim::TextureSet>();
+  sg::sim::WorkpieceSpec part;
+  sg::locate::ModelSpec spec = sg::sim::sim_model_spec(part);
+  spec.tilts_deg = {35, 55};
+  const auto two = sg::sim::build_sim_model(tex, part, spec);
+  spec.tilts_deg = {35, 55, 68};
+  const auto three = sg::sim::build_sim_model(tex, part, spec);
+  // Six more warped views: clearly more keypoints, on the same face.
+  EXPECT_GT(three.size(), two.size() * 5 / 4);
+}
+
+TEST(CoarseToFine, SecondPassFindsSmallFarParts) {
+  const auto tex = std::make_shared<const sg::sim::TextureSet>();
+  const auto rig = sg::sim::default_rig();
+  const sg::sim::StereoRenderer renderer(rig, tex);
+  int only_second = 0, tried = 0;
+  for (const uint64_t seed : {7213ull, 7221ull, 7235ull}) {
+    sg::tools::seed_set("tuning", seed, 1);
+    const sg::tools::PoolScene ps =
+        sg::tools::draw_scene(sg::tools::Pool::varied, seed, false, 0.4, 1.2, tex->names());
+    ASSERT_EQ(ps.group, "far_small") << seed;
+    const sg::sim::SimScene scene = sg::sim::generate_scene(rig, *tex, ps.options, seed);
+    const auto model = sg::sim::build_sim_model(tex, ps.part, sg::sim::sim_model_spec(ps.part));
+    const auto pair = renderer.render(scene, 0, 2);
+    sg::locate::LocateOptions one;
+    one.retry_upsample = 0;
+    sg::locate::Locator first(model, rig, cv::Affine3d::Identity(), one);
+    const auto r1 = first.locate(pair.left, pair.right);
+    if (r1.found) continue;  // the first pass found it here: nothing to show
+    ++tried;
+    sg::locate::LocateOptions two;
+    ASSERT_GT(two.retry_upsample, two.upsample);  // on by default
+    sg::locate::Locator both(model, rig, cv::Affine3d::Identity(), two);
+    const auto r2 = both.locate(pair.left, pair.right);
+    EXPECT_GT(r2.features, r1.features) << seed;  // the second pass's keypoints are added
+    if (!r2.found) continue;
+    const auto sc = sg::sim::score_scene(r2, scene);
+    EXPECT_EQ(sc.false_detections, 0) << seed;
+    ASSERT_EQ(sc.detected, 1) << seed;
+    EXPECT_LT(sc.errors[0].position_m, 0.004) << seed;
+    EXPECT_DOUBLE_EQ(r2.instances[0].upsample, two.retry_upsample) << seed;
+    ++only_second;
+  }
+  std::printf("found only by the finer pass: %d of %d missed by the first\n", only_second, tried);
+  EXPECT_GE(tried, 2);
+  EXPECT_GE(only_second, 2);
+}
+
+}  // namespace
