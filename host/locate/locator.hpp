@@ -43,7 +43,9 @@ struct LocateOptions {
   // When the right alignment fails or disagrees: the right alignment again, seeded from the
   // keypoint pose, then (stereo_fallback) the pose from the left face and the stereo matches,
   // accepted up to this RMS residual (px).
-  bool stereo_fallback = true;
+  // Off by default: on tuning seeds 7200-7247 it gave one pose in 57 scenes, 7.9 deg off (a wrong
+  // pose is worse than none).
+  bool stereo_fallback = false;
   double max_fallback_rms_px = 1.0;
   int threads = 1;        // 2: the right image is prepared on a second thread
   double upsample = 1.5;  // left image resampled by this before feature extraction (1: off)

@@ -47,7 +47,7 @@ TEST(LocateConfig, BlockSetsOptionsOverTheDefaults) {
   const auto c = sg::daemon::load_cell_config(
       t.write("ok.yaml",
               "locate:\n  z_min_m: 0.35\n  z_max_m: 1.0\n  upsample: 2\n  threads: 2\n"
-              "  ratio: 0.75\n  min_correlation: 0.65\n  stereo_fallback: 0\n"
+              "  ratio: 0.75\n  min_correlation: 0.65\n  stereo_fallback: 1\n"
               "  max_lr_disagreement_px: 0.8\n  align_blur_px: 5\n  max_keypoints: 3000\n"));
   EXPECT_DOUBLE_EQ(c.locate.z_min, 0.35);
   EXPECT_DOUBLE_EQ(c.locate.z_max, 1.0);
@@ -55,7 +55,7 @@ TEST(LocateConfig, BlockSetsOptionsOverTheDefaults) {
   EXPECT_EQ(c.locate.threads, 2);
   EXPECT_FLOAT_EQ(c.locate.recognise.ratio, 0.75f);
   EXPECT_DOUBLE_EQ(c.locate.align.min_correlation, 0.65);
-  EXPECT_FALSE(c.locate.stereo_fallback);
+  EXPECT_TRUE(c.locate.stereo_fallback);
   EXPECT_DOUBLE_EQ(c.locate.max_lr_disagreement_px, 0.8);
   EXPECT_EQ(c.locate.align.blur, 5);
   EXPECT_EQ(c.locate.extractor.max_keypoints, 3000);
@@ -66,7 +66,7 @@ TEST(LocateConfig, BlockSetsOptionsOverTheDefaults) {
   // No block: the defaults.
   const auto none = sg::daemon::load_cell_config(t.write("none.yaml", ""));
   EXPECT_DOUBLE_EQ(none.locate.upsample, d.upsample);
-  EXPECT_TRUE(none.locate.stereo_fallback);
+  EXPECT_EQ(none.locate.stereo_fallback, d.stereo_fallback);
 }
 
 TEST(LocateConfig, BadValuesNameTheFileAndTheKey) {

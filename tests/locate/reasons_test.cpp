@@ -108,6 +108,7 @@ TEST(LocateReasons, DisagreementWithoutFallbackIsStereoDisagreement) {
 TEST(LocateReasons, FallbackFromLeftFaceAndStereoMatches) {
   LocateOptions o;
   o.max_lr_disagreement_px = 0;
+  o.stereo_fallback = true;
   const auto r = bench().locate(o);
   ASSERT_TRUE(r.found) << (r.rejected.empty() ? "" : r.rejected[0]);
   EXPECT_EQ(r.instances[0].pose_source, "left_face_and_stereo_points");
