@@ -1,4 +1,5 @@
 #include "calib/calibrate_stereo.hpp"
+#include "calib/calibration_covariance.hpp"
 #include "geometry/rotation.hpp"
 
 #include <opencv2/calib3d.hpp>
@@ -55,6 +56,7 @@ struct Solve {
   double rms_l = 0, rms_r = 0, rms_s = 0;
   std::vector<double> view_l, view_r, view_s;  // per used pair
   std::vector<cv::Mat> rl;                     // left board rotations per used pair
+  std::vector<StereoBoardView> views;          // corners seen by both cameras, per used pair
 };
 
 // Per-camera calibration, 180-degree flip check and repair, stereo calibration.
@@ -148,13 +150,17 @@ Solve solve(std::vector<Pair>& pairs, std::vector<ViewReport>& reports, const Ca
     obj.push_back(object_points(o.board, ids));
     il.push_back(a);
     ir.push_back(b);
+    out.views.push_back({obj.back(), a, b});
   }
   // Per-camera results on the kept views (the flip repair changed nothing for the left camera,
   // and the right camera's intrinsics do not depend on the corner order).
   say("stereo calibration (" + std::to_string(pairs.size()) + " pairs)");
   cv::Mat pve;
-  out.rms_s = cv::stereoCalibrate(obj, il, ir, out.K1, out.D1, out.K2, out.D2, size, out.R, out.T,
-                                  out.E, out.F, pve, cv::CALIB_FIX_INTRINSIC, crit);
+  out.rms_s = cv::stereoCalibrate(
+      obj, il, ir, out.K1, out.D1, out.K2, out.D2, size, out.R, out.T, out.E, out.F, pve,
+      o.refine_intrinsics ? cv::CALIB_USE_INTRINSIC_GUESS | o.camera_flags
+                          : cv::CALIB_FIX_INTRINSIC,
+      crit);
   // Per-view single-camera errors against the final intrinsics.
   for (size_t i = 0; i < pairs.size(); ++i) {
     cv::Mat rv, tv;
@@ -326,6 +332,8 @@ CalibrationReport calibrate_stereo(const std::vector<cv::Mat>& left,
     c.per_view_errors.at<double>(i, 2) = s.view_s[size_t(i)];
   }
   compute_rectification(c, o.rectify_alpha);
+  say("parameter covariance from " + std::to_string(s.views.size()) + " views");
+  c.parameter_covariance = calibration_covariance(c, s.views, o.camera_flags);
   return rep;
 }
 

@@ -6,7 +6,8 @@
 //     relative to the left (a symmetric chessboard seen upside down by one camera),
 //   - outlier views flagged (and removed with drop_outliers, then everything redone),
 //   - warnings for poor image coverage and too little tilt diversity,
-//   - rectification (cv::stereoRectify).
+//   - rectification (cv::stereoRectify),
+//   - the covariance of the parameters (calibration_covariance.hpp), kept in the calibration.
 #pragma once
 
 #include <functional>
@@ -21,7 +22,11 @@ namespace sg::calib {
 struct CalibrateOptions {
   Board board;
   DetectOptions detect;
-  int camera_flags = 0;              // cv::calibrateCamera flags for each camera
+  int camera_flags = 0;  // cv::calibrateCamera flags for each camera
+  // stereoCalibrate refines both cameras' intrinsics with R, T (CALIB_USE_INTRINSIC_GUESS +
+  // camera_flags) instead of keeping each camera's own (CALIB_FIX_INTRINSIC): on generated views
+  // this cut the position error the calibration causes at 0.8 m about 4x (docs/calibration.md).
+  bool refine_intrinsics = true;
   bool drop_outliers = false;        // remove flagged views and calibrate again
   double outlier_factor = 3.0;       // flagged: stereo RMS > median + factor * 1.4826 * MAD,
   double outlier_min_excess = 0.15;  // and > 2x median, and > median + this (px)

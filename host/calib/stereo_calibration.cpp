@@ -1,5 +1,7 @@
 #include "calib/stereo_calibration.hpp"
 
+#include "calib/calibration_parameters.hpp"
+
 #include <opencv2/calib3d.hpp>
 
 #include <cmath>
@@ -106,6 +108,7 @@ StereoCalibration load_stereo_calibration(const std::string& path) {
     if (!fs["rms_right"].empty()) c.rms_right = static_cast<double>(fs["rms_right"]);
     if (!fs["rms_stereo"].empty()) c.rms_stereo = static_cast<double>(fs["rms_stereo"]);
     if (!fs["board"].empty()) c.board = static_cast<std::string>(fs["board"]);
+    c.parameter_covariance = read_mat(fs, path, "parameter_covariance", 0, 0, false);
   } catch (const cv::Exception& e) {
     bad(path, "unreadable content");
   }
@@ -115,6 +118,12 @@ StereoCalibration load_stereo_calibration(const std::string& path) {
     c.F = c.K2.inv().t() * c.E * c.K1.inv();
     c.F /= c.F.at<double>(2, 2);
   }
+  const int n = parameter_count(c);
+  if (!c.parameter_covariance.empty() &&
+      (c.parameter_covariance.rows != n || c.parameter_covariance.cols != n))
+    bad(path, "key 'parameter_covariance' is " + std::to_string(c.parameter_covariance.rows) + "x" +
+                  std::to_string(c.parameter_covariance.cols) + " but D1 and D2 make " +
+                  std::to_string(n) + " parameters");
   if (c.R1.empty() || c.R2.empty() || c.P1.empty() || c.P2.empty() || c.Q.empty())
     compute_rectification(c);
   return c;
@@ -139,6 +148,12 @@ void write_stereo_calibration(cv::FileStorage& fs, const StereoCalibration& c) {
   fs << "rms_left" << c.rms_left << "rms_right" << c.rms_right << "rms_stereo" << c.rms_stereo;
   if (!c.per_view_errors.empty()) fs << "per_view_errors" << c.per_view_errors;
   fs << "board" << c.board;
+  if (!c.parameter_covariance.empty()) {
+    fs << "parameter_covariance" << c.parameter_covariance;
+    std::string names;
+    for (const std::string& n : parameter_names(c)) names += (names.empty() ? "" : " ") + n;
+    fs << "parameter_names" << names;
+  }
 }
 
 }  // namespace sg::calib

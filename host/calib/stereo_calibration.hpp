@@ -8,7 +8,11 @@
 //
 // Stored as human-readable YAML through cv::FileStorage:
 //   image_width, image_height, K1, D1, K2, D2, R, T, E, F, R1, R2, P1, P2, Q,
-//   rms_left, rms_right, rms_stereo, per_view_errors (Nx3: left, right, stereo), board
+//   rms_left, rms_right, rms_stereo, per_view_errors (Nx3: left, right, stereo), board,
+//   parameter_covariance (NxN, calibration_parameters.hpp order), parameter_names.
+// A file without parameter_covariance (written before it existed, or by hand) loads with it
+// empty: the calibration's uncertainty is then unknown and locate's sigma covers the image
+// measurements only.
 #pragma once
 
 #include <opencv2/core.hpp>
@@ -28,6 +32,9 @@ struct StereoCalibration {
   double rms_left = 0, rms_right = 0, rms_stereo = 0;  // reprojection RMS (px), 0 if unknown
   cv::Mat per_view_errors;  // Nx3 CV_64F (left, right, stereo RMS per view), may be empty
   std::string board;        // description of the board used, e.g. "chessboard 9x6 25mm"
+  // Covariance of the parameters (calibration_parameters.hpp order: fx1 fy1 cx1 cy1 D1 fx2 fy2
+  // cx2 cy2 D2 rvec T), from the board corners (calibration_covariance.hpp); empty: unknown.
+  cv::Mat parameter_covariance;
 
   // Rectified focal length (px) and baseline (m, > 0) read from P1/P2.
   double rectified_focal() const;

@@ -5,6 +5,7 @@
 //   ChArUco: --pattern charuco --board 7x5 --square 30mm --marker 22mm --dictionary DICT_4X4_50
 //
 // --left/--right take a glob, a folder (all images in it, sorted) or a comma-separated list.
+#include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include <nlohmann/json.hpp>
@@ -29,7 +30,8 @@ struct CalibArgs {
   std::string out, plot;
   int subpix = 11;
   double alpha = 0.0;
-  bool drop_outliers = false, json = false, quiet = false;
+  bool drop_outliers = false, json = false, quiet = false, fix_k3 = false, rational = false,
+       separate_intrinsics = false;
 };
 
 nlohmann::json mat_json(const cv::Mat& m) {
@@ -60,6 +62,9 @@ void run(const CalibArgs& a) {
   }
   o.detect.subpix_half_window = a.subpix;
   o.drop_outliers = a.drop_outliers;
+  if (a.fix_k3) o.camera_flags |= cv::CALIB_FIX_K3;
+  if (a.rational) o.camera_flags |= cv::CALIB_RATIONAL_MODEL;
+  o.refine_intrinsics = !a.separate_intrinsics;
   o.rectify_alpha = a.alpha;
   if (!a.quiet) o.progress = [](const std::string& s) { std::fprintf(stderr, "%s\n", s.c_str()); };
   std::vector<std::string> lf, rf;
@@ -140,6 +145,12 @@ void add_calibrate(CLI::App& app) {
   c->add_option("--subpix", a->subpix, "cornerSubPix half window (default 11)");
   c->add_option("--alpha", a->alpha, "stereoRectify alpha (0 valid pixels only .. 1 all pixels)");
   c->add_flag("--drop-outliers", a->drop_outliers, "Remove outlier views and calibrate again");
+  c->add_flag("--fix-k3", a->fix_k3,
+              "Keep k3 at 0 (lenses with moderate distortion; docs/calibration.md)");
+  c->add_flag("--rational", a->rational,
+              "Rational distortion model k1-k6 (wide-angle lenses; needs many views)");
+  c->add_flag("--separate-intrinsics", a->separate_intrinsics,
+              "Keep each camera's own intrinsics in the stereo step (CALIB_FIX_INTRINSIC)");
   c->add_flag("--quiet", a->quiet, "No progress on stderr");
   c->add_flag("--json", a->json, "Print the result as JSON");
   c->callback([a] { run(*a); });

@@ -5,7 +5,12 @@
 #include <cstdio>
 #include <memory>
 
+#include <opencv2/calib3d.hpp>
+
+#include <cmath>
+
 #include "calib/calibrate_stereo.hpp"
+#include "calib/calibration_parameters.hpp"
 #include "sim/chessboard_views.hpp"
 #include "sim/default_rig.hpp"
 
@@ -79,6 +84,35 @@ TEST(GeneratedCalib, FlagsAndDropsAMismatchedPair) {
   EXPECT_EQ(r.views_rejected, 2);
   EXPECT_LT(r.calib.rms_stereo, 0.3);
   expect_close(cv::norm(r.calib.T), cv::norm(sim::default_rig().T), "baseline");
+}
+
+// The parameter covariance: symmetric, the free parameters' sigmas small but not zero, the true
+// values within 4 sigma of the estimate; k3 fixed by the camera flags has none.
+TEST(GeneratedCalib, CarriesTheParametersCovariance) {
+  const StereoCalibration truth = sim::default_rig();
+  const auto& v = views();
+  CalibrateOptions o = options();
+  o.camera_flags = cv::CALIB_FIX_K3;
+  const StereoCalibration c = calibrate_stereo(v.left, v.right, {}, {}, o).calib;
+  const int n = parameter_count(c);
+  ASSERT_EQ(n, 24);
+  ASSERT_EQ(c.parameter_covariance.rows, n);
+  ASSERT_EQ(c.parameter_covariance.cols, n);
+  EXPECT_LT(cv::norm(c.parameter_covariance - c.parameter_covariance.t()),
+            1e-9 * cv::norm(c.parameter_covariance));
+  const std::vector<std::string> names = parameter_names(c);
+  const cv::Mat pe = calibration_parameters(c), pt = calibration_parameters(truth);
+  for (int i = 0; i < n; ++i) {
+    const std::string& k = names[static_cast<size_t>(i)];
+    const double sigma = std::sqrt(c.parameter_covariance.at<double>(i, i));
+    if (k == "D1[4]" || k == "D2[4]") {
+      EXPECT_EQ(sigma, 0.0) << k;
+      continue;
+    }
+    EXPECT_GT(sigma, 0.0) << k;
+    if (k[0] == 'f' || k[0] == 'c') EXPECT_LT(sigma, 2.0) << k << " (px)";
+    EXPECT_LT(std::abs(pe.at<double>(i) - pt.at<double>(i)), 4 * sigma) << k;
+  }
 }
 
 TEST(GeneratedCalib, RejectsBadInputWithClearErrors) {

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "calib/calibration_parameters.hpp"
 #include "calib/stereo_calibration.hpp"
 #include "sim/default_rig.hpp"
 
@@ -61,6 +62,42 @@ TEST(CalibrationYaml, CorruptOrIncompleteFilesGiveErrorsNamingFileAndKey) {
     EXPECT_NE(std::string(e.what()).find("'K2'"), std::string::npos) << e.what();
   }
   EXPECT_THROW(load_stereo_calibration(temp("does_not_exist.yaml")), std::runtime_error);
+  std::filesystem::remove(p);
+}
+
+// The parameter covariance is saved and loaded; a file without it (older than the key) loads
+// with none; one whose size does not fit D1 and D2 is an error naming the key.
+TEST(CalibrationYaml, ParameterCovarianceRoundTripsAndIsOptional) {
+  StereoCalibration c = sim::default_rig();
+  const int n = parameter_count(c);
+  cv::Mat S(n, n, CV_64F);
+  cv::randu(S, -1, 1);
+  c.parameter_covariance = S * S.t() * 1e-4;
+  const std::string p = temp("covariance.yaml");
+  save_stereo_calibration(p, c);
+  const StereoCalibration d = load_stereo_calibration(p);
+  ASSERT_EQ(d.parameter_covariance.rows, n);
+  EXPECT_LT(cv::norm(d.parameter_covariance, c.parameter_covariance), 1e-15);
+
+  save_stereo_calibration(p, sim::default_rig());
+  {
+    std::ifstream in(p);
+    const std::string all((std::istreambuf_iterator<char>(in)), {});
+    EXPECT_EQ(all.find("parameter_covariance"), std::string::npos);
+  }
+  const StereoCalibration old = load_stereo_calibration(p);
+  EXPECT_TRUE(old.parameter_covariance.empty());
+  EXPECT_NEAR(old.baseline(), 0.06, 0.001);
+
+  c.parameter_covariance = cv::Mat::eye(n - 1, n - 1, CV_64F);
+  save_stereo_calibration(p, c);
+  try {
+    load_stereo_calibration(p);
+    FAIL() << "a covariance of the wrong size was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("'parameter_covariance'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
+  }
   std::filesystem::remove(p);
 }
 
