@@ -1,5 +1,6 @@
 sg_add_gtest(test_stereo
   SOURCES region_match_test.cpp triangulate_test.cpp epipolar_filter_test.cpp
+    calibration_pose_covariance_test.cpp
   LIBS sg_stereo sg_calib
   LABELS unit)
 
