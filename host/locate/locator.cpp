@@ -9,6 +9,7 @@
 #include <opencv2/flann.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "stereo/calibration_pose_covariance.hpp"
 #include "stereo/epipolar_filter.hpp"
 #include "stereo/rectifier.hpp"
 
@@ -27,6 +28,24 @@ cv::Matx33d skew(const cv::Vec3d& v) {
 cv::Vec3d sqrt_diag(const cv::Matx33d& S) {
   return {std::sqrt(std::max(0.0, S(0, 0))), std::sqrt(std::max(0.0, S(1, 1))),
           std::sqrt(std::max(0.0, S(2, 2)))};
+}
+
+// A (rotation, translation) perturbation covariance expressed in axes rotated by Rc.
+cv::Matx66d rotate_covariance(const cv::Matx66d& C, const cv::Matx33d& Rc) {
+  cv::Matx66d B = cv::Matx66d::zeros();
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) B(i, j) = B(i + 3, j + 3) = Rc(i, j);
+  return B * C * B.t();
+}
+
+// A 3 x 3 grid over the face (the plane z = thickness / 2), in the left camera frame.
+std::vector<cv::Vec3d> face_points(const WorkpieceModel& m, const cv::Affine3d& T_cam_obj) {
+  std::vector<cv::Vec3d> p;
+  for (int i = -1; i <= 1; ++i)
+    for (int j = -1; j <= 1; ++j)
+      p.push_back(T_cam_obj *
+                  cv::Vec3d(0.5 * i * m.face_width, 0.5 * j * m.face_height, m.thickness / 2));
+  return p;
 }
 
 // How far in the pipeline a candidate got before it was turned down (more: farther).
@@ -381,18 +400,24 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv
       in.reprojection_px = pe.reprojection_px;
       in.correlation = left_al.correlation;
       in.plane_rms_m = pe.plane_rms_m;
+      // The image measurements' covariance (rectified frame) turned into the left camera frame,
+      // plus what the calibration's own uncertainty adds (zero for a calibration without one).
+      const cv::Matx33d Rc = s.cam.R1().t();
+      const cv::Matx66d C =
+          rotate_covariance(pe.covariance, Rc) +
+          stereo::calibration_pose_covariance(s.calib, face_points(s.model, in.T_cam_obj));
       cv::Matx33d Sw, Swv, Sv;
       for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) {
-          Sw(i, j) = pe.covariance(i, j);
-          Swv(i, j) = pe.covariance(i, j + 3);
-          Sv(i, j) = pe.covariance(i + 3, j + 3);
+          Sw(i, j) = C(i, j);
+          Swv(i, j) = C(i, j + 3);
+          Sv(i, j) = C(i + 3, j + 3);
         }
       // The origin moves by -[t]x w + v under the perturbation (w, v).
-      const cv::Matx33d A = -skew(pe.T_rect_obj.translation());
+      const cv::Matx33d A = -skew(in.T_cam_obj.translation());
       const cv::Matx33d St = A * Sw * A.t() + A * Swv + Swv.t() * A.t() + Sv;
-      in.sigma_position = sqrt_diag(s.cam.R1().t() * St * s.cam.R1());
-      in.sigma_rotation = sqrt_diag(s.cam.R1().t() * Sw * s.cam.R1());
+      in.sigma_position = sqrt_diag(St);
+      in.sigma_rotation = sqrt_diag(Sw);
       const cv::Point2f c =
           centre ? *centre : cv::Point2f(static_cast<float>(fc.x), static_cast<float>(fc.y));
       in.centre_px = s.rectifier.unrectify_left_points({c})[0];
