@@ -5,9 +5,10 @@ sg_host_library(sg_sim
   ray_cast.cpp
   renderer.cpp
   chessboard_views.cpp
+  calibration_error.cpp
   default_rig.cpp
   sim_stereo_source.cpp)
-target_link_libraries(sg_sim PUBLIC sg_calib ${OpenCV_LIBS})
+target_link_libraries(sg_sim PUBLIC sg_calib sg_stereo ${OpenCV_LIBS})
 # The textures are found relative to the program (share/stereograsp/textures beside bin/): the
 # build tree gets a copy at configure time, `cmake --install` puts them under the prefix.
 include(GNUInstallDirs)
@@ -21,3 +22,8 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/tools/assets/textures
 sg_host_library(sg_sim_locate workpiece_reference.cpp locate_score.cpp demo_cell.cpp
   sim_camera_backend.cpp)
 target_link_libraries(sg_sim_locate PUBLIC sg_sim sg_locate sg_camera PRIVATE sg_geometry)
+
+# What a calibration from generated board views costs against the true rig (docs/calibration.md).
+add_executable(sg-calib-accuracy ${PROJECT_SOURCE_DIR}/tools/calib-accuracy/main.cpp)
+target_link_libraries(sg-calib-accuracy PRIVATE sg_sim sg_stereo CLI11::CLI11)
+sg_warnings(sg-calib-accuracy)

@@ -2,6 +2,7 @@
 // pairs on the same scenes (see README.md). Prints a table, or JSON with --json.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
+#include <opencv2/calib3d.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -16,6 +17,7 @@
 #include "locate/locator.hpp"
 #include "scene_pool.hpp"
 #include "seed_sets.hpp"
+#include "sim/calibration_error.hpp"
 #include "sim/chessboard_views.hpp"
 #include "sim/default_rig.hpp"
 #include "sim/locate_score.hpp"
@@ -55,25 +57,48 @@ Method parse_method(const std::string& s) {
   return {s, *d, *e};
 }
 
-// The calibration the locators use: the true rig, or `stereograsp calibrate`'s code on 12
-// generated chessboard views of it (9 x 6 inner corners, 25 mm).
+// The calibration the locators use: the true rig, or `stereograsp calibrate`'s code on 20
+// generated views of an 11 x 8 inner-corner, 30 mm chessboard at 0.4-1.0 m, tilted up to 45 deg,
+// anywhere in the image (docs/calibration.md), k3 fixed, the intrinsics refined with the pair.
+// Prints on stderr what the generated calibration costs against the true rig at 0.4-1.2 m.
 sg::calib::StereoCalibration locator_calibration(const std::string& which,
                                                  const sg::sim::StereoRenderer& renderer,
                                                  uint64_t seed) {
   if (which == "true") return sg::sim::default_rig();
   if (which != "generated")
     throw std::invalid_argument("--calibration: '" + which + "' is neither true nor generated");
+  sg::sim::BoardSpec board;
+  board.inner_cols = 11;
+  board.inner_rows = 8;
+  board.square_m = 0.03;
+  sg::sim::BoardViewOptions vo;
+  vo.min_distance = 0.4;
+  vo.max_distance = 1.0;
+  vo.max_tilt_deg = 45;
   std::vector<cv::Mat> l, r;
-  for (const auto& v : sg::sim::generate_board_views(renderer, sg::sim::BoardSpec{}, 12, seed)) {
+  for (const auto& v : sg::sim::generate_board_views(renderer, board, 20, seed, vo)) {
     l.push_back(v.left);
     r.push_back(v.right);
   }
   sg::calib::CalibrateOptions o;
-  o.board = sg::calib::Board{sg::calib::BoardKind::chessboard, 9, 6, 0.025, 0.0, ""};
+  o.board = sg::calib::Board{sg::calib::BoardKind::chessboard,
+                             board.inner_cols,
+                             board.inner_rows,
+                             board.square_m,
+                             0.0,
+                             ""};
   o.drop_outliers = true;
+  o.camera_flags = cv::CALIB_FIX_K3;
+  o.refine_intrinsics = true;
   const sg::calib::CalibrationReport rep = sg::calib::calibrate_stereo(l, r, {}, {}, o);
   std::fprintf(stderr, "calibration from %d generated board views: stereo RMS %.3f px\n",
                rep.views_used, rep.calib.rms_stereo);
+  const std::vector<double> depths{0.4, 0.8, 1.2};
+  std::fprintf(stderr, "  %-22s %-36s position RMS at 0.4 / 0.8 / 1.2 m (mm)\n", "against the rig",
+               "estimate - truth");
+  for (const auto& p : sg::sim::calibration_error_parts(rep.calib, renderer.calibration(), depths))
+    std::fprintf(stderr, "  %-22s %-36s %6.3f %6.3f %6.3f\n", p.group.c_str(), p.difference.c_str(),
+                 p.error_m[0] * 1e3, p.error_m[1] * 1e3, p.error_m[2] * 1e3);
   return rep.calib;
 }
 
@@ -266,8 +291,9 @@ int main(int argc, char** argv) {
                 set.c_str(), static_cast<unsigned long long>(seed),
                 static_cast<unsigned long long>(seed + static_cast<uint64_t>(scenes + empty) - 1),
                 pool_name.c_str(), calibration.c_str(), skipped);
-    std::printf("%-12s %-10s %9s %9s %11s %12s %8s %9s %8s  %s\n", "method", "group", "detected",
-                "rate", "pos RMS mm", "rot RMS deg", "false/0", "false/wp", "ms/pair", "not found");
+    std::printf("%-12s %-10s %9s %9s %11s %12s %8s %9s %8s  %-11s  %s\n", "method", "group",
+                "detected", "rate", "pos RMS mm", "rot RMS deg", "false/0", "false/wp", "ms/pair",
+                "err/sigma", "not found");
   }
   for (size_t k = 0; k < ms.size(); ++k)
     for (const std::string& g : groups) {
@@ -303,7 +329,7 @@ int main(int argc, char** argv) {
         std::string why;
         for (const auto& [name, count] : t.reasons)
           why += (why.empty() ? "" : ", ") + name + " " + std::to_string(count);
-        std::printf("%-12s %-10s %4d/%-4d %8.1f%% %11.3f %12.3f %8d %9d %8.1f %5.2f/%-5.2f  %s\n",
+        std::printf("%-12s %-10s %4d/%-4d %8.1f%% %11.3f %12.3f %8d %9d %8.1f  %5.2f/%-5.2f  %s\n",
                     ms[k].name.c_str(), g.c_str(), t.detected, t.workpieces, rate, pos, rot,
                     t.false_in_empty, t.false_in_scenes, per, median(t.pos_ratio),
                     median(t.rot_ratio), why.c_str());
