@@ -110,7 +110,9 @@ TEST(GeneratedCalib, CarriesTheParametersCovariance) {
       continue;
     }
     EXPECT_GT(sigma, 0.0) << k;
-    if (k[0] == 'f' || k[0] == 'c') EXPECT_LT(sigma, 2.0) << k << " (px)";
+    if (k[0] == 'f' || k[0] == 'c') {
+      EXPECT_LT(sigma, 2.0) << k << " (px)";
+    }
     EXPECT_LT(std::abs(pe.at<double>(i) - pt.at<double>(i)), 4 * sigma) << k;
   }
 }
