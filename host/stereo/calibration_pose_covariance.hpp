@@ -1,7 +1,7 @@
 // What the calibration's own uncertainty (StereoCalibration::parameter_covariance) adds to the
 // pose of a rigid body located by triangulation: the body's points seen in both raw images are
 // triangulated again with each parameter moved by its 1-sigma, the rigid motion that best maps
-// the old points onto the new ones is the pose's response (a numerical Jacobian, central
+// the old points onto the new ones is the pose's response (a numerical Jacobian, forward
 // differences), and cov = J Sigma_calib J^T.
 #pragma once
 
