@@ -3,6 +3,11 @@
 // 1: tracking, features only around the instance a first full locate found, as the daemon does).
 // Counters: mean ms per stage (rectify, features, match, homography, stereo, centre, pose, align)
 // and found (0/1).
+//
+// BM_Real_*: issue 15's realistic case (realistic_scene.hpp): a model taught by build_model from a
+// 360 x 240 px photo-like face (thousands of keypoints), a scene on a finely textured table; one
+// thread; arguments (mode, matcher: 0 brute force, 1 LSH). Extra counters: model_kp (model rows),
+// scene_kp (keypoints of the searched, resampled left image) and matches (ratio-test matches).
 #include <benchmark/benchmark.h>
 
 #include <opencv2/core.hpp>
@@ -11,6 +16,7 @@
 #include <memory>
 
 #include "locate/locator.hpp"
+#include "realistic_scene.hpp"
 #include "sim/default_rig.hpp"
 #include "sim/renderer.hpp"
 #include "sim/scene_generator.hpp"
@@ -107,6 +113,80 @@ void modes(benchmark::internal::Benchmark* b) {
     for (int threads : {1, 2}) b->Args({threads, track});
   b->Unit(benchmark::kMillisecond)->UseRealTime();
 }
+
+const sg::bench::RealisticCase& real_case() {
+  static const sg::bench::RealisticCase c;
+  return c;
+}
+
+void real(benchmark::State& state, sg::features::Detector det, sg::features::Descriptor des) {
+  const sg::bench::RealisticCase& c = real_case();
+  cv::setNumThreads(1);
+  sg::locate::LocateOptions opt;
+  opt.threads = 1;
+  opt.lsh_index = state.range(1) == 1;
+  sg::locate::WorkpieceModel model = c.model(det, des);
+  const int model_kp = model.size();
+  sg::locate::Locator loc(std::move(model), c.rig, cv::Affine3d::Identity(), opt);
+  cv::Rect region;
+  const auto first = loc.locate(c.pair.left, c.pair.right);
+  if (state.range(0) == 1 && first.found)
+    region = sg::locate::tracking_region(first.instances.front(), c.pair.left.size());
+  sg::locate::StageTimings sum;
+  int found = 0, scene_kp = 0, matches = 0;
+  for (auto _ : state) {
+    const auto r = loc.locate(c.pair.left, c.pair.right, region);
+    benchmark::DoNotOptimize(r.found);
+    const auto& t = r.timings_ms;
+    sum.rectify += t.rectify;
+    sum.features += t.features;
+    sum.match += t.match;
+    sum.homography += t.homography;
+    sum.stereo += t.stereo;
+    sum.centre += t.centre;
+    sum.pose += t.pose;
+    sum.align += t.align;
+    found = r.found ? 1 : 0;
+    scene_kp = r.features;
+    matches = r.matches;
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["features_ms"] = sum.features / n;
+  state.counters["match_ms"] = sum.match / n;
+  state.counters["homography_ms"] = sum.homography / n;
+  state.counters["stereo_ms"] = sum.stereo / n;
+  state.counters["align_ms"] = sum.align / n;
+  state.counters["rest_ms"] = (sum.rectify + sum.centre + sum.pose) / n;
+  state.counters["found"] = found;
+  state.counters["model_kp"] = model_kp;
+  state.counters["scene_kp"] = scene_kp;
+  state.counters["matches"] = matches;
+}
+
+void BM_Real_SurfFreak(benchmark::State& s) {
+  real(s, sg::features::Detector::surf, sg::features::Descriptor::freak);
+}
+void BM_Real_Orb(benchmark::State& s) {
+  real(s, sg::features::Detector::orb, sg::features::Descriptor::orb);
+}
+void BM_Real_Sift(benchmark::State& s) {
+  real(s, sg::features::Detector::sift, sg::features::Descriptor::sift);
+}
+
+// Whole image and tracking, each matcher (binary descriptors only).
+void real_binary(benchmark::internal::Benchmark* b) {
+  for (int track : {0, 1})
+    for (int matcher : {0, 1}) b->Args({track, matcher});
+  b->Unit(benchmark::kMillisecond)->UseRealTime();
+}
+void real_float(benchmark::internal::Benchmark* b) {
+  for (int track : {0, 1}) b->Args({track, 0});
+  b->Unit(benchmark::kMillisecond)->UseRealTime();
+}
+
+BENCHMARK(BM_Real_SurfFreak)->Apply(real_binary);
+BENCHMARK(BM_Real_Orb)->Apply(real_binary);
+BENCHMARK(BM_Real_Sift)->Apply(real_float);
 
 BENCHMARK(BM_Locate_SurfFreak)->Apply(modes);
 BENCHMARK(BM_Locate_SurfFreakLsh)->Apply(modes);
