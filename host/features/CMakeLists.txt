@@ -9,6 +9,7 @@ sg_host_library(sg_features
   freak_pairs.cpp
   extractor.cpp
   matching.cpp
+  binary_index.cpp
   robust_model.cpp
   evaluation.cpp)
 target_link_libraries(sg_features PUBLIC ${OpenCV_LIBS})

@@ -59,6 +59,8 @@ const std::vector<LocateOptionInfo>& locate_option_table() {
     SG_OPT("region_edge_shift_px", "px", false, 0, 30, o.region.edge_shift, "offset of the four shifted windows of the depth-edge check (0: off)"),
     SG_OPT("region_edge_tolerance_px", "px", false, 0.1, 10, o.region.edge_tolerance, "disparity a shifted window may differ by"),
     SG_OPT("lsh_index", "", true, 0, 1, o.lsh_index, "1: k-NN of binary descriptors from an LSH index (approximate)"),
+    SG_OPT("multi_index_min_rows", "", true, 0, 10000000, o.multi_index_min_rows, "binary models of at least this many rows: k-NN from a multi-index hash (0: never)"),
+    SG_OPT("multi_index_radius", "", true, 0, 2, o.multi_index_radius, "bits a probed bucket of the multi-index hash may differ by"),
     SG_OPT("max_keypoints", "", true, 0, 100000, o.extractor.max_keypoints, "keypoint budget of the scene (0: none)"),
     SG_OPT("hessian_threshold", "", false, 0, 10000, o.extractor.surf.hessian_threshold, "SURF Hessian threshold of the scene"),
   };

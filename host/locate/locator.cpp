@@ -9,6 +9,7 @@
 #include <opencv2/flann.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "features/binary_index.hpp"
 #include "stereo/epipolar_filter.hpp"
 #include "stereo/rectifier.hpp"
 
@@ -71,7 +72,7 @@ struct Locator::Impl {
   features::Extractor extractor;
   stereo::RegionMatchOptions region;
   cv::Mat upsampled;                     // the resampled left image (reused buffer)
-  cv::Ptr<cv::DescriptorMatcher> index;  // LocateOptions::lsh_index
+  cv::Ptr<cv::DescriptorMatcher> index;  // LocateOptions::lsh_index, multi_index_min_rows
 
   Impl(WorkpieceModel m, const calib::StereoCalibration& c, const cv::Affine3d& T, LocateOptions o)
       : model(std::move(m)),
@@ -90,6 +91,9 @@ struct Locator::Impl {
       index = cv::makePtr<cv::FlannBasedMatcher>(cv::makePtr<cv::flann::LshIndexParams>(12, 20, 2));
       index->add(std::vector<cv::Mat>{model.descriptors});
       index->train();
+    } else if (opt.multi_index_min_rows > 0 && model.size() >= opt.multi_index_min_rows &&
+               extractor.norm() == cv::NORM_HAMMING) {
+      index = features::make_binary_index_matcher(model.descriptors, {opt.multi_index_radius});
     }
   }
 };

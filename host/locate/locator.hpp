@@ -51,6 +51,14 @@ struct LocateOptions {
   // constructor (cv::FlannBasedMatcher, 12 tables, 20-bit keys, multi-probe 2) instead of brute
   // force. Approximate: off by default.
   bool lsh_index = false;
+  // Binary descriptors: a model of at least this many rows is searched through a multi-index
+  // hash built once in the constructor (features/binary_index.hpp: 16-bit substrings, buckets
+  // within multi_index_radius bits probed; exact within 32 * (radius + 1) - 1 bits of FREAK's 512)
+  // instead of brute force; 0: never. lsh_index, when set, takes precedence. Approximate like
+  // LSH, so off by default: on the tuning seeds it found the same parts (15/28), but one held-out
+  // scene of tests/locate gave a 7.6 deg pose (BENCHMARKS.md, "Cell: locate").
+  int multi_index_min_rows = 0;
+  int multi_index_radius = 1;
 };
 
 struct Instance {

@@ -2,7 +2,7 @@
 # (next to OpenCV's SIFT), matching, robust models, and the CLI's handling of bad input.
 sg_add_gtest(test_features
   SOURCES surf_steps_test.cpp synthetic_warp_test.cpp oxford_test.cpp matching_test.cpp
-          robust_model_test.cpp evaluation_test.cpp
+          robust_model_test.cpp evaluation_test.cpp binary_index_test.cpp
   LIBS sg_features
   LABELS unit)
 

@@ -6,8 +6,10 @@
 //
 // BM_Real_*: issue 15's realistic case (realistic_scene.hpp): a model taught by build_model from a
 // 360 x 240 px photo-like face (thousands of keypoints), a scene on a finely textured table; one
-// thread; arguments (mode, matcher: 0 brute force, 1 LSH). Extra counters: model_kp (model rows),
-// scene_kp (keypoints of the searched, resampled left image) and matches (ratio-test matches).
+// thread; arguments (mode, matcher, scene keypoint budget): matcher 0 brute force, 1 LSH, 2-4 the
+// multi-index hash (LocateOptions::multi_index_*) with probe radius 0-2. Extra counters: model_kp
+// (model rows), scene_kp (keypoints of the searched, resampled left image) and matches (ratio-test
+// matches).
 #include <benchmark/benchmark.h>
 
 #include <opencv2/core.hpp>
@@ -44,7 +46,7 @@ const Scene& scene() {
 }
 
 void locate(benchmark::State& state, sg::features::Detector det, sg::features::Descriptor des,
-            bool lsh = false) {
+            bool lsh = false, bool multi_index = false) {
   const Scene& s = scene();
   const int threads = static_cast<int>(state.range(0));
   cv::setNumThreads(threads);
@@ -54,6 +56,7 @@ void locate(benchmark::State& state, sg::features::Detector det, sg::features::D
   sg::locate::LocateOptions opt;
   opt.threads = threads;
   opt.lsh_index = lsh;
+  opt.multi_index_min_rows = multi_index ? 1 : 0;
   sg::locate::Locator loc(sg::sim::build_sim_model(s.tex, s.part, spec), s.rig,
                           cv::Affine3d::Identity(), opt);
   cv::Rect region;
@@ -97,6 +100,10 @@ void BM_Locate_SurfFreak(benchmark::State& s) {
 void BM_Locate_SurfFreakLsh(benchmark::State& s) {
   locate(s, sg::features::Detector::surf, sg::features::Descriptor::freak, true);
 }
+// ... and from the multi-index hash (LocateOptions::multi_index_min_rows 1).
+void BM_Locate_SurfFreakMih(benchmark::State& s) {
+  locate(s, sg::features::Detector::surf, sg::features::Descriptor::freak, false, true);
+}
 void BM_Locate_OrbLsh(benchmark::State& s) {
   locate(s, sg::features::Detector::orb, sg::features::Descriptor::orb, true);
 }
@@ -125,6 +132,11 @@ void real(benchmark::State& state, sg::features::Detector det, sg::features::Des
   sg::locate::LocateOptions opt;
   opt.threads = 1;
   opt.lsh_index = state.range(1) == 1;
+  if (state.range(1) >= 2) {
+    opt.multi_index_min_rows = 1;
+    opt.multi_index_radius = static_cast<int>(state.range(1) - 2);
+  }
+  opt.extractor.max_keypoints = static_cast<int>(state.range(2));
   sg::locate::WorkpieceModel model = c.model(det, des);
   const int model_kp = model.size();
   sg::locate::Locator loc(std::move(model), c.rig, cv::Affine3d::Identity(), opt);
@@ -173,14 +185,16 @@ void BM_Real_Sift(benchmark::State& s) {
   real(s, sg::features::Detector::sift, sg::features::Descriptor::sift);
 }
 
-// Whole image and tracking, each matcher (binary descriptors only).
+// Whole image and tracking, each matcher (binary descriptors only), no budget and 2000.
 void real_binary(benchmark::internal::Benchmark* b) {
-  for (int track : {0, 1})
-    for (int matcher : {0, 1}) b->Args({track, matcher});
+  for (int track : {0, 1}) {
+    for (int matcher : {0, 1, 2, 3, 4}) b->Args({track, matcher, 0});
+    for (int matcher : {0, 3}) b->Args({track, matcher, 2000});
+  }
   b->Unit(benchmark::kMillisecond)->UseRealTime();
 }
 void real_float(benchmark::internal::Benchmark* b) {
-  for (int track : {0, 1}) b->Args({track, 0});
+  for (int track : {0, 1}) b->Args({track, 0, 0});
   b->Unit(benchmark::kMillisecond)->UseRealTime();
 }
 
@@ -190,6 +204,7 @@ BENCHMARK(BM_Real_Sift)->Apply(real_float);
 
 BENCHMARK(BM_Locate_SurfFreak)->Apply(modes);
 BENCHMARK(BM_Locate_SurfFreakLsh)->Apply(modes);
+BENCHMARK(BM_Locate_SurfFreakMih)->Apply(modes);
 BENCHMARK(BM_Locate_Orb)->Apply(modes);
 BENCHMARK(BM_Locate_OrbLsh)->Apply(modes);
 BENCHMARK(BM_Locate_Sift)->Apply(modes);
