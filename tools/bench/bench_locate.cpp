@@ -198,6 +198,37 @@ void real_float(benchmark::internal::Benchmark* b) {
   b->Unit(benchmark::kMillisecond)->UseRealTime();
 }
 
+// The first locate after construction (what a daemon's first pair pays), the Locator built
+// outside the timing; compare with BM_Real_SurfFreak/0/0/0 (the steady state).
+void BM_Real_FirstLocate(benchmark::State& state) {
+  const sg::bench::RealisticCase& c = real_case();
+  cv::setNumThreads(1);
+  const sg::locate::WorkpieceModel model =
+      c.model(sg::features::Detector::surf, sg::features::Descriptor::freak);
+  sg::locate::StageTimings sum;
+  double construct_ms = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    const auto t0 = cv::getTickCount();
+    sg::locate::Locator loc(model, c.rig);
+    construct_ms += 1e3 * static_cast<double>(cv::getTickCount() - t0) / cv::getTickFrequency();
+    state.ResumeTiming();
+    const auto r = loc.locate(c.pair.left, c.pair.right);
+    benchmark::DoNotOptimize(r.found);
+    sum.features += r.timings_ms.features;
+    sum.match += r.timings_ms.match;
+    sum.rectify += r.timings_ms.rectify;
+    sum.align += r.timings_ms.align;
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["construct_ms"] = construct_ms / n;
+  state.counters["rectify_ms"] = sum.rectify / n;
+  state.counters["features_ms"] = sum.features / n;
+  state.counters["match_ms"] = sum.match / n;
+  state.counters["align_ms"] = sum.align / n;
+}
+
+BENCHMARK(BM_Real_FirstLocate)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 BENCHMARK(BM_Real_SurfFreak)->Apply(real_binary);
 BENCHMARK(BM_Real_Orb)->Apply(real_binary);
 BENCHMARK(BM_Real_Sift)->Apply(real_float);
