@@ -163,6 +163,18 @@ cv::Mat Extractor::describe(std::vector<cv::KeyPoint>& keypoints) {
   return impl_->describe(keypoints);
 }
 
+void Extractor::reserve(cv::Size image) {
+  if (image.width <= 0 || image.height <= 0) return;
+  if (impl_->detector == Detector::surf) impl_->surf.reserve(image);
+  // Blobs of every scale, so that every stage (detection, orientation, description) runs.
+  cv::Mat texture(image, CV_8UC1);
+  cv::RNG rng(1);
+  rng.fill(texture, cv::RNG::UNIFORM, 0, 256);
+  cv::GaussianBlur(texture, texture, {0, 0}, 2.0);
+  cv::normalize(texture, texture, 0, 255, cv::NORM_MINMAX);
+  extract(texture);
+}
+
 Features Extractor::extract(const cv::Mat& image, ExtractTimings* timings) {
   Features f;
   int64_t t0 = cv::getTickCount();

@@ -67,6 +67,11 @@ class Extractor {
   // that OpenCV's descriptors cannot describe (near the border); ours drop none.
   Features extract(const cv::Mat& image, ExtractTimings* timings = nullptr);
 
+  // One-time set-up for images up to `image`: allocates the detector's buffers and lets OpenCV
+  // initialise what it does on a first call (one extraction on a synthetic textured image of that
+  // size), so that the first real extract() costs what every later one does.
+  void reserve(cv::Size image);
+
   // The two stages alone (describe() uses the image passed to the last detect()).
   std::vector<cv::KeyPoint> detect(const cv::Mat& image);
   cv::Mat describe(std::vector<cv::KeyPoint>& keypoints);

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "features/integral_image.hpp"
+#include "features/reusable_buffer.hpp"
 #include "features/surf.hpp"
 
 namespace sg::features {
@@ -140,6 +141,7 @@ void SurfDetector::detect(const cv::Mat& gray, std::vector<cv::KeyPoint>& keypoi
                                 std::to_string(min_side) + " px the filters need");
   const int octaves = std::clamp(options_.octaves, 1, 6);
   const int step0 = std::max(1, options_.initial_step);
+  sum_ = reuse(sum_storage_, gray.rows + 1, gray.cols + 1, CV_32S);
   integral_image(gray, sum_);
   layers_.resize(static_cast<size_t>(octaves) * kLayersPerOctave);
   for (int o = 0; o < octaves; ++o) {
@@ -159,6 +161,11 @@ void SurfDetector::detect(const cv::Mat& gray, std::vector<cv::KeyPoint>& keypoi
     }
   }
   select_keypoints(keypoints, max_keypoints, gray.size());
+}
+
+void SurfDetector::reserve(cv::Size image) {
+  std::vector<cv::KeyPoint> none;
+  detect(cv::Mat::zeros(image, CV_8UC1), none);
 }
 
 }  // namespace sg::features

@@ -1,4 +1,5 @@
 #include "features/hessian.hpp"
+#include "features/reusable_buffer.hpp"
 
 #include <opencv2/core/hal/intrin.hpp>
 
@@ -147,8 +148,8 @@ void hessian_layer(const cv::Mat& sum, int filter_size, int step, ResponseLayer&
   out.filter_size = filter_size;
   out.step = step;
   const FilterGeometry g(filter_size);
-  out.det.create(srows, scols, CV_32F);
-  out.laplacian.create(srows, scols, CV_8U);
+  out.det = reuse(out.det_storage, srows, scols, CV_32F);
+  out.laplacian = reuse(out.laplacian_storage, srows, scols, CV_8U);
   out.det.setTo(0);
   out.laplacian.setTo(0);
   // A sample at pixel p is valid when p - b >= 0 and p + b + 1 <= size.

@@ -17,6 +17,7 @@ struct ResponseLayer {
   cv::Rect valid;       // samples (columns x, rows y) whose filter fits inside the image
   cv::Mat det;          // CV_32F, ceil(rows/step) x ceil(cols/step): det(H) normalised by L^4
   cv::Mat laplacian;    // CV_8U, 1 where Dxx + Dyy >= 0 (bright-on-dark blob sign), else 0
+  cv::Mat det_storage, laplacian_storage;  // det and laplacian are views of these (reuse())
 };
 
 // Filter size of layer `layer` (0..) of octave `octave` (0..): 3 * (2^(octave+1) * (layer+1) + 1),

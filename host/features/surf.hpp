@@ -58,7 +58,8 @@ bool refine_extremum(const ResponseLayer& below, const ResponseLayer& mid,
 void select_keypoints(std::vector<cv::KeyPoint>& keypoints, int max_keypoints, cv::Size image);
 
 // The Fast-Hessian detector with its reusable buffers (integral image, response layers).
-// Not thread-safe: use one per thread. detect() allocates only when the image size grows.
+// Not thread-safe: use one per thread. detect() allocates only when the image grows beyond every
+// earlier one (or the size given to reserve()).
 class SurfDetector {
  public:
   explicit SurfDetector(const SurfOptions& options = {}) : options_(options) {}
@@ -68,10 +69,12 @@ class SurfDetector {
   // an empty, non-grey or too small image. The integral image stays available in integral().
   void detect(const cv::Mat& gray, std::vector<cv::KeyPoint>& keypoints, int max_keypoints = 0);
   const cv::Mat& integral() const { return sum_; }
+  // Allocates the buffers for images up to `image` (a detect() on a blank image of that size).
+  void reserve(cv::Size image);
 
  private:
   SurfOptions options_;
-  cv::Mat sum_;
+  cv::Mat sum_, sum_storage_;  // sum_: a view of sum_storage_
   std::vector<ResponseLayer> layers_;
   std::vector<ScaleSpaceExtremum> extrema_;
 };

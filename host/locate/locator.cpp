@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "features/binary_index.hpp"
+#include "features/reusable_buffer.hpp"
 #include "stereo/epipolar_filter.hpp"
 #include "stereo/rectifier.hpp"
 
@@ -71,7 +72,8 @@ struct Locator::Impl {
   stereo::Rectifier rectifier;
   features::Extractor extractor;
   stereo::RegionMatchOptions region;
-  cv::Mat upsampled;                     // the resampled left image (reused buffer)
+  cv::Mat upsampled;                     // the resampled left image: a view of ...
+  cv::Mat upsampled_storage;             // ... this (features::reuse), kept between calls
   cv::Ptr<cv::DescriptorMatcher> index;  // LocateOptions::lsh_index, multi_index_min_rows
 
   Impl(WorkpieceModel m, const calib::StereoCalibration& c, const cv::Affine3d& T, LocateOptions o)
@@ -87,6 +89,18 @@ struct Locator::Impl {
     region = opt.region;
     region.min_disparity = std::max(1.0, lim.min_disparity);
     region.max_disparity = lim.max_disparity;
+    // One-time set-up here, not in the first locate(): the resampled image's buffer and the
+    // extractor's, at the whole image's size (the largest locate() extracts from).
+    const cv::Size full = c.image_size;
+    const double k = opt.upsample;
+    cv::Size extracted = full;
+    if (k > 1.0) {
+      upsampled = features::reuse(upsampled_storage, cv::saturate_cast<int>(full.height * k),
+                                  cv::saturate_cast<int>(full.width * k), CV_8UC1);
+      cv::resize(cv::Mat::zeros(full, CV_8UC1), upsampled, {}, k, k, cv::INTER_LINEAR);
+      extracted = upsampled.size();
+    }
+    extractor.reserve(extracted);
     if (opt.lsh_index && extractor.norm() == cv::NORM_HAMMING) {
       index = cv::makePtr<cv::FlannBasedMatcher>(cv::makePtr<cv::flann::LshIndexParams>(12, 20, 2));
       index->add(std::vector<cv::Mat>{model.descriptors});
@@ -191,6 +205,9 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv
   // the finer texture (seen: 73 % -> 98 % of the parts found at 1.5x, BENCHMARKS.md).
   const double k = o.upsample;
   if (k > 1.0) {
+    // The destination already has the size resize() gives for factor k, so it writes in place.
+    s.upsampled = features::reuse(s.upsampled_storage, cv::saturate_cast<int>(area.height * k),
+                                  cv::saturate_cast<int>(area.width * k), CV_8UC1);
     cv::resize(left_rect(area), s.upsampled, {}, k, k, cv::INTER_LINEAR);
     f = s.extractor.extract(s.upsampled);
   } else {

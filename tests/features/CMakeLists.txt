@@ -3,6 +3,7 @@
 sg_add_gtest(test_features
   SOURCES surf_steps_test.cpp synthetic_warp_test.cpp oxford_test.cpp matching_test.cpp
           robust_model_test.cpp evaluation_test.cpp binary_index_test.cpp
+          reusable_buffer_test.cpp
   LIBS sg_features
   LABELS unit)
 
