@@ -3,6 +3,13 @@
 // 1: tracking, features only around the instance a first full locate found, as the daemon does).
 // Counters: mean ms per stage (rectify, features, match, homography, stereo, centre, pose, align)
 // and found (0/1).
+//
+// BM_Real_*: issue 15's realistic case (realistic_scene.hpp): a model taught by build_model from a
+// 360 x 240 px photo-like face (thousands of keypoints), a scene on a finely textured table; one
+// thread; arguments (mode, matcher, scene keypoint budget): matcher 0 brute force, 1 LSH, 2-4 the
+// multi-index hash (LocateOptions::multi_index_*) with probe radius 0-2. Extra counters: model_kp
+// (model rows), scene_kp (keypoints of the searched, resampled left image) and matches (ratio-test
+// matches).
 #include <benchmark/benchmark.h>
 
 #include <opencv2/core.hpp>
@@ -11,6 +18,7 @@
 #include <memory>
 
 #include "locate/locator.hpp"
+#include "realistic_scene.hpp"
 #include "sim/default_rig.hpp"
 #include "sim/renderer.hpp"
 #include "sim/scene_generator.hpp"
@@ -38,7 +46,7 @@ const Scene& scene() {
 }
 
 void locate(benchmark::State& state, sg::features::Detector det, sg::features::Descriptor des,
-            bool lsh = false) {
+            bool lsh = false, bool multi_index = false) {
   const Scene& s = scene();
   const int threads = static_cast<int>(state.range(0));
   cv::setNumThreads(threads);
@@ -48,6 +56,7 @@ void locate(benchmark::State& state, sg::features::Detector det, sg::features::D
   sg::locate::LocateOptions opt;
   opt.threads = threads;
   opt.lsh_index = lsh;
+  opt.multi_index_min_rows = multi_index ? 1 : 0;
   sg::locate::Locator loc(sg::sim::build_sim_model(s.tex, s.part, spec), s.rig,
                           cv::Affine3d::Identity(), opt);
   cv::Rect region;
@@ -91,6 +100,10 @@ void BM_Locate_SurfFreak(benchmark::State& s) {
 void BM_Locate_SurfFreakLsh(benchmark::State& s) {
   locate(s, sg::features::Detector::surf, sg::features::Descriptor::freak, true);
 }
+// ... and from the multi-index hash (LocateOptions::multi_index_min_rows 1).
+void BM_Locate_SurfFreakMih(benchmark::State& s) {
+  locate(s, sg::features::Detector::surf, sg::features::Descriptor::freak, false, true);
+}
 void BM_Locate_OrbLsh(benchmark::State& s) {
   locate(s, sg::features::Detector::orb, sg::features::Descriptor::orb, true);
 }
@@ -108,8 +121,121 @@ void modes(benchmark::internal::Benchmark* b) {
   b->Unit(benchmark::kMillisecond)->UseRealTime();
 }
 
+const sg::bench::RealisticCase& real_case() {
+  static const sg::bench::RealisticCase c;
+  return c;
+}
+
+void real(benchmark::State& state, sg::features::Detector det, sg::features::Descriptor des) {
+  const sg::bench::RealisticCase& c = real_case();
+  cv::setNumThreads(1);
+  sg::locate::LocateOptions opt;
+  opt.threads = 1;
+  opt.lsh_index = state.range(1) == 1;
+  if (state.range(1) >= 2) {
+    opt.multi_index_min_rows = 1;
+    opt.multi_index_radius = static_cast<int>(state.range(1) - 2);
+  }
+  opt.extractor.max_keypoints = static_cast<int>(state.range(2));
+  sg::locate::WorkpieceModel model = c.model(det, des);
+  const int model_kp = model.size();
+  sg::locate::Locator loc(std::move(model), c.rig, cv::Affine3d::Identity(), opt);
+  cv::Rect region;
+  const auto first = loc.locate(c.pair.left, c.pair.right);
+  if (state.range(0) == 1 && first.found)
+    region = sg::locate::tracking_region(first.instances.front(), c.pair.left.size());
+  sg::locate::StageTimings sum;
+  int found = 0, scene_kp = 0, matches = 0;
+  for (auto _ : state) {
+    const auto r = loc.locate(c.pair.left, c.pair.right, region);
+    benchmark::DoNotOptimize(r.found);
+    const auto& t = r.timings_ms;
+    sum.rectify += t.rectify;
+    sum.features += t.features;
+    sum.match += t.match;
+    sum.homography += t.homography;
+    sum.stereo += t.stereo;
+    sum.centre += t.centre;
+    sum.pose += t.pose;
+    sum.align += t.align;
+    found = r.found ? 1 : 0;
+    scene_kp = r.features;
+    matches = r.matches;
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["features_ms"] = sum.features / n;
+  state.counters["match_ms"] = sum.match / n;
+  state.counters["homography_ms"] = sum.homography / n;
+  state.counters["stereo_ms"] = sum.stereo / n;
+  state.counters["align_ms"] = sum.align / n;
+  state.counters["rest_ms"] = (sum.rectify + sum.centre + sum.pose) / n;
+  state.counters["found"] = found;
+  state.counters["model_kp"] = model_kp;
+  state.counters["scene_kp"] = scene_kp;
+  state.counters["matches"] = matches;
+}
+
+void BM_Real_SurfFreak(benchmark::State& s) {
+  real(s, sg::features::Detector::surf, sg::features::Descriptor::freak);
+}
+void BM_Real_Orb(benchmark::State& s) {
+  real(s, sg::features::Detector::orb, sg::features::Descriptor::orb);
+}
+void BM_Real_Sift(benchmark::State& s) {
+  real(s, sg::features::Detector::sift, sg::features::Descriptor::sift);
+}
+
+// Whole image and tracking, each matcher (binary descriptors only), no budget and 2000.
+void real_binary(benchmark::internal::Benchmark* b) {
+  for (int track : {0, 1}) {
+    for (int matcher : {0, 1, 2, 3, 4}) b->Args({track, matcher, 0});
+    for (int matcher : {0, 3}) b->Args({track, matcher, 2000});
+  }
+  b->Unit(benchmark::kMillisecond)->UseRealTime();
+}
+void real_float(benchmark::internal::Benchmark* b) {
+  for (int track : {0, 1}) b->Args({track, 0, 0});
+  b->Unit(benchmark::kMillisecond)->UseRealTime();
+}
+
+// The first locate after construction (what a daemon's first pair pays), the Locator built
+// outside the timing; compare with BM_Real_SurfFreak/0/0/0 (the steady state).
+void BM_Real_FirstLocate(benchmark::State& state) {
+  const sg::bench::RealisticCase& c = real_case();
+  cv::setNumThreads(1);
+  const sg::locate::WorkpieceModel model =
+      c.model(sg::features::Detector::surf, sg::features::Descriptor::freak);
+  sg::locate::StageTimings sum;
+  double construct_ms = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    const auto t0 = cv::getTickCount();
+    sg::locate::Locator loc(model, c.rig);
+    construct_ms += 1e3 * static_cast<double>(cv::getTickCount() - t0) / cv::getTickFrequency();
+    state.ResumeTiming();
+    const auto r = loc.locate(c.pair.left, c.pair.right);
+    benchmark::DoNotOptimize(r.found);
+    sum.features += r.timings_ms.features;
+    sum.match += r.timings_ms.match;
+    sum.rectify += r.timings_ms.rectify;
+    sum.align += r.timings_ms.align;
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["construct_ms"] = construct_ms / n;
+  state.counters["rectify_ms"] = sum.rectify / n;
+  state.counters["features_ms"] = sum.features / n;
+  state.counters["match_ms"] = sum.match / n;
+  state.counters["align_ms"] = sum.align / n;
+}
+
+BENCHMARK(BM_Real_FirstLocate)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK(BM_Real_SurfFreak)->Apply(real_binary);
+BENCHMARK(BM_Real_Orb)->Apply(real_binary);
+BENCHMARK(BM_Real_Sift)->Apply(real_float);
+
 BENCHMARK(BM_Locate_SurfFreak)->Apply(modes);
 BENCHMARK(BM_Locate_SurfFreakLsh)->Apply(modes);
+BENCHMARK(BM_Locate_SurfFreakMih)->Apply(modes);
 BENCHMARK(BM_Locate_Orb)->Apply(modes);
 BENCHMARK(BM_Locate_OrbLsh)->Apply(modes);
 BENCHMARK(BM_Locate_Sift)->Apply(modes);
