@@ -21,3 +21,8 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/tools/assets/textures
 sg_host_library(sg_sim_locate workpiece_reference.cpp locate_score.cpp demo_cell.cpp
   sim_camera_backend.cpp)
 target_link_libraries(sg_sim_locate PUBLIC sg_sim sg_locate sg_camera PRIVATE sg_geometry)
+
+# The generator of the procedural textures in tools/assets/textures (run by hand, output committed).
+add_executable(sg-texture-gen ${PROJECT_SOURCE_DIR}/tools/texture-gen/main.cpp)
+target_link_libraries(sg-texture-gen PRIVATE ${OpenCV_LIBS} CLI11::CLI11)
+sg_warnings(sg-texture-gen)

@@ -84,14 +84,16 @@ SimScene generate_scene(const calib::StereoCalibration& calib, const TextureSet&
   s.T_cam_table = cv::Affine3d(R_ct, cv::Vec3d(0, 0, d0));
   s.table_size = {1.4, 1.0};
 
-  std::vector<std::string> names = textures.names();
+  const std::vector<std::string> surfaces =
+      opt.surface_textures.empty() ? textures.names() : opt.surface_textures;
+  for (const auto& nm : surfaces) textures.require(nm);
   std::vector<std::string> free_names;
-  for (const auto& nm : names) {
+  for (const auto& nm : surfaces) {
     bool used = false;
     for (const auto& w : opt.workpieces) used = used || w.texture == nm;
     if (!used) free_names.push_back(nm);
   }
-  if (free_names.empty()) free_names = names;
+  if (free_names.empty()) free_names = surfaces;
   auto pick = [&](const std::vector<std::string>& v) {
     return v[static_cast<size_t>(rnd.integer(0, static_cast<int>(v.size()) - 1))];
   };
@@ -114,7 +116,7 @@ SimScene generate_scene(const calib::StereoCalibration& calib, const TextureSet&
     const double a = rnd.uni(opt.min_size, opt.max_size), b = rnd.uni(opt.min_size, opt.max_size);
     w.size = w.shape == Shape::box ? cv::Vec3d(a, b, rnd.uni(opt.min_size, opt.max_size * 0.7))
                                    : cv::Vec3d(a, a, rnd.uni(opt.min_size, opt.max_size));
-    w.texture = pick(names);
+    w.texture = pick(surfaces);
     work.push_back(w);
   }
 

@@ -28,6 +28,11 @@ struct SceneOptions {
   double min_table_distance = 0.58, max_table_distance = 0.72;  // where the optical axis meets it
   double noise_sigma = 1.5;                                     // grey levels
   double blur_sigma = 0.5;                                      // px
+  // Textures the table, the background and the clutter are drawn from (those a workpiece wears
+  // left out when others remain). The default, the six photographs the set first had, keeps the
+  // scenes of a seed as they were when textures are added; empty: every texture of the set.
+  std::vector<std::string> surface_textures{"baboon", "building", "butterfly",
+                                            "fruits", "home",     "starry_night"};
 };
 
 // Places the table and the objects for the rig `calib` (visibility is checked in both cameras).

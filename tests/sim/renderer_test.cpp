@@ -17,6 +17,7 @@
 #include "sim/renderer.hpp"
 #include "sim/scene_generator.hpp"
 #include "sim/textures.hpp"
+#include "test_data.hpp"
 
 namespace sg::sim {
 
@@ -143,6 +144,29 @@ TEST(Textures, UnknownTextureNameIsAnErrorThatNamesItAndTheFolder) {
   EXPECT_THROW(r.render(s), std::invalid_argument);
 }
 
+// The face textures a real cell sees: photographs, a printed label with text and low-contrast
+// wood and cardboard; every file small (the install carries them all).
+TEST(Textures, SetHoldsPhotosPrintAndLowContrastSurfaces) {
+  namespace fs = std::filesystem;
+  const TextureSet tex(sg::test::source_path("tools/assets/textures").string());
+  EXPECT_GE(tex.names().size(), 8u);
+  auto grey_std = [&](const std::string& name) {
+    cv::Mat g;
+    cv::cvtColor(tex.levels(name)[0], g, cv::COLOR_BGR2GRAY);
+    cv::Scalar mean, sd;
+    cv::meanStdDev(g, mean, sd);
+    return sd[0] * 255;
+  };
+  for (const std::string n : {"wood", "cardboard"}) {
+    EXPECT_GT(grey_std(n), 2.0) << n;   // some structure,
+    EXPECT_LT(grey_std(n), 15.0) << n;  // but low contrast
+  }
+  EXPECT_GT(grey_std("label"), 40.0);  // black print on white
+  for (const std::string n : {"box", "graffiti"}) EXPECT_TRUE(tex.has(n)) << n;
+  for (const auto& e : fs::directory_iterator(tex.folder()))
+    EXPECT_LT(fs::file_size(e.path()), 100u * 1024u) << e.path();
+}
+
 // The program finds its textures relative to itself (share/stereograsp/textures beside bin/), as
 // an installed one does, not through a source path compiled in.
 TEST(Textures, DefaultFolderIsBesideTheProgram) {
@@ -151,7 +175,7 @@ TEST(Textures, DefaultFolderIsBesideTheProgram) {
   const fs::path exe = fs::read_symlink("/proc/self/exe");
   EXPECT_EQ(fs::path(default_texture_dir()),
             exe.parent_path().parent_path() / "share/stereograsp/textures");
-  EXPECT_GE(TextureSet().names().size(), 6u);
+  EXPECT_GE(TextureSet().names().size(), 8u);
 }
 
 }  // namespace sg::sim

@@ -2,8 +2,11 @@
 
 #include <opencv2/core.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "sim/default_rig.hpp"
 #include "sim/ray_cast.hpp"
@@ -47,6 +50,35 @@ TEST(SceneGenerator, IsDeterministicFromTheSeedAndMeetsTheRanges) {
   const SimScene c = generate_scene(rig, tex, o, 1), d = generate_scene(rig, tex, o, 2);
   EXPECT_GT(cv::norm(c.objects[0].T_cam_obj.translation() - d.objects[0].T_cam_obj.translation()),
             1e-3);
+}
+
+// The table, background and clutter of a scene come from the six photographs the set first had
+// unless asked otherwise, so adding textures leaves the scenes of a seed as they were; with an
+// empty list they come from every texture, the newer ones included.
+TEST(SceneGenerator, SurfaceTexturesDefaultToTheFirstSixPhotos) {
+  const auto rig = default_rig();
+  const TextureSet tex;
+  const std::vector<std::string> six{"baboon", "building", "butterfly",
+                                     "fruits", "home",     "starry_night"};
+  auto in_six = [&](const std::string& n) {
+    return std::find(six.begin(), six.end(), n) != six.end();
+  };
+  SceneOptions all;
+  all.surface_textures.clear();
+  int newer = 0;
+  for (uint64_t seed = 1; seed <= 24; ++seed) {
+    const SimScene a = generate_scene(rig, tex, SceneOptions{}, seed);
+    EXPECT_TRUE(in_six(a.table_texture)) << seed << " " << a.table_texture;
+    EXPECT_TRUE(in_six(a.background_texture)) << seed << " " << a.background_texture;
+    for (const auto& o : a.objects) EXPECT_TRUE(in_six(o.texture)) << seed << " " << o.texture;
+    const SimScene b = generate_scene(rig, tex, all, seed);
+    newer += !in_six(b.table_texture);
+    for (const auto& o : b.objects) newer += !in_six(o.texture);
+  }
+  EXPECT_GT(newer, 0);
+  SceneOptions typo;
+  typo.surface_textures = {"wood_typo"};
+  EXPECT_THROW(generate_scene(rig, tex, typo, 1), std::invalid_argument);
 }
 
 TEST(SceneGenerator, RenderingIsDeterministic) {

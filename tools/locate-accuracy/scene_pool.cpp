@@ -17,7 +17,10 @@ PoolScene draw_scene(Pool pool, uint64_t seed, bool lookalike, double min_distan
     // Its own generator: the scene generator's draws stay those of the seed.
     std::mt19937_64 g(seed ^ 0x5eedf00dull);
     auto uni = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(g); };
-    p.part.texture = textures[static_cast<size_t>(g() % textures.size())];
+    // Consecutive seeds cycle through the textures: every texture in any textures.size() scenes.
+    p.part.texture = textures[static_cast<size_t>(seed % textures.size())];
+    (void)g();  // (the draw the texture once took: the other draws stay those of the seed)
+    p.options.surface_textures.clear();  // table, background and clutter: every texture
     const double a = uni(0.040, 0.150), b = uni(0.040, std::min(0.150, a * 1.6));
     p.part.size = cv::Vec3d(std::max(a, b), std::min(a, b), uni(0.02, 0.05));
     p.distance = uni(min_distance, max_distance);

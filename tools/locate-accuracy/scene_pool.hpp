@@ -1,7 +1,8 @@
 // The scenes of the locate accuracy benchmark. `classic`: the fixed part (90 x 60 mm, baboon) at
 // the given distances, the generator's defaults (the pool of the figures before issue 15).
-// `varied`: per scene, drawn from its seed: the face texture (every texture of the set), face
-// sides 40-150 mm, the part's distance within the given range, table tilt 30-70 deg, noise
+// `varied`: per scene, drawn from its seed: the face texture (consecutive seeds cycle through
+// every texture of the set; table, background and clutter from all of them too), face sides
+// 40-150 mm, the part's distance within the given range, table tilt 30-70 deg, noise
 // 0.5-3 grey levels, blur 0.3-1.2 px, clutter allowed in front of the part in 1 scene of 4; every
 // `two_every`-th scene holds a look-alike (a second box with the same face).
 #pragma once
