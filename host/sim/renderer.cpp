@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace sg::sim {
 namespace {
@@ -56,6 +57,41 @@ Prepared prepare(const cv::Affine3d& T_left_cam, const cv::Affine3d& T_cam_obj_l
 
 double lambert(const Lighting& l, const cv::Vec3d& n_cam, const cv::Vec3d& light_dir_cam) {
   return l.ambient + l.diffuse * std::max(0.0, -n_cam.dot(light_dir_cam));
+}
+
+// Ambient plus, when lit, Lambert's diffuse term (the point in shadow: ambient only).
+double diffuse_shade(const Lighting& l, const cv::Vec3d& n_cam, const cv::Vec3d& light_dir_cam,
+                     bool lit) {
+  return lit ? lambert(l, n_cam, light_dir_cam) : l.ambient;
+}
+
+// Blinn-Phong highlight at a lit point with outward normal n seen along the unit ray d.
+double highlight(const Lighting& l, const cv::Vec3d& n, const cv::Vec3d& light_dir_cam,
+                 const cv::Vec3d& d) {
+  const cv::Vec3d to_light = -light_dir_cam;
+  if (l.specular <= 0 || n.dot(to_light) <= 0) return 0;
+  const cv::Vec3d h = cv::normalize(to_light - d);
+  return l.specular * std::pow(std::max(0.0, n.dot(h)), l.shininess);
+}
+
+// Whether the ray from camera-frame point p towards the light (-light_dir_cam) meets any of
+// `prims` but `self` (the objects are convex: their own faces turned away are Lambert's job).
+bool in_shadow(const std::vector<Prepared>& prims, const Prepared* self, const cv::Vec3d& p,
+               const cv::Vec3d& light_dir_cam) {
+  const cv::Vec3d to_light = -light_dir_cam;
+  for (const auto& q : prims) {
+    if (&q == self) continue;
+    const cv::Vec3d c = q.centre - p;
+    const double tc = c.dot(to_light);
+    if (tc + q.radius <= 0 || c.dot(c) - tc * tc > q.radius * q.radius) continue;
+    const cv::Vec3d o = q.R_oc * (-c), od = q.R_oc * to_light;
+    PrimitiveHit h;
+    const bool hit = q.obj->shape == Shape::box
+                         ? hit_box(o, od, q.obj->size * 0.5, h)
+                         : hit_cylinder(o, od, 0.5 * q.obj->size[0], 0.5 * q.obj->size[2], h);
+    if (hit) return true;
+  }
+  return false;
 }
 
 }  // namespace
@@ -135,7 +171,12 @@ cv::Mat StereoRenderer::render_view(const Camera& cam, const SimScene& scene,
       const double off_u = 97.0 * best.face, off_v = 61.0 * best.face;
       const cv::Vec3f c =
           tex.sample(o.texture, best.u / o.texel_m + off_u, best.v / o.texel_m + off_v, fp);
-      return c * static_cast<float>(lambert(scene.light, n, light));
+      if (!scene.light.shadows && scene.light.specular <= 0)
+        return c * static_cast<float>(lambert(scene.light, n, light));
+      const bool lit = !scene.light.shadows || !in_shadow(prims, who, best.t * d, light);
+      const float spec = lit ? static_cast<float>(highlight(scene.light, n, light, d)) : 0.0f;
+      return c * static_cast<float>(diffuse_shade(scene.light, n, light, lit)) +
+             cv::Vec3f(spec, spec, spec);
     }
     // Table plane (z = 0 of the table frame), seen from above.
     const cv::Vec3d td = table.R_oc * d;
@@ -150,7 +191,9 @@ cv::Mat StereoRenderer::render_view(const Camera& cam, const SimScene& scene,
         cv::Vec3f c =
             tex.sample(scene.table_texture, x / scene.table_texel_m, y / scene.table_texel_m, fp);
         if (board) c = c * 0.35f + cv::Vec3f(0.35f, 0.35f, 0.35f);
-        return c * static_cast<float>(lambert(scene.light, n, light));
+        if (!scene.light.shadows) return c * static_cast<float>(lambert(scene.light, n, light));
+        const bool lit = !in_shadow(prims, nullptr, t * d, light);
+        return c * static_cast<float>(diffuse_shade(scene.light, n, light, lit));
       }
     }
     // Background: a distant wall.

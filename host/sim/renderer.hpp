@@ -2,7 +2,10 @@
 // inverse of OpenCV's projection with lens distortion (cv::undistortPoints, iterated to 1e-12),
 // so a scene point X renders where cv::projectPoints(X, K, D) puts it: ground truth is exact.
 // Shading is Lambertian (view independent, so both cameras see the same brightness up to their
-// gains), textures are mip-mapped; blur and Gaussian noise are applied last.
+// gains), with, when the scene's Lighting asks for them, shadows cast by the objects (a shadow
+// ray towards the light from every lit point) and a Blinn-Phong highlight on the objects (view
+// dependent: the two cameras see it in different places). Textures are mip-mapped; blur and
+// Gaussian noise are applied last.
 #pragma once
 
 #include <opencv2/core.hpp>

@@ -31,11 +31,18 @@ struct SimObject {
   bool workpiece = false;            // true for the parts to grasp, false for clutter
 };
 
+// One directional light plus ambient. Diffuse light is Lambertian; with `shadows` the objects
+// block it (a surface point whose ray towards the light meets another object gets ambient
+// only); `specular` > 0 adds a white Blinn-Phong highlight on the objects (not the table),
+// specular * max(0, n.h)^shininess, seen differently by the two cameras.
 struct Lighting {
   cv::Vec3d direction{0.3, 1.0, 0.4};  // direction the light travels, camera frame (normalised)
   double ambient = 0.45;               // 0..1
   double diffuse = 0.65;               // 0..1
   double gain_left = 1.0, gain_right = 1.0;  // exposure of each camera
+  bool shadows = false;                      // objects cast shadows
+  double specular = 0.0;                     // highlight strength (0..1), 0 = none
+  double shininess = 40.0;                   // Blinn-Phong exponent
 };
 
 struct SimScene {

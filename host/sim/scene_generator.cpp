@@ -188,6 +188,11 @@ SimScene generate_scene(const calib::StereoCalibration& calib, const TextureSet&
     o.texel_m = rnd.uni(0.0004, 0.001);
     place(o, false);  // clutter that does not fit is left out
   }
+  s.light.shadows = opt.cast_shadows;
+  if (opt.max_specular > 0) {
+    s.light.specular = rnd.uni(opt.min_specular, opt.max_specular);
+    s.light.shininess = rnd.uni(opt.min_shininess, opt.max_shininess);
+  }
   return s;
 }
 

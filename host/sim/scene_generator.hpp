@@ -33,6 +33,12 @@ struct SceneOptions {
   // scenes of a seed as they were when textures are added; empty: every texture of the set.
   std::vector<std::string> surface_textures{"baboon", "building", "butterfly",
                                             "fruits", "home",     "starry_night"};
+  // Shadows cast by the objects and the objects' highlight (Lighting::shadows, ::specular,
+  // ::shininess). Off by default; when on, their draws come after everything else, so a seed's
+  // layout is the same with them or without.
+  bool cast_shadows = false;
+  double min_specular = 0, max_specular = 0;      // highlight strength range
+  double min_shininess = 40, max_shininess = 40;  // Blinn-Phong exponent range
 };
 
 // Places the table and the objects for the rig `calib` (visibility is checked in both cameras).

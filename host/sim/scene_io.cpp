@@ -39,6 +39,8 @@ void save_ground_truth(const std::string& path, const SimScene& s,
   fs << "light_direction" << cv::Mat(s.light.direction);
   fs << "light_ambient" << s.light.ambient << "light_diffuse" << s.light.diffuse;
   fs << "gain_left" << s.light.gain_left << "gain_right" << s.light.gain_right;
+  fs << "light_shadows" << static_cast<int>(s.light.shadows) << "light_specular" << s.light.specular
+     << "light_shininess" << s.light.shininess;
   fs << "noise_sigma" << s.noise_sigma << "blur_sigma" << s.blur_sigma;
   fs << "objects"
      << "[";
@@ -75,6 +77,10 @@ SimScene load_ground_truth(const std::string& path) {
   s.light.diffuse = fs["light_diffuse"];
   s.light.gain_left = fs["gain_left"];
   s.light.gain_right = fs["gain_right"];
+  // Absent in files written before shadows and highlights: none.
+  if (!fs["light_shadows"].empty()) s.light.shadows = static_cast<int>(fs["light_shadows"]) != 0;
+  if (!fs["light_specular"].empty()) s.light.specular = fs["light_specular"];
+  if (!fs["light_shininess"].empty()) s.light.shininess = fs["light_shininess"];
   s.noise_sigma = fs["noise_sigma"];
   s.blur_sigma = fs["blur_sigma"];
   for (const auto& n : fs["objects"]) {

@@ -108,7 +108,11 @@ TEST(RayCast, HitsTheWorkpieceAtItsCentreRay) {
 TEST(GroundTruth, RoundTripsThroughYaml) {
   const auto rig = default_rig();
   const TextureSet tex;
-  const SimScene s = generate_scene(rig, tex, SceneOptions{}, 4);
+  SceneOptions o;
+  o.cast_shadows = true;
+  o.min_specular = 0.1;
+  o.max_specular = 0.4;
+  const SimScene s = generate_scene(rig, tex, o, 4);
   const auto path = (std::filesystem::temp_directory_path() / "sg_sim_truth_test.yaml").string();
   save_ground_truth(path, s, rig);
   const SimScene t = load_ground_truth(path);
@@ -121,6 +125,10 @@ TEST(GroundTruth, RoundTripsThroughYaml) {
         cv::norm(cv::Mat(t.objects[i].T_cam_obj.matrix), cv::Mat(s.objects[i].T_cam_obj.matrix)),
         1e-12);
   }
+  EXPECT_TRUE(t.light.shadows);
+  EXPECT_GE(s.light.specular, 0.1);
+  EXPECT_DOUBLE_EQ(t.light.specular, s.light.specular);
+  EXPECT_DOUBLE_EQ(t.light.shininess, s.light.shininess);
   EXPECT_LT(cv::norm(c.K1, rig.K1), 1e-12);
   EXPECT_LT(cv::norm(c.T, rig.T), 1e-15);
   std::filesystem::remove(path);

@@ -35,6 +35,12 @@ PoolScene draw_scene(Pool pool, uint64_t seed, bool lookalike, double min_distan
     p.options.noise_sigma = uni(0.5, 3.0);
     p.options.blur_sigma = uni(0.3, 1.2);
     p.options.occlude_workpieces = uni(0, 1) < 0.25;
+    // Drawn last, so the draws above stay those they were before shadows and highlights came.
+    p.options.cast_shadows = uni(0, 1) < 0.8;
+    const double spec = uni(0, 1) < 0.7 ? uni(0.1, 0.5) : 0.0;
+    p.options.min_specular = p.options.max_specular = spec;
+    p.options.min_shininess = 10;
+    p.options.max_shininess = 80;
     p.group = p.distance <= 0.8 && p.part.size[1] >= 0.060 ? "near" : "far_small";
   }
   p.options.workpieces = {p.part};

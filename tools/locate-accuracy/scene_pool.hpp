@@ -3,7 +3,9 @@
 // `varied`: per scene, drawn from its seed: the face texture (consecutive seeds cycle through
 // every texture of the set; table, background and clutter from all of them too), face sides
 // 40-150 mm, the part's distance within the given range, table tilt 30-70 deg, noise
-// 0.5-3 grey levels, blur 0.3-1.2 px, clutter allowed in front of the part in 1 scene of 4; every
+// 0.5-3 grey levels, blur 0.3-1.2 px, clutter allowed in front of the part in 1 scene of 4,
+// shadows cast by the objects in 4 of 5, a highlight (Blinn-Phong, strength 0.1-0.5, exponent
+// 10-80) on the objects in 7 of 10; every
 // `two_every`-th scene holds a look-alike (a second box with the same face).
 #pragma once
 
