@@ -74,7 +74,7 @@ cv::Mat wood(uint64_t seed) {
 }
 
 // Cardboard: kraft brown, faint corrugation stripes, short fibres, darker flecks and a faded
-// stamp (arrows and a line of text); about 12 grey levels of contrast.
+// stamp (arrows, a recycling mark and a few words); about 14 grey levels of contrast.
 cv::Mat cardboard(uint64_t seed) {
   cv::RNG rng(seed);
   const cv::Size size(kLongSide, 288);
@@ -103,6 +103,11 @@ cv::Mat cardboard(uint64_t seed) {
   cv::putText(field, "HANDLE WITH CARE", {168, 232}, cv::FONT_HERSHEY_SIMPLEX, 0.6, ink, 2,
               cv::LINE_AA);
   cv::putText(field, "14 kg  42x30", {190, 262}, cv::FONT_HERSHEY_SIMPLEX, 0.55, ink, 1,
+              cv::LINE_AA);
+  cv::putText(field, "FRAGILE", {160, 110}, cv::FONT_HERSHEY_DUPLEX, 1.1, ink, 2, cv::LINE_AA);
+  cv::circle(field, {330, 40}, 22, ink, 3, cv::LINE_AA);
+  cv::putText(field, "21 PAP", {300, 82}, cv::FONT_HERSHEY_SIMPLEX, 0.45, ink, 1, cv::LINE_AA);
+  cv::putText(field, "THIS SIDE UP", {20, 180}, cv::FONT_HERSHEY_SIMPLEX, 0.5, ink, 1,
               cv::LINE_AA);
   cv::GaussianBlur(field, field, {0, 0}, 0.8);
   return tint(field, cv::Scalar(105, 150, 190), 12);
