@@ -1,16 +1,20 @@
 // `stereograsp model create`: a workpiece model from reference views of its face.
 //
 //   stereograsp model create --out part.yaml --width 90mm --height 60mm [--thickness 35mm]
-//       [--crop x,y,w,h | --mask MASK.png] [--detector surf --descriptor freak]
+//       [--crop x,y,w,h | --mask MASK.png | --corners x,y,x,y,x,y,x,y]
+//       [--detector surf --descriptor freak]
 //       [--grasp-xyz 0,0,0 (m)] [--grasp-rpy 180,0,0 (deg)] REF.png [REF2.png ...] [--json]
 //   stereograsp model create --sim-part [--texture baboon] --out part.yaml   (simulator's part)
 //
+// --corners: the face photographed at an angle; its corners (top-left, top-right, bottom-right,
+// bottom-left, px) in every image, rectified onto the face's size (locate::rectified_view).
 // Sizes take a unit (m, mm). JSON: {"out", "keypoints", "views", "detector", "descriptor"}.
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include <nlohmann/json.hpp>
 
+#include <array>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -18,6 +22,7 @@
 
 #include "command.hpp"
 #include "length_arg.hpp"
+#include "locate/face_rectify.hpp"
 #include "locate/workpiece_model.hpp"
 #include "sim/workpiece_reference.hpp"
 
@@ -25,8 +30,8 @@ namespace {
 
 struct ModelArgs {
   std::vector<std::string> images;
-  std::string out, mask, crop, width, height, thickness = "0m", detector = "surf",
-                                              descriptor = "freak", texture = "baboon";
+  std::string out, mask, crop, corners, width, height, thickness = "0m", detector = "surf",
+                                                       descriptor = "freak", texture = "baboon";
   std::string grasp_xyz = "0,0,0", grasp_rpy = "0,0,0";
   bool sim_part = false, json = false;
 };
@@ -86,6 +91,14 @@ void run(const ModelArgs& a) {
       spec.detector = *det;
       spec.descriptor = *des;
       spec.T_obj_grasp = grasp;
+      if (!a.corners.empty() && (!a.crop.empty() || !a.mask.empty()))
+        throw sg::cli::Failure("--corners rectifies the face: give it without --crop or --mask", 2);
+      std::array<cv::Point2f, 4> quad;
+      if (!a.corners.empty()) {
+        const auto c = numbers(a.corners, 8, "corners");
+        for (size_t i = 0; i < 4; ++i)
+          quad[i] = cv::Point2f(static_cast<float>(c[2 * i]), static_cast<float>(c[2 * i + 1]));
+      }
       std::vector<sg::locate::ReferenceView> views;
       cv::Mat mask;
       if (!a.mask.empty()) {
@@ -96,6 +109,13 @@ void run(const ModelArgs& a) {
         sg::locate::ReferenceView v;
         v.image = cv::imread(p, cv::IMREAD_COLOR);
         if (v.image.empty()) throw sg::cli::Failure("cannot read image " + p, 2);
+        if (!a.corners.empty()) {
+          try {
+            v = sg::locate::rectified_view(v.image, quad, spec.face_width, spec.face_height);
+          } catch (const std::invalid_argument& e) {
+            throw sg::cli::Failure(p + ": " + e.what(), 2);
+          }
+        }
         if (!a.crop.empty()) {
           const auto c = numbers(a.crop, 4, "crop");
           v.crop = cv::Rect(static_cast<int>(c[0]), static_cast<int>(c[1]), static_cast<int>(c[2]),
@@ -135,7 +155,8 @@ void add_model(CLI::App& app) {
   m->require_subcommand(1);
   auto args = std::make_shared<ModelArgs>();
   auto* c = m->add_subcommand("create", "build a workpiece model from reference views of its face");
-  c->add_option("images", args->images, "fronto-parallel reference images of the face");
+  c->add_option("images", args->images,
+                "reference images of the face (fronto-parallel, or at an angle with --corners)");
   c->add_option("-o,--out", args->out, "model YAML to write")->required();
   c->add_option("--width", args->width,
                 "face width along the image columns with its unit (mm, cm or m), e.g. 90mm");
@@ -147,6 +168,9 @@ void add_model(CLI::App& app) {
       "at its middle");
   c->add_option("--crop", args->crop, "x,y,w,h of the face in every image (px)");
   c->add_option("--mask", args->mask, "8-bit mask image (non-zero = face)");
+  c->add_option("--corners", args->corners,
+                "x,y of the face's top-left, top-right, bottom-right, bottom-left corners in every "
+                "image (px): the face photographed at an angle, rectified onto its size");
   c->add_option("--detector", args->detector, "surf, sift, orb, brisk, akaze");
   c->add_option("--descriptor", args->descriptor, "freak, surf, sift, orb, brisk, akaze");
   c->add_option("--grasp-xyz", args->grasp_xyz, "grasp origin in the object frame (m)");

@@ -18,7 +18,8 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/tools/assets/textures
 # The simulator as the test bench of locate: workpiece models from the simulator's own render of
 # a part's face, scoring of locate results against a scene's ground truth, the demo cell and the
 # `sim` camera backend. Production libraries never link it; the CLI and the tests do.
-sg_host_library(sg_sim_locate workpiece_reference.cpp locate_score.cpp demo_cell.cpp
+sg_host_library(sg_sim_locate workpiece_reference.cpp workpiece_photo.cpp locate_score.cpp
+  demo_cell.cpp
   sim_camera_backend.cpp)
 target_link_libraries(sg_sim_locate PUBLIC sg_sim sg_locate sg_camera PRIVATE sg_geometry)
 

@@ -21,9 +21,13 @@
 #include "calib/hand_eye_file.hpp"
 #include "calib/handeye.hpp"
 #include "geometry/rotation.hpp"
+#include "locate/face_rectify.hpp"
+#include "locate/workpiece_model.hpp"
 #include "sim/default_rig.hpp"
 #include "sim/renderer.hpp"
 #include "sim/scene_generator.hpp"
+#include "sim/workpiece_photo.hpp"
+#include "sim/workpiece_reference.hpp"
 #include "test_data.hpp"
 
 namespace {
@@ -207,6 +211,46 @@ TEST_F(LocateCli, BadFilesGiveOneClearLine) {
                        path("left.png"));
   EXPECT_NE(bad.status, 0);
   EXPECT_NE(bad.out.find("width"), std::string::npos) << bad.out;
+}
+
+// A photo of the face taken at an angle, its corners given: the model `model create --corners`
+// writes is the one locate::rectified_view + build_model make in process; bad corners are one
+// clear line and a non-zero exit.
+TEST_F(LocateCli, ModelCreateFromCornersOfAPhoto) {
+  const auto rig = sg::sim::default_rig();
+  auto tex = std::make_shared<const sg::sim::TextureSet>();
+  const sg::sim::WorkpieceSpec part{sg::sim::Shape::box, {0.09, 0.06, 0.03}, "box"};
+  const sg::sim::SimScene scene = sg::sim::generate_scene(rig, *tex, {}, 31);
+  const sg::sim::FacePhoto photo = sg::sim::photograph_face(tex, part, scene, 31);
+  ASSERT_TRUE(cv::imwrite(path("photo.png"), photo.image));
+  std::string corners;
+  for (const auto& c : photo.corners) {
+    if (!corners.empty()) corners += ',';
+    corners += std::to_string(c.x);
+    corners += ',';
+    corners += std::to_string(c.y);
+  }
+  const auto m = run("model create -o " + path("photo_model.yaml") +
+                         " --width 90mm --height 60mm --thickness 30mm --corners " + corners + " " +
+                         path("photo.png") + " --json",
+                     false);
+  ASSERT_EQ(m.status, 0) << m.out;
+  sg::locate::ModelSpec spec = sg::sim::sim_model_spec(part);
+  const auto same = sg::locate::build_model(
+      {sg::locate::rectified_view(cv::imread(path("photo.png")), photo.corners, 0.09, 0.06)}, spec);
+  const int keypoints = nlohmann::json::parse(m.out)["keypoints"].get<int>();
+  EXPECT_GT(keypoints, 30);
+  EXPECT_NEAR(keypoints, same.size(), 2);  // corners printed with 6 decimals
+  const auto bad =
+      run("model create -o " + path("x.yaml") +
+          " --width 90mm --height 60mm --corners 10,10,10,400,600,400,600,10 " + path("photo.png"));
+  EXPECT_NE(bad.status, 0);
+  EXPECT_NE(bad.out.find("not a convex quad"), std::string::npos) << bad.out;
+  EXPECT_LT(std::count(bad.out.begin(), bad.out.end(), '\n'), 2) << bad.out;
+  const auto both = run("model create -o " + path("x.yaml") + " --width 90mm --height 60mm " +
+                        "--crop 0,0,50,50 --corners " + corners + " " + path("photo.png"));
+  EXPECT_NE(both.status, 0);
+  EXPECT_NE(both.out.find("without --crop"), std::string::npos) << both.out;
 }
 
 }  // namespace

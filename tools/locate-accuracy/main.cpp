@@ -21,6 +21,7 @@
 #include "sim/locate_score.hpp"
 #include "sim/renderer.hpp"
 #include "sim/scene_generator.hpp"
+#include "sim/workpiece_photo.hpp"
 #include "sim/workpiece_reference.hpp"
 
 namespace {
@@ -84,7 +85,7 @@ int main(int argc, char** argv) {
   int scenes = 50, empty = 20, supersample = 2, every_pair = 5;
   uint64_t seed = 0;
   double zmin = 0.5, zmax = 0.8;
-  std::string set = "tuning", pool_name = "classic", calibration = "true";
+  std::string set = "tuning", pool_name = "classic", calibration = "true", model_source;
   std::string methods = "surf_freak,orb,sift";
   bool json = false, verbose = false;
   sg::locate::LocateOptions lo;
@@ -96,6 +97,10 @@ int main(int argc, char** argv) {
   app.add_option("--calibration", calibration,
                  "the locators' calibration: true (the rig) or generated (calibrated on board "
                  "views)");
+  app.add_option("--model", model_source,
+                 "the model: photo (the part photographed at 20-35 deg under the scene's light, "
+                 "rectified from its corners; default with the varied pool) or texture (the "
+                 "renderer's fronto-parallel view; default with the classic pool)");
   app.add_option("--two-every", every_pair, "every N-th scene holds two instances (0: never)");
   app.add_option("--supersample", supersample, "renderer rays per pixel side");
   app.add_option("--min-distance", zmin, "camera to workpiece (m)");
@@ -132,6 +137,12 @@ int main(int argc, char** argv) {
   }
   const sg::tools::Pool pool =
       pool_name == "varied" ? sg::tools::Pool::varied : sg::tools::Pool::classic;
+  if (model_source.empty()) model_source = pool == sg::tools::Pool::varied ? "photo" : "texture";
+  if (model_source != "photo" && model_source != "texture") {
+    std::fprintf(stderr, "--model: '%s' is neither photo nor texture\n", model_source.c_str());
+    return 2;
+  }
+  const bool photo_model = model_source == "photo";
   try {
     const uint64_t n = static_cast<uint64_t>(std::max(1, scenes + empty));
     if (!seed) seed = sg::tools::seed_set_first(set);
@@ -160,12 +171,16 @@ int main(int argc, char** argv) {
   auto tex = std::make_shared<const sg::sim::TextureSet>();
   const sg::sim::StereoRenderer renderer(truth, tex);
   const sg::calib::StereoCalibration rig = locator_calibration(calibration, renderer, seed);
-  // One locator per method and part (texture and size), made when first needed.
+  // One locator per method and part (texture and size), made when first needed; with photo
+  // models one per method and scene (the part is photographed under that scene's light).
   std::map<std::string, std::unique_ptr<sg::locate::Locator>> locators;
-  auto locator = [&](size_t k, const sg::sim::WorkpieceSpec& part) -> sg::locate::Locator& {
-    char key[160];
-    std::snprintf(key, sizeof key, "%zu %s %.4f %.4f %.4f", k, part.texture.c_str(), part.size[0],
-                  part.size[1], part.size[2]);
+  std::map<uint64_t, sg::locate::ReferenceView> photos;  // one photo per scene, for every method
+  auto locator = [&](size_t k, const sg::sim::WorkpieceSpec& part,
+                     const sg::sim::SimScene& scene) -> sg::locate::Locator& {
+    char key[200];
+    std::snprintf(key, sizeof key, "%zu %s %.4f %.4f %.4f %llu", k, part.texture.c_str(),
+                  part.size[0], part.size[1], part.size[2],
+                  photo_model ? static_cast<unsigned long long>(scene.seed) : 0ull);
     auto& slot = locators[key];
     if (!slot) {
       sg::locate::ModelSpec spec = sg::sim::sim_model_spec(part);
@@ -178,8 +193,15 @@ int main(int argc, char** argv) {
       const double px_per_m = std::max(1500.0, model_min_px / part.size[1]);
       sg::locate::WorkpieceModel model;
       try {
-        model = sg::sim::build_sim_model(tex, part, spec, px_per_m);
+        if (photo_model) {
+          if (!photos.count(scene.seed))
+            photos[scene.seed] = sg::sim::photo_reference_view(tex, part, scene, scene.seed);
+          model = sg::locate::build_model({photos.at(scene.seed)}, spec);
+        } else {
+          model = sg::sim::build_sim_model(tex, part, spec, px_per_m);
+        }
       } catch (const std::invalid_argument&) {
+        if (photo_model) throw;  // a photo has the resolution it has
         model = sg::sim::build_sim_model(tex, part, spec, 2 * px_per_m);
       }
       slot = std::make_unique<sg::locate::Locator>(std::move(model), rig, cv::Affine3d::Identity(),
@@ -207,7 +229,7 @@ int main(int argc, char** argv) {
     for (size_t k = 0; k < ms.size(); ++k) {
       sg::locate::Locator* loc = nullptr;
       try {
-        loc = &locator(k, ps.part);
+        loc = &locator(k, ps.part, scene);
       } catch (const std::invalid_argument& e) {
         std::fprintf(stderr, "scene %llu %s: no model (%s)\n", static_cast<unsigned long long>(s),
                      ms[k].name.c_str(), e.what());
@@ -262,10 +284,12 @@ int main(int argc, char** argv) {
   }
   nlohmann::json out = nlohmann::json::array();
   if (!json) {
-    std::printf("set %s, seeds %llu-%llu, pool %s, calibration %s, %d scenes skipped (no place)\n",
-                set.c_str(), static_cast<unsigned long long>(seed),
-                static_cast<unsigned long long>(seed + static_cast<uint64_t>(scenes + empty) - 1),
-                pool_name.c_str(), calibration.c_str(), skipped);
+    std::printf(
+        "set %s, seeds %llu-%llu, pool %s, calibration %s, model %s, %d scenes skipped (no "
+        "place)\n",
+        set.c_str(), static_cast<unsigned long long>(seed),
+        static_cast<unsigned long long>(seed + static_cast<uint64_t>(scenes + empty) - 1),
+        pool_name.c_str(), calibration.c_str(), model_source.c_str(), skipped);
     std::printf("%-12s %-10s %9s %9s %11s %12s %8s %9s %8s  %s\n", "method", "group", "detected",
                 "rate", "pos RMS mm", "rot RMS deg", "false/0", "false/wp", "ms/pair", "not found");
   }
@@ -284,6 +308,7 @@ int main(int argc, char** argv) {
                        {"first_seed", seed},
                        {"pool", pool_name},
                        {"calibration", calibration},
+                       {"model", model_source},
                        {"scenes", t.scenes},
                        {"empty_scenes", t.empty_scenes},
                        {"workpieces", t.workpieces},
