@@ -236,7 +236,18 @@ int main(int argc, char** argv) {
         ++tally[k]["no_model"].scenes;
         continue;
       }
-      const sg::locate::LocateResult r = loc->locate(pair.left, pair.right);
+      // A locate that throws is a miss counted as `exception` (and said on stderr), not the end
+      // of the run.
+      sg::locate::LocateResult r;
+      std::string why_not = "exception";
+      try {
+        r = loc->locate(pair.left, pair.right);
+        why_not = sg::locate::to_string(r.reason);
+      } catch (const std::exception& e) {
+        r = sg::locate::LocateResult{};
+        std::fprintf(stderr, "scene %llu %s: locate threw: %s\n",
+                     static_cast<unsigned long long>(s), ms[k].name.c_str(), e.what());
+      }
       const sg::sim::SceneScore sc = sg::sim::score_scene(r, scene);
       for (const std::string& g : {std::string("all"), ps.group}) {
         Tally& t = tally[k][g];
@@ -248,7 +259,7 @@ int main(int argc, char** argv) {
           ++t.scenes;
           t.false_in_scenes += sc.false_detections;
         }
-        if (!r.found) ++t.reasons[sg::locate::to_string(r.reason)];
+        if (!r.found) ++t.reasons[why_not];
         t.workpieces += sc.workpieces;
         t.detected += sc.detected;
         for (const auto& e : sc.errors) {
@@ -271,7 +282,7 @@ int main(int argc, char** argv) {
         for (const auto& e : sc.errors)
           std::fprintf(stderr, "  [%.2f mm %.3f deg]", e.position_m * 1e3,
                        e.rotation_rad * 180 / CV_PI);
-        if (!r.found) std::fprintf(stderr, "  reason %s", sg::locate::to_string(r.reason));
+        if (!r.found) std::fprintf(stderr, "  reason %s", why_not.c_str());
         for (const auto& in : r.instances)
           std::fprintf(stderr, "  sigma %.2f mm %.3f deg lr %.2f px %s",
                        cv::norm(in.sigma_position) * 1e3, cv::norm(in.sigma_rotation) * 180 / CV_PI,
