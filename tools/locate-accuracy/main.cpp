@@ -87,7 +87,7 @@ int main(int argc, char** argv) {
   double zmin = 0.5, zmax = 0.8;
   std::string set = "tuning", pool_name = "classic", calibration = "true", model_source;
   std::string methods = "surf_freak,orb,sift";
-  bool json = false, verbose = false;
+  bool json = false, verbose = false, plain_light = false;
   sg::locate::LocateOptions lo;
   app.add_option("--scenes", scenes, "scenes with the workpiece");
   app.add_option("--empty", empty, "scenes without it (false detections)");
@@ -128,6 +128,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> kv_options;
   app.add_option("--option", kv_options,
                  "KEY=VALUE, any locate option by its cell.yaml key (SI, lengths in metres)");
+  app.add_flag("--plain-light", plain_light,
+               "varied pool without shadows and highlight (to see what they cost)");
   app.add_flag("--json", json, "JSON output");
   app.add_flag("--verbose", verbose, "one line per scene on stderr");
   CLI11_PARSE(app, argc, argv);
@@ -218,6 +220,10 @@ int main(int argc, char** argv) {
     const bool two = !is_empty && every_pair > 0 && i % every_pair == every_pair - 1;
     sg::tools::PoolScene ps = sg::tools::draw_scene(pool, s, two, zmin, zmax, tex->names());
     if (is_empty) ps.options.workpieces.clear();
+    if (plain_light) {
+      ps.options.cast_shadows = false;
+      ps.options.min_specular = ps.options.max_specular = 0;
+    }
     sg::sim::SimScene scene;
     try {
       scene = sg::sim::generate_scene(truth, *tex, ps.options, s);
