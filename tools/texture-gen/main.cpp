@@ -74,7 +74,8 @@ cv::Mat wood(uint64_t seed) {
 }
 
 // Cardboard: kraft brown, faint corrugation stripes, short fibres, darker flecks and a faded
-// stamp (arrows, a recycling mark and a few words); about 14 grey levels of contrast.
+// print (arrows, a recycling mark and a few words): the surface about 12 grey levels of
+// contrast, the print about 40 below it.
 cv::Mat cardboard(uint64_t seed) {
   cv::RNG rng(seed);
   const cv::Size size(kLongSide, 288);
@@ -94,7 +95,7 @@ cv::Mat cardboard(uint64_t seed) {
   for (int i = 0; i < 40; ++i)
     cv::circle(field, {rng.uniform(0, size.width), rng.uniform(0, size.height)}, rng.uniform(1, 3),
                -1.5, cv::FILLED, cv::LINE_AA);
-  const cv::Scalar ink(-2.2);
+  const cv::Scalar ink(-4.0);
   for (int i = 0; i < 2; ++i) {
     const int x = 40 + 60 * i;
     cv::arrowedLine(field, {x, 120}, {x, 50}, ink, 4, cv::LINE_AA, 0, 0.35);
@@ -107,8 +108,7 @@ cv::Mat cardboard(uint64_t seed) {
   cv::putText(field, "FRAGILE", {160, 110}, cv::FONT_HERSHEY_DUPLEX, 1.1, ink, 2, cv::LINE_AA);
   cv::circle(field, {330, 40}, 22, ink, 3, cv::LINE_AA);
   cv::putText(field, "21 PAP", {300, 82}, cv::FONT_HERSHEY_SIMPLEX, 0.45, ink, 1, cv::LINE_AA);
-  cv::putText(field, "THIS SIDE UP", {20, 180}, cv::FONT_HERSHEY_SIMPLEX, 0.5, ink, 1,
-              cv::LINE_AA);
+  cv::putText(field, "THIS SIDE UP", {20, 180}, cv::FONT_HERSHEY_SIMPLEX, 0.5, ink, 1, cv::LINE_AA);
   cv::GaussianBlur(field, field, {0, 0}, 0.8);
   return tint(field, cv::Scalar(105, 150, 190), 12);
 }
