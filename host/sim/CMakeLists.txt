@@ -19,7 +19,8 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/tools/assets/textures
 # The simulator as the test bench of locate: workpiece models from the simulator's own render of
 # a part's face, scoring of locate results against a scene's ground truth, the demo cell and the
 # `sim` camera backend. Production libraries never link it; the CLI and the tests do.
-sg_host_library(sg_sim_locate workpiece_reference.cpp locate_score.cpp demo_cell.cpp
+sg_host_library(sg_sim_locate workpiece_reference.cpp workpiece_photo.cpp locate_score.cpp
+  demo_cell.cpp
   sim_camera_backend.cpp)
 target_link_libraries(sg_sim_locate PUBLIC sg_sim sg_locate sg_camera PRIVATE sg_geometry)
 
@@ -27,3 +28,8 @@ target_link_libraries(sg_sim_locate PUBLIC sg_sim sg_locate sg_camera PRIVATE sg
 add_executable(sg-calib-accuracy ${PROJECT_SOURCE_DIR}/tools/calib-accuracy/main.cpp)
 target_link_libraries(sg-calib-accuracy PRIVATE sg_sim sg_stereo CLI11::CLI11)
 sg_warnings(sg-calib-accuracy)
+
+# The generator of the procedural textures in tools/assets/textures (run by hand, output committed).
+add_executable(sg-texture-gen ${PROJECT_SOURCE_DIR}/tools/texture-gen/main.cpp)
+target_link_libraries(sg-texture-gen PRIVATE ${OpenCV_LIBS} CLI11::CLI11)
+sg_warnings(sg-texture-gen)

@@ -2,8 +2,11 @@
 
 #include <opencv2/core.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "sim/default_rig.hpp"
 #include "sim/ray_cast.hpp"
@@ -49,6 +52,35 @@ TEST(SceneGenerator, IsDeterministicFromTheSeedAndMeetsTheRanges) {
             1e-3);
 }
 
+// The table, background and clutter of a scene come from the six photographs the set first had
+// unless asked otherwise, so adding textures leaves the scenes of a seed as they were; with an
+// empty list they come from every texture, the newer ones included.
+TEST(SceneGenerator, SurfaceTexturesDefaultToTheFirstSixPhotos) {
+  const auto rig = default_rig();
+  const TextureSet tex;
+  const std::vector<std::string> six{"baboon", "building", "butterfly",
+                                     "fruits", "home",     "starry_night"};
+  auto in_six = [&](const std::string& n) {
+    return std::find(six.begin(), six.end(), n) != six.end();
+  };
+  SceneOptions all;
+  all.surface_textures.clear();
+  int newer = 0;
+  for (uint64_t seed = 1; seed <= 24; ++seed) {
+    const SimScene a = generate_scene(rig, tex, SceneOptions{}, seed);
+    EXPECT_TRUE(in_six(a.table_texture)) << seed << " " << a.table_texture;
+    EXPECT_TRUE(in_six(a.background_texture)) << seed << " " << a.background_texture;
+    for (const auto& o : a.objects) EXPECT_TRUE(in_six(o.texture)) << seed << " " << o.texture;
+    const SimScene b = generate_scene(rig, tex, all, seed);
+    newer += !in_six(b.table_texture);
+    for (const auto& o : b.objects) newer += !in_six(o.texture);
+  }
+  EXPECT_GT(newer, 0);
+  SceneOptions typo;
+  typo.surface_textures = {"wood_typo"};
+  EXPECT_THROW(generate_scene(rig, tex, typo, 1), std::invalid_argument);
+}
+
 TEST(SceneGenerator, RenderingIsDeterministic) {
   const auto rig = default_rig();
   auto tex = std::make_shared<const TextureSet>();
@@ -76,7 +108,11 @@ TEST(RayCast, HitsTheWorkpieceAtItsCentreRay) {
 TEST(GroundTruth, RoundTripsThroughYaml) {
   const auto rig = default_rig();
   const TextureSet tex;
-  const SimScene s = generate_scene(rig, tex, SceneOptions{}, 4);
+  SceneOptions o;
+  o.cast_shadows = true;
+  o.min_specular = 0.1;
+  o.max_specular = 0.4;
+  const SimScene s = generate_scene(rig, tex, o, 4);
   const auto path = (std::filesystem::temp_directory_path() / "sg_sim_truth_test.yaml").string();
   save_ground_truth(path, s, rig);
   const SimScene t = load_ground_truth(path);
@@ -89,6 +125,10 @@ TEST(GroundTruth, RoundTripsThroughYaml) {
         cv::norm(cv::Mat(t.objects[i].T_cam_obj.matrix), cv::Mat(s.objects[i].T_cam_obj.matrix)),
         1e-12);
   }
+  EXPECT_TRUE(t.light.shadows);
+  EXPECT_GE(s.light.specular, 0.1);
+  EXPECT_DOUBLE_EQ(t.light.specular, s.light.specular);
+  EXPECT_DOUBLE_EQ(t.light.shininess, s.light.shininess);
   EXPECT_LT(cv::norm(c.K1, rig.K1), 1e-12);
   EXPECT_LT(cv::norm(c.T, rig.T), 1e-15);
   std::filesystem::remove(path);

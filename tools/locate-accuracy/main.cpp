@@ -23,6 +23,7 @@
 #include "sim/locate_score.hpp"
 #include "sim/renderer.hpp"
 #include "sim/scene_generator.hpp"
+#include "sim/workpiece_photo.hpp"
 #include "sim/workpiece_reference.hpp"
 
 namespace {
@@ -109,9 +110,9 @@ int main(int argc, char** argv) {
   int scenes = 50, empty = 20, supersample = 2, every_pair = 5;
   uint64_t seed = 0;
   double zmin = 0.5, zmax = 0.8;
-  std::string set = "tuning", pool_name = "classic", calibration = "true";
+  std::string set = "tuning", pool_name = "classic", calibration = "true", model_source;
   std::string methods = "surf_freak,orb,sift";
-  bool json = false, verbose = false;
+  bool json = false, verbose = false, plain_light = false;
   sg::locate::LocateOptions lo;
   app.add_option("--scenes", scenes, "scenes with the workpiece");
   app.add_option("--empty", empty, "scenes without it (false detections)");
@@ -121,6 +122,10 @@ int main(int argc, char** argv) {
   app.add_option("--calibration", calibration,
                  "the locators' calibration: true (the rig) or generated (calibrated on board "
                  "views)");
+  app.add_option("--model", model_source,
+                 "the model: photo (the part photographed at 20-35 deg under the scene's light, "
+                 "rectified from its corners; default with the varied pool) or texture (the "
+                 "renderer's fronto-parallel view; default with the classic pool)");
   app.add_option("--two-every", every_pair, "every N-th scene holds two instances (0: never)");
   app.add_option("--supersample", supersample, "renderer rays per pixel side");
   app.add_option("--min-distance", zmin, "camera to workpiece (m)");
@@ -159,6 +164,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> kv_options;
   app.add_option("--option", kv_options,
                  "KEY=VALUE, any locate option by its cell.yaml key (SI, lengths in metres)");
+  app.add_flag("--plain-light", plain_light,
+               "varied pool without shadows and highlight (to see what they cost)");
   app.add_flag("--json", json, "JSON output");
   app.add_flag("--verbose", verbose, "one line per scene on stderr");
   CLI11_PARSE(app, argc, argv);
@@ -168,6 +175,12 @@ int main(int argc, char** argv) {
   }
   const sg::tools::Pool pool =
       pool_name == "varied" ? sg::tools::Pool::varied : sg::tools::Pool::classic;
+  if (model_source.empty()) model_source = pool == sg::tools::Pool::varied ? "photo" : "texture";
+  if (model_source != "photo" && model_source != "texture") {
+    std::fprintf(stderr, "--model: '%s' is neither photo nor texture\n", model_source.c_str());
+    return 2;
+  }
+  const bool photo_model = model_source == "photo";
   try {
     const uint64_t n = static_cast<uint64_t>(std::max(1, scenes + empty));
     if (!seed) seed = sg::tools::seed_set_first(set);
@@ -201,12 +214,16 @@ int main(int argc, char** argv) {
   auto tex = std::make_shared<const sg::sim::TextureSet>();
   const sg::sim::StereoRenderer renderer(truth, tex);
   const sg::calib::StereoCalibration rig = locator_calibration(calibration, renderer, seed);
-  // One locator per method and part (texture and size), made when first needed.
+  // One locator per method and part (texture and size), made when first needed; with photo
+  // models one per method and scene (the part is photographed under that scene's light).
   std::map<std::string, std::unique_ptr<sg::locate::Locator>> locators;
-  auto locator = [&](size_t k, const sg::sim::WorkpieceSpec& part) -> sg::locate::Locator& {
-    char key[160];
-    std::snprintf(key, sizeof key, "%zu %s %.4f %.4f %.4f", k, part.texture.c_str(), part.size[0],
-                  part.size[1], part.size[2]);
+  std::map<uint64_t, sg::locate::ReferenceView> photos;  // one photo per scene, for every method
+  auto locator = [&](size_t k, const sg::sim::WorkpieceSpec& part,
+                     const sg::sim::SimScene& scene) -> sg::locate::Locator& {
+    char key[200];
+    std::snprintf(key, sizeof key, "%zu %s %.4f %.4f %.4f %llu", k, part.texture.c_str(),
+                  part.size[0], part.size[1], part.size[2],
+                  photo_model ? static_cast<unsigned long long>(scene.seed) : 0ull);
     auto& slot = locators[key];
     if (!slot) {
       sg::locate::ModelSpec spec = sg::sim::sim_model_spec(part);
@@ -222,8 +239,15 @@ int main(int argc, char** argv) {
       const double px_per_m = std::max(1500.0, model_min_px / part.size[1]);
       sg::locate::WorkpieceModel model;
       try {
-        model = sg::sim::build_sim_model(tex, part, spec, px_per_m);
+        if (photo_model) {
+          if (!photos.count(scene.seed))
+            photos[scene.seed] = sg::sim::photo_reference_view(tex, part, scene, scene.seed);
+          model = sg::locate::build_model({photos.at(scene.seed)}, spec);
+        } else {
+          model = sg::sim::build_sim_model(tex, part, spec, px_per_m);
+        }
       } catch (const std::invalid_argument&) {
+        if (photo_model) throw;  // a photo has the resolution it has
         model = sg::sim::build_sim_model(tex, part, spec, 2 * px_per_m);
       }
       slot = std::make_unique<sg::locate::Locator>(std::move(model), rig, cv::Affine3d::Identity(),
@@ -240,6 +264,10 @@ int main(int argc, char** argv) {
     const bool two = !is_empty && every_pair > 0 && i % every_pair == every_pair - 1;
     sg::tools::PoolScene ps = sg::tools::draw_scene(pool, s, two, zmin, zmax, tex->names());
     if (is_empty) ps.options.workpieces.clear();
+    if (plain_light) {
+      ps.options.cast_shadows = false;
+      ps.options.min_specular = ps.options.max_specular = 0;
+    }
     sg::sim::SimScene scene;
     try {
       scene = sg::sim::generate_scene(truth, *tex, ps.options, s);
@@ -251,14 +279,25 @@ int main(int argc, char** argv) {
     for (size_t k = 0; k < ms.size(); ++k) {
       sg::locate::Locator* loc = nullptr;
       try {
-        loc = &locator(k, ps.part);
+        loc = &locator(k, ps.part, scene);
       } catch (const std::invalid_argument& e) {
         std::fprintf(stderr, "scene %llu %s: no model (%s)\n", static_cast<unsigned long long>(s),
                      ms[k].name.c_str(), e.what());
         ++tally[k]["no_model"].scenes;
         continue;
       }
-      const sg::locate::LocateResult r = loc->locate(pair.left, pair.right);
+      // A locate that throws is a miss counted as `exception` (and said on stderr), not the end
+      // of the run.
+      sg::locate::LocateResult r;
+      std::string why_not = "exception";
+      try {
+        r = loc->locate(pair.left, pair.right);
+        why_not = sg::locate::to_string(r.reason);
+      } catch (const std::exception& e) {
+        r = sg::locate::LocateResult{};
+        std::fprintf(stderr, "scene %llu %s: locate threw: %s\n",
+                     static_cast<unsigned long long>(s), ms[k].name.c_str(), e.what());
+      }
       const sg::sim::SceneScore sc = sg::sim::score_scene(r, scene);
       for (const std::string& g : {std::string("all"), ps.group}) {
         Tally& t = tally[k][g];
@@ -270,7 +309,7 @@ int main(int argc, char** argv) {
           ++t.scenes;
           t.false_in_scenes += sc.false_detections;
         }
-        if (!r.found) ++t.reasons[sg::locate::to_string(r.reason)];
+        if (!r.found) ++t.reasons[why_not];
         t.workpieces += sc.workpieces;
         t.detected += sc.detected;
         for (const auto& e : sc.errors) {
@@ -293,7 +332,7 @@ int main(int argc, char** argv) {
         for (const auto& e : sc.errors)
           std::fprintf(stderr, "  [%.2f mm %.3f deg]", e.position_m * 1e3,
                        e.rotation_rad * 180 / CV_PI);
-        if (!r.found) std::fprintf(stderr, "  reason %s", sg::locate::to_string(r.reason));
+        if (!r.found) std::fprintf(stderr, "  reason %s", why_not.c_str());
         for (const auto& in : r.instances)
           std::fprintf(stderr, "  sigma %.2f mm %.3f deg lr %.2f px %s",
                        cv::norm(in.sigma_position) * 1e3, cv::norm(in.sigma_rotation) * 180 / CV_PI,
@@ -306,10 +345,12 @@ int main(int argc, char** argv) {
   }
   nlohmann::json out = nlohmann::json::array();
   if (!json) {
-    std::printf("set %s, seeds %llu-%llu, pool %s, calibration %s, %d scenes skipped (no place)\n",
-                set.c_str(), static_cast<unsigned long long>(seed),
-                static_cast<unsigned long long>(seed + static_cast<uint64_t>(scenes + empty) - 1),
-                pool_name.c_str(), calibration.c_str(), skipped);
+    std::printf(
+        "set %s, seeds %llu-%llu, pool %s, calibration %s, model %s, %d scenes skipped (no "
+        "place)\n",
+        set.c_str(), static_cast<unsigned long long>(seed),
+        static_cast<unsigned long long>(seed + static_cast<uint64_t>(scenes + empty) - 1),
+        pool_name.c_str(), calibration.c_str(), model_source.c_str(), skipped);
     std::printf("%-12s %-10s %9s %9s %11s %12s %8s %9s %8s  %-11s  %s\n", "method", "group",
                 "detected", "rate", "pos RMS mm", "rot RMS deg", "false/0", "false/wp", "ms/pair",
                 "err/sigma", "not found");
@@ -329,6 +370,7 @@ int main(int argc, char** argv) {
                        {"first_seed", seed},
                        {"pool", pool_name},
                        {"calibration", calibration},
+                       {"model", model_source},
                        {"scenes", t.scenes},
                        {"empty_scenes", t.empty_scenes},
                        {"workpieces", t.workpieces},

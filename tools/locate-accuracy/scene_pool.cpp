@@ -17,7 +17,10 @@ PoolScene draw_scene(Pool pool, uint64_t seed, bool lookalike, double min_distan
     // Its own generator: the scene generator's draws stay those of the seed.
     std::mt19937_64 g(seed ^ 0x5eedf00dull);
     auto uni = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(g); };
-    p.part.texture = textures[static_cast<size_t>(g() % textures.size())];
+    // Consecutive seeds cycle through the textures: every texture in any textures.size() scenes.
+    p.part.texture = textures[static_cast<size_t>(seed % textures.size())];
+    (void)g();  // (the draw the texture once took: the other draws stay those of the seed)
+    p.options.surface_textures.clear();  // table, background and clutter: every texture
     const double a = uni(0.040, 0.150), b = uni(0.040, std::min(0.150, a * 1.6));
     p.part.size = cv::Vec3d(std::max(a, b), std::min(a, b), uni(0.02, 0.05));
     p.distance = uni(min_distance, max_distance);
@@ -32,6 +35,12 @@ PoolScene draw_scene(Pool pool, uint64_t seed, bool lookalike, double min_distan
     p.options.noise_sigma = uni(0.5, 3.0);
     p.options.blur_sigma = uni(0.3, 1.2);
     p.options.occlude_workpieces = uni(0, 1) < 0.25;
+    // Drawn last, so the draws above stay those they were before shadows and highlights came.
+    p.options.cast_shadows = uni(0, 1) < 0.8;
+    const double spec = uni(0, 1) < 0.7 ? uni(0.1, 0.5) : 0.0;
+    p.options.min_specular = p.options.max_specular = spec;
+    p.options.min_shininess = 10;
+    p.options.max_shininess = 80;
     p.group = p.distance <= 0.8 && p.part.size[1] >= 0.060 ? "near" : "far_small";
   }
   p.options.workpieces = {p.part};
