@@ -36,6 +36,10 @@ Level ecc_at(const WorkpieceModel& model, const cv::Mat& roi, const cv::Matx33d&
   // Image pixels per face millimetre at the face centre: the template is sampled at that pitch.
   const cv::Point2d c = apply(H_roi, 0, 0), cx = apply(H_roi, 1, 0), cy = apply(H_roi, 0, 1);
   const double s = k * std::sqrt(std::abs((cx - c).cross(cy - c)));
+  // A degenerate homography can claim any pitch: a template larger than the ROI it is aligned
+  // in (or not finite) cannot be this face.
+  const double roi_side = k * std::max(roi.cols, roi.rows);
+  if (!std::isfinite(s) || w * s > 2 * roi_side || h * s > 2 * roi_side) return out;
   const int fw = static_cast<int>(std::lround(w * s)), fh = static_cast<int>(std::lround(h * s));
   const int mx = static_cast<int>(std::ceil(o.margin * fw));
   const int my = static_cast<int>(std::ceil(o.margin * fh));

@@ -31,6 +31,23 @@ const Fixture& fixture() {
   return f;
 }
 
+// A degenerate homography (a candidate from a few bad matches) can claim a pitch of thousands of
+// pixels per millimetre: alignment refuses it instead of resizing the face to that (a report
+// scene once asked for a 26 GB template).
+TEST(AlignFace, DegenerateHomographyIsRefusedNotResized) {
+  const Fixture& fx = fixture();
+  cv::Mat grey(480, 640, CV_8UC1);
+  cv::randu(grey, 0, 255);
+  for (const double pitch : {500.0, 1e5}) {  // px per face mm
+    const cv::Matx33d H(pitch, 0, 320, 0, -pitch, 240, 0, 0, 1);
+    const sg::locate::FaceAlignment a = sg::locate::align_face(fx.model, grey, H);
+    EXPECT_FALSE(a.ok) << pitch;
+  }
+  // A sane one on the same noise is tried (and fails on correlation, not on size).
+  const cv::Matx33d H(1.0, 0, 320, 0, -1.0, 240, 0, 0, 1);
+  EXPECT_FALSE(sg::locate::align_face(fx.model, grey, H).ok);
+}
+
 TEST(Recognise, NothingInNoise) {
   const Fixture& fx = fixture();
   cv::Mat img(480, 640, CV_8UC1);
