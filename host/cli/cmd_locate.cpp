@@ -19,7 +19,7 @@
 // with reason (sg::locate::Reason, locate_stages.hpp): no_match | too_few_inliers |
 // implausible_outline | left_alignment_failed | few_stereo_matches | no_pose |
 // right_alignment_failed | stereo_disagreement | not_planar | high_reprojection | centre_mismatch
-// | out_of_depth_range, exit 0.
+// | uncertain_pose | out_of_depth_range, exit 0.
 #include <opencv2/imgcodecs.hpp>
 
 #include <nlohmann/json.hpp>

@@ -73,6 +73,7 @@ std::vector<cv::DMatch> match_to_model(const WorkpieceModel& model, const featur
 //   not_planar             the triangulated face points are not on a plane
 //   high_reprojection      the pose does not reproject the inlier keypoints
 //   centre_mismatch        the edge centre is far from the feature centroid
+//   uncertain_pose         the pose's reported 1-sigma exceeds the limits (LocateOptions)
 //   out_of_depth_range     most points, or the pose, outside [z_min, z_max]
 //   ambiguous              kept for callers that name an explicit ambiguity (not used by locate)
 enum class Reason {
@@ -90,6 +91,7 @@ enum class Reason {
   not_planar,
   high_reprojection,
   centre_mismatch,
+  uncertain_pose,
 };
 const char* to_string(Reason r);
 

@@ -78,6 +78,8 @@ int stage_of(Reason r) {
     case Reason::high_reprojection:
     case Reason::centre_mismatch:
       return 8;
+    case Reason::uncertain_pose:
+      return 9;
   }
   return 0;
 }
@@ -456,6 +458,14 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv
         const cv::Matx33d St = A * Sw * A.t() + A * Swv + Swv.t() * A.t() + Sv;
         in.sigma_position = sqrt_diag(St);
         in.sigma_rotation = sqrt_diag(Sw);
+        const double sp = cv::norm(in.sigma_position), sr = cv::norm(in.sigma_rotation);
+        if (sp > o.max_sigma_position || sr > o.max_sigma_rotation_deg * CV_PI / 180) {
+          reject(Reason::uncertain_pose, "sigma " + std::to_string(sp * 1e3) + " mm, " +
+                                             std::to_string(sr * 180 / CV_PI) + " deg (limits " +
+                                             std::to_string(o.max_sigma_position * 1e3) + " mm, " +
+                                             std::to_string(o.max_sigma_rotation_deg) + " deg)");
+          continue;
+        }
         const cv::Point2f c =
             centre ? *centre : cv::Point2f(static_cast<float>(fc.x), static_cast<float>(fc.y));
         in.centre_px = s.rectifier.unrectify_left_points({c})[0];

@@ -33,6 +33,8 @@ const char* to_string(Reason r) {
       return "high_reprojection";
     case Reason::centre_mismatch:
       return "centre_mismatch";
+    case Reason::uncertain_pose:
+      return "uncertain_pose";
   }
   return "none";
 }

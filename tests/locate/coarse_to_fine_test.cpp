@@ -47,7 +47,7 @@ TEST(CoarseToFine, SecondPassFindsSmallFarParts) {
   const auto rig = sg::sim::default_rig();
   const sg::sim::StereoRenderer renderer(rig, tex);
   int only_second = 0, tried = 0;
-  for (const uint64_t seed : {7213ull, 7221ull, 7235ull}) {
+  for (const uint64_t seed : {7200ull, 7227ull, 7230ull, 7241ull}) {
     sg::tools::seed_set("tuning", seed, 1);
     const sg::tools::PoolScene ps =
         sg::tools::draw_scene(sg::tools::Pool::varied, seed, false, 0.4, 1.2, tex->names());
@@ -75,8 +75,8 @@ TEST(CoarseToFine, SecondPassFindsSmallFarParts) {
     ++only_second;
   }
   std::printf("found only by the finer pass: %d of %d missed by the first\n", only_second, tried);
-  EXPECT_GE(tried, 2);
-  EXPECT_GE(only_second, 2);
+  EXPECT_GE(tried, 3);
+  EXPECT_GE(only_second, 3);
 }
 
 }  // namespace

@@ -77,7 +77,8 @@ TEST(LocateReasons, EveryReasonHasItsOwnName) {
                         Reason::stereo_disagreement,
                         Reason::not_planar,
                         Reason::high_reprojection,
-                        Reason::centre_mismatch};
+                        Reason::centre_mismatch,
+                        Reason::uncertain_pose};
   for (Reason r : all) names.insert(to_string(r));
   EXPECT_EQ(names.size(), std::size(all));
 }
@@ -141,6 +142,16 @@ TEST(LocateReasons, HighReprojection) {
   LocateOptions o;
   o.max_reprojection_px = 1e-4;
   expect_only(bench().locate(o), Reason::high_reprojection);
+}
+
+TEST(LocateReasons, UncertainPose) {
+  LocateOptions o;
+  o.max_sigma_position = 1e-5;
+  const auto r = bench().locate(o);
+  expect_only(r, Reason::uncertain_pose);
+  bool number = false;
+  for (const auto& line : r.rejected) number = number || line.find(" mm, ") != std::string::npos;
+  EXPECT_TRUE(number);
 }
 
 TEST(LocateReasons, CentreMismatch) {
