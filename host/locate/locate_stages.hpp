@@ -207,10 +207,12 @@ PoseEstimate estimate_pose(const WorkpieceModel& model, const Detection& detecti
                            const stereo::RectifiedRig& cam);
 
 // The pose that maps a grid over the face through both aligned homographies (left pixels and
-// disparities), Gauss-Newton from `initial`, with its covariance (the grid's misfit as the
-// homographies' noise, the information scaled to their 16 parameters); ok = false when the step
-// fails or the two homographies disagree with any rigid pose by more than `max_rms_px`.
-// misfit_px is set whenever the fit ran (also when it is refused): the left-right disagreement.
+// disparities), Gauss-Newton from `initial`, with its covariance (each homography's error as
+// white noise projected onto its 8 parameters' span, left and right independent, the disparity
+// carrying both, the scale from the misfit over the 16 - 6 dimensions no pose absorbs); ok = false
+// when the step fails or the two homographies disagree with any rigid pose by more than
+// `max_rms_px`. misfit_px is set whenever the fit ran (also when it is refused): the left-right
+// disagreement.
 PoseEstimate refine_pose_dense(const WorkpieceModel& model, const cv::Matx33d& H_left,
                                const cv::Matx33d& H_right, const stereo::RectifiedRig& cam,
                                const PoseEstimate& initial, double max_rms_px = 0.5);

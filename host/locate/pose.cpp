@@ -82,6 +82,87 @@ bool gauss_newton(const std::vector<Obs>& obs, const stereo::RectifiedRig& cam, 
   return true;
 }
 
+// Jacobian (2 x 8) of the image of face point q (mm) under H with respect to H's first eight
+// entries (H normalised to H(2,2) = 1).
+Eigen::Matrix<double, 2, 8> homography_jacobian(const cv::Matx33d& H, const cv::Point2d& q) {
+  const cv::Matx33d Hn = H * (1.0 / H(2, 2));
+  const double w = Hn(2, 0) * q.x + Hn(2, 1) * q.y + 1.0;
+  const double u = (Hn(0, 0) * q.x + Hn(0, 1) * q.y + Hn(0, 2)) / w;
+  const double v = (Hn(1, 0) * q.x + Hn(1, 1) * q.y + Hn(1, 2)) / w;
+  Eigen::Matrix<double, 2, 8> g = Eigen::Matrix<double, 2, 8>::Zero();
+  g(0, 0) = q.x / w;
+  g(0, 1) = q.y / w;
+  g(0, 2) = 1.0 / w;
+  g(1, 3) = q.x / w;
+  g(1, 4) = q.y / w;
+  g(1, 5) = 1.0 / w;
+  g(0, 6) = -u * q.x / w;
+  g(0, 7) = -u * q.y / w;
+  g(1, 6) = -v * q.x / w;
+  g(1, 7) = -v * q.y / w;
+  return g;
+}
+
+// An orthonormal basis (2n x 8) of the grid images' displacements that a change of H can make.
+Eigen::MatrixXd homography_basis(const cv::Matx33d& H, const std::vector<cv::Point2d>& grid) {
+  const Eigen::Index n = static_cast<Eigen::Index>(grid.size());
+  Eigen::MatrixXd G(2 * n, 8);
+  for (Eigen::Index i = 0; i < n; ++i)
+    G.block<2, 8>(2 * i, 0) = homography_jacobian(H, grid[static_cast<size_t>(i)]);
+  // Columns scaled to unit length first: the projection does not depend on it, the QR's
+  // accuracy does.
+  for (Eigen::Index j = 0; j < 8; ++j) G.col(j) /= std::max(1e-300, G.col(j).norm());
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(G);
+  return qr.householderQ() * Eigen::MatrixXd::Identity(2 * n, 8);
+}
+
+// The covariance of the dense pose fit (unit-weight least squares on the grid's left u, v and
+// disparity residuals r with Jacobian J, 3 rows per grid point) from a model of how the two
+// homographies err. ECC fits a homography to the whole face; for a texture whose gradients are
+// spread evenly over the face its error covariance is s^2 (G^T G)^-1, G the Jacobian of the
+// face's image points with respect to the homography, so the grid points' errors are white noise
+// of variance s^2 projected onto the 8-dimensional span of G: P = U U^T, U an orthonormal basis.
+// The left and the right fit are independent and equally precise (one template, two views), and
+// the disparity is left u - right u, so it carries both errors. With B (3n x 16) the map from
+// the two fits' 16 coordinates in their bases to the residuals, the residuals' covariance is
+// s^2 B B^T: rank 16, not 3n. s^2 comes from the misfit, E[r^T r] = s^2 tr((I - J N^-1 J^T) B B^T)
+// (the part of the two fits' error that no rigid pose absorbs, about 10 of the 16 dimensions),
+// and the pose's covariance is the sandwich s^2 N^-1 J^T B B^T J N^-1, N = J^T J.
+// The misfit sees only what differs between the two fits: an error both share (the template
+// against the scene's shading, shadows and highlights, the same in both views' face coordinates)
+// moves the pose without a misfit and is not in this covariance.
+Eigen::Matrix<double, 6, 6> dense_pose_covariance_from(const std::vector<cv::Point2d>& grid,
+                                                       const cv::Matx33d& H_left,
+                                                       const cv::Matx33d& H_right,
+                                                       const Eigen::MatrixXd& J,
+                                                       const Eigen::VectorXd& r) {
+  const Eigen::Index n = static_cast<Eigen::Index>(grid.size());
+  const Eigen::MatrixXd Ul = homography_basis(H_left, grid), Ur = homography_basis(H_right, grid);
+  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(3 * n, 16);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    B.block<1, 8>(3 * i, 0) = Ul.row(2 * i);          // left u
+    B.block<1, 8>(3 * i + 1, 0) = Ul.row(2 * i + 1);  // left v
+    B.block<1, 8>(3 * i + 2, 0) = Ul.row(2 * i);      // disparity: + left u
+    B.block<1, 8>(3 * i + 2, 8) = -Ur.row(2 * i);     //            - right u
+  }
+  const Eigen::Matrix<double, 6, 6> Ninv = (J.transpose() * J).inverse();
+  const Eigen::MatrixXd K = Ninv * (J.transpose() * B);  // 6 x 16: the pose's response
+  const Eigen::MatrixXd E = B - J * K;                   // 3n x 16: what the misfit sees
+  const double dof = E.squaredNorm();
+  const double s2 = std::max(r.squaredNorm(), 1e-12) / std::max(dof, 1e-9);
+  return s2 * K * K.transpose();
+}
+
+Eigen::Matrix<double, 6, 6> dense_pose_covariance(const std::vector<Obs>& obs,
+                                                  const cv::Matx33d& H_left,
+                                                  const cv::Matx33d& H_right,
+                                                  const Eigen::MatrixXd& J,
+                                                  const Eigen::VectorXd& r) {
+  std::vector<cv::Point2d> grid;
+  for (const Obs& o : obs) grid.emplace_back(o.Q[0] * 1000.0, o.Q[1] * 1000.0);
+  return dense_pose_covariance_from(grid, H_left, H_right, J, r);
+}
+
 }  // namespace
 
 PoseEstimate estimate_pose(const WorkpieceModel& model, const Detection& det,
@@ -202,15 +283,7 @@ PoseEstimate refine_pose_dense(const WorkpieceModel& model, const cv::Matx33d& H
   pe.T_rect_obj = cv::Affine3d(R, t);
   pe.misfit_px = rms;
   pe.ok = std::isfinite(rms) && rms <= max_rms_px;
-  // Covariance: the grid's misfit to a rigid pose measures the two homographies' noise, but its
-  // 189 residuals carry far less information than 189 measurements. The misfit only sees noise
-  // that breaks the rigid model, and the information is scaled to 6 independent residuals; with
-  // that the errors fit the sigmas: median |error| / |sigma| over generated scenes (seeds
-  // 9000-9049) 0.68 for position and 0.96 for rotation, 0.92 expected for a Gaussian (with the
-  // homographies' 16 parameters as the count it was about 1.5 on seeds 7000-7049).
-  const Eigen::Matrix<double, 6, 6> N = J.transpose() * J;
-  const double scale = std::max(rms * rms, 1e-6) * static_cast<double>(m) / 6.0;
-  const Eigen::Matrix<double, 6, 6> cov = N.inverse() * scale;
+  const Eigen::Matrix<double, 6, 6> cov = dense_pose_covariance(obs, H_left, H_right, J, r);
   if (pe.ok && cov.allFinite())
     for (int i = 0; i < 6; ++i)
       for (int j = 0; j < 6; ++j) pe.covariance(i, j) = cov(i, j);
@@ -280,7 +353,7 @@ PoseEstimate refine_pose_left_stereo(const WorkpieceModel& model, const cv::Matx
   pe.T_rect_obj = cv::Affine3d(R, t);
   pe.misfit_px = rms;
   pe.ok = std::isfinite(rms) && rms <= max_rms_px;
-  // Covariance as in refine_pose_dense: the misfit as the noise, the information scaled to 6
+  // Covariance: the misfit as the noise, the information scaled to 6
   // independent residuals for the grid (one homography) plus one per stereo match.
   const Eigen::MatrixXd JtW = J.transpose() * w.asDiagonal();
   const Eigen::Matrix<double, 6, 6> N = JtW * J;
