@@ -53,8 +53,12 @@ TEST(CalibrationSigma, GrowsWithTheCalibrationsUncertaintyAndCoversItsError) {
 
   // 1 px on the focal lengths, 0.3 px on the right principal point (a disparity offset: about
   // 4.5 mm of depth at 0.75 m).
-  sg::locate::Locator plain(model, perturbed_rig(1.0, 0.3, false));
-  sg::locate::Locator honest(model, perturbed_rig(1.0, 0.3, true));
+  // Its sigma is beyond what locate gives a grasp by default (uncertain_pose): that limit is
+  // lifted.
+  sg::locate::LocateOptions o;
+  o.max_sigma_position = 0.1;
+  sg::locate::Locator plain(model, perturbed_rig(1.0, 0.3, false), cv::Affine3d::Identity(), o);
+  sg::locate::Locator honest(model, perturbed_rig(1.0, 0.3, true), cv::Affine3d::Identity(), o);
   const auto a = plain.locate(pair.left, pair.right);
   const auto b = honest.locate(pair.left, pair.right);
   ASSERT_TRUE(a.found);
