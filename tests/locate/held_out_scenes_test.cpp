@@ -79,9 +79,9 @@ TEST(LocateHeldOut, VariedPoolScenes) {
   const SceneTally run = locate_scenes(seeds, false);
   EXPECT_GE(run.scenes, 5);
   std::printf("held-out varied scenes: %d of %d parts found\n", run.detected, run.parts);
-  // Today's floor: with photo models, shadows and highlights locate finds about a third of
-  // the parts on the tuning set (9 of 25, seeds 7200-7223), one of these six.
-  EXPECT_GE(run.detected, 1);
+  // Today's floor: with shadows and highlights locate finds about a third to a half of the parts
+  // (BENCHMARKS.md, "Cell: locate"); three of these six with the second, finer pass.
+  EXPECT_GE(run.detected, 2);
 }
 
 // A second box with the same face: two instances, or fewer, never a wrong pose.
