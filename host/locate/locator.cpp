@@ -1,5 +1,7 @@
 #include "locate/locator.hpp"
 
+#include "locate/candidate_check.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -13,44 +15,11 @@
 
 #include "features/binary_index.hpp"
 #include "features/reusable_buffer.hpp"
-#include "stereo/calibration_pose_covariance.hpp"
 #include "stereo/epipolar_filter.hpp"
 #include "stereo/rectifier.hpp"
 
 namespace sg::locate {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
-cv::Matx33d skew(const cv::Vec3d& v) {
-  return {0, -v[2], v[1], v[2], 0, -v[0], -v[1], v[0], 0};
-}
-
-cv::Vec3d sqrt_diag(const cv::Matx33d& S) {
-  return {std::sqrt(std::max(0.0, S(0, 0))), std::sqrt(std::max(0.0, S(1, 1))),
-          std::sqrt(std::max(0.0, S(2, 2)))};
-}
-
-// A (rotation, translation) perturbation covariance expressed in axes rotated by Rc.
-cv::Matx66d rotate_covariance(const cv::Matx66d& C, const cv::Matx33d& Rc) {
-  cv::Matx66d B = cv::Matx66d::zeros();
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) B(i, j) = B(i + 3, j + 3) = Rc(i, j);
-  return B * C * B.t();
-}
-
-// A 3 x 3 grid over the face (the plane z = thickness / 2), in the left camera frame.
-std::vector<cv::Vec3d> face_points(const WorkpieceModel& m, const cv::Affine3d& T_cam_obj) {
-  std::vector<cv::Vec3d> p;
-  for (int i = -1; i <= 1; ++i)
-    for (int j = -1; j <= 1; ++j)
-      p.push_back(T_cam_obj *
-                  cv::Vec3d(0.5 * i * m.face_width, 0.5 * j * m.face_height, m.thickness / 2));
-  return p;
-}
 
 // How far in the pipeline a candidate got before it was turned down (more: farther).
 int stage_of(Reason r) {
@@ -282,6 +251,8 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv
         matcher.emplace(left_rect, right_rect, s.region);
         tm.stereo += ms_since(t0);
       }
+      const CandidateContext ctx{s.model, s.calib,   s.cam,      s.rectifier, s.T_base_cam,
+                                 o,       left_rect, right_rect, *matcher};
       // A candidate turned down: a line for the user; the farthest one's reason is the result's.
       auto reject = [&](Reason r, const std::string& what) {
         if (first_reject || stage_of(r) > stage_of(why)) why = r;
@@ -291,191 +262,14 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv
         res.rejected_reasons.push_back(r);
       };
       for (const Detection& det : dets) {
-        // Dense alignment of the face in the left image: verifies the detection (a wrong
-        // homography does not correlate) and makes its outline exact for the edge centre.
-        const bool dense = !s.model.face_image.empty();
-        Detection d = det;
-        FaceAlignment left_al;
-        if (dense) {
-          t0 = Clock::now();
-          left_al = align_face(s.model, left_rect, det.H, o.align);
-          tm.align += ms_since(t0);
-          if (!left_al.ok) {
-            reject(Reason::left_alignment_failed,
-                   "face not aligned in the left image (correlation " +
-                       std::to_string(left_al.correlation) + ")");
-            continue;
-          }
-          d.H = left_al.H;
-          d.outline = face_outline(s.model, d.H);
-          d.region = cv::boundingRect(d.outline) & cv::Rect(0, 0, left_rect.cols, left_rect.rows);
-        }
-        t0 = Clock::now();
-        StereoCounts counts;
-        std::vector<StereoObservation> st =
-            stereo_in_region(*matcher, f, d, &counts, s.cam.baseline());
-        if (dense) {
-          // The aligned face also gives points between the keypoints to match along the rows.
-          const std::vector<StereoObservation> g = stereo_on_face_grid(*matcher, s.model, d, st);
-          st.insert(st.end(), g.begin(), g.end());
-        }
-        tm.stereo += ms_since(t0);
-        if (static_cast<int>(st.size()) < o.min_stereo_points) {
-          reject(counts.out_of_range * 2 > counts.tried ? Reason::out_of_depth_range
-                                                        : Reason::few_stereo_matches,
-                 std::to_string(st.size()) + " stereo points (need " +
-                     std::to_string(o.min_stereo_points) + ")");
+        CandidateCheck v = check_candidate(ctx, f, det, tm);
+        if (!v.ok) {
+          reject(v.reason, v.why);
           continue;
         }
-        t0 = Clock::now();
-        const std::optional<cv::Point2f> centre = edge_centre(left_rect, d);
-        tm.centre += ms_since(t0);
-        t0 = Clock::now();
-        std::vector<cv::Point2f> lp;
-        std::vector<int> li;
-        for (const auto& m : d.inliers) {
-          lp.push_back(f.keypoints[static_cast<size_t>(m.queryIdx)].pt);
-          li.push_back(m.trainIdx);
-        }
-        PoseEstimate pe = estimate_pose(s.model, d, st, lp, li, s.cam);
-        tm.pose += ms_since(t0);
-        if (!pe.ok) {
-          reject(Reason::no_pose,
-                 "no pose from the " + std::to_string(st.size()) + " stereo points");
-          continue;
-        }
-        std::string source = "stereo_points";  // a model without a face image
-        double lr = -1;
-        if (dense) {
-          // Left-right agreement: the right face aligned from the disparity plane; when it does not
-          // align or fits no rigid pose with the left one, aligned again from the keypoint pose;
-          // then the pose from the left face and the stereo matches alone.
-          t0 = Clock::now();
-          PoseEstimate dp;
-          bool right_aligned = false;
-          double right_corr = -1, fallback_rms = -1;
-          auto try_right = [&](const cv::Matx33d& seed) {
-            const FaceAlignment al = align_face(s.model, right_rect, seed, o.align);
-            right_corr = std::max(right_corr, al.correlation);
-            if (!al.ok) return false;
-            right_aligned = true;
-            const PoseEstimate q =
-                refine_pose_dense(s.model, d.H, al.H, s.cam, pe, o.max_lr_disagreement_px);
-            if (q.misfit_px > 0 && (lr < 0 || q.misfit_px < lr)) lr = q.misfit_px;
-            if (q.ok) dp = q;
-            return q.ok;
-          };
-          if (try_right(right_homography(d.H, st)))
-            source = "both_faces";
-          else if (try_right(right_homography_from_pose(s.model, pe.T_rect_obj, s.cam)))
-            source = "both_faces_reseeded";
-          else if (o.stereo_fallback) {
-            const PoseEstimate q =
-                refine_pose_left_stereo(s.model, d.H, st, s.cam, pe, o.max_fallback_rms_px);
-            fallback_rms = q.misfit_px;
-            if (q.ok) {
-              dp = q;
-              source = "left_face_and_stereo_points";
-            }
-          }
-          tm.align += ms_since(t0);
-          if (!dp.ok) {
-            if (right_aligned)
-              reject(Reason::stereo_disagreement,
-                     "the two aligned faces fit no rigid pose (left-right disagreement " +
-                         std::to_string(lr) + " px RMS, limit " +
-                         std::to_string(o.max_lr_disagreement_px) + "; left face + stereo points " +
-                         std::to_string(fallback_rms) + " px RMS)");
-            else
-              reject(Reason::right_alignment_failed,
-                     "face not aligned in the right image (correlation " +
-                         std::to_string(right_corr) + "; left face + stereo points " +
-                         std::to_string(fallback_rms) + " px RMS)");
-            continue;
-          }
-          pe.T_rect_obj = dp.T_rect_obj;
-          pe.covariance = dp.covariance;
-          // The inlier keypoints' left reprojection under the final pose.
-          double sq = 0;
-          for (size_t i = 0; i < lp.size(); ++i) {
-            const cv::Point3f& q = s.model.object_points[static_cast<size_t>(li[i])];
-            const cv::Point2d p = s.cam.project(pe.T_rect_obj * cv::Vec3d(q.x, q.y, q.z));
-            sq += std::pow(p.x - lp[i].x, 2) + std::pow(p.y - lp[i].y, 2);
-          }
-          pe.reprojection_px = std::sqrt(sq / static_cast<double>(std::max<size_t>(1, lp.size())));
-        }
-        const double z = pe.T_rect_obj.translation()[2];
-        if (z < o.z_min || z > o.z_max) {
-          reject(Reason::out_of_depth_range,
-                 "depth " + std::to_string(z) + " m outside the working range");
-          continue;
-        }
-        const double size_px = std::sqrt(std::max(1.0, cv::contourArea(d.outline)));
-        const cv::Point2d fc = s.cam.project(pe.feature_centroid);
-        const double check = centre ? std::hypot(centre->x - fc.x, centre->y - fc.y) : 0.0;
-        if (pe.plane_rms_m > o.max_plane_rms) {
-          reject(Reason::not_planar, "plane rms " + std::to_string(pe.plane_rms_m) + " m (limit " +
-                                         std::to_string(o.max_plane_rms) + ")");
-          continue;
-        }
-        if (pe.reprojection_px > o.max_reprojection_px) {
-          reject(Reason::high_reprojection, "reprojection " + std::to_string(pe.reprojection_px) +
-                                                " px RMS (limit " +
-                                                std::to_string(o.max_reprojection_px) + ")");
-          continue;
-        }
-        if (check > o.max_centre_disagreement * size_px) {
-          reject(Reason::centre_mismatch, "centre check " + std::to_string(check) + " px (limit " +
-                                              std::to_string(o.max_centre_disagreement * size_px) +
-                                              ")");
-          continue;
-        }
-        Instance in;
-        const cv::Affine3d T_cam_rect(s.cam.R1().t(), cv::Vec3d(0, 0, 0));
-        in.T_cam_obj = T_cam_rect * pe.T_rect_obj;
-        in.T_base_obj = s.T_base_cam * in.T_cam_obj;
-        in.T_base_grasp = in.T_base_obj * s.model.T_obj_grasp;
-        in.inliers = static_cast<int>(d.inliers.size());
-        in.stereo_points = pe.points;
-        in.reprojection_px = pe.reprojection_px;
-        in.correlation = left_al.correlation;
-        in.plane_rms_m = pe.plane_rms_m;
-        // The image measurements' covariance (rectified frame) turned into the left camera frame,
-        // plus what the calibration's own uncertainty adds (zero for a calibration without one).
-        const cv::Matx33d Rc = s.cam.R1().t();
-        const cv::Matx66d C =
-            rotate_covariance(pe.covariance, Rc) +
-            stereo::calibration_pose_covariance(s.calib, face_points(s.model, in.T_cam_obj));
-        cv::Matx33d Sw, Swv, Sv;
-        for (int i = 0; i < 3; ++i)
-          for (int j = 0; j < 3; ++j) {
-            Sw(i, j) = C(i, j);
-            Swv(i, j) = C(i, j + 3);
-            Sv(i, j) = C(i + 3, j + 3);
-          }
-        // The origin moves by -[t]x w + v under the perturbation (w, v).
-        const cv::Matx33d A = -skew(in.T_cam_obj.translation());
-        const cv::Matx33d St = A * Sw * A.t() + A * Swv + Swv.t() * A.t() + Sv;
-        in.sigma_position = sqrt_diag(St);
-        in.sigma_rotation = sqrt_diag(Sw);
-        const double sp = cv::norm(in.sigma_position), sr = cv::norm(in.sigma_rotation);
-        if (sp > o.max_sigma_position || sr > o.max_sigma_rotation_deg * CV_PI / 180) {
-          reject(Reason::uncertain_pose, "sigma " + std::to_string(sp * 1e3) + " mm, " +
-                                             std::to_string(sr * 180 / CV_PI) + " deg (limits " +
-                                             std::to_string(o.max_sigma_position * 1e3) + " mm, " +
-                                             std::to_string(o.max_sigma_rotation_deg) + " deg)");
-          continue;
-        }
-        const cv::Point2f c =
-            centre ? *centre : cv::Point2f(static_cast<float>(fc.x), static_cast<float>(fc.y));
-        in.centre_px = s.rectifier.unrectify_left_points({c})[0];
-        in.centre_check_px = check;
-        in.outline_px = s.rectifier.unrectify_left_points(d.outline);
-        in.lr_disagreement_px = lr;
-        in.pose_source = source;
-        in.upsample = k;
+        v.instance.upsample = k;
         ++res.candidates;
-        res.instances.push_back(std::move(in));
+        res.instances.push_back(std::move(v.instance));
       }
     }
   };

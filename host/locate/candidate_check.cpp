@@ -1,0 +1,234 @@
+// Stages 4-8 of locate for one recognised candidate (locate_stages.hpp, in pipeline order): the
+// face aligned in the left image, its points matched along the rows, the pose, the right face's
+// agreement, and the checks; the instance, or the reason it is turned down.
+#include "locate/candidate_check.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+#include "stereo/calibration_pose_covariance.hpp"
+
+namespace sg::locate {
+namespace {
+
+cv::Matx33d skew(const cv::Vec3d& v) {
+  return {0, -v[2], v[1], v[2], 0, -v[0], -v[1], v[0], 0};
+}
+
+cv::Vec3d sqrt_diag(const cv::Matx33d& S) {
+  return {std::sqrt(std::max(0.0, S(0, 0))), std::sqrt(std::max(0.0, S(1, 1))),
+          std::sqrt(std::max(0.0, S(2, 2)))};
+}
+
+// A (rotation, translation) perturbation covariance expressed in axes rotated by Rc.
+cv::Matx66d rotate_covariance(const cv::Matx66d& C, const cv::Matx33d& Rc) {
+  cv::Matx66d B = cv::Matx66d::zeros();
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) B(i, j) = B(i + 3, j + 3) = Rc(i, j);
+  return B * C * B.t();
+}
+
+// A 3 x 3 grid over the face (the plane z = thickness / 2), in the left camera frame.
+std::vector<cv::Vec3d> face_points(const WorkpieceModel& m, const cv::Affine3d& T_cam_obj) {
+  std::vector<cv::Vec3d> p;
+  for (int i = -1; i <= 1; ++i)
+    for (int j = -1; j <= 1; ++j)
+      p.push_back(T_cam_obj *
+                  cv::Vec3d(0.5 * i * m.face_width, 0.5 * j * m.face_height, m.thickness / 2));
+  return p;
+}
+
+}  // namespace
+
+CandidateCheck check_candidate(const CandidateContext& c, const features::Features& f,
+                               const Detection& det, StageTimings& tm) {
+  const LocateOptions& o = c.options;
+  auto rejected = [](Reason r, std::string why) {
+    CandidateCheck out;
+    out.reason = r;
+    out.why = std::move(why);
+    return out;
+  };
+  auto t0 = Clock::now();
+  // Dense alignment of the face in the left image: verifies the detection (a wrong
+  // homography does not correlate) and makes its outline exact for the edge centre.
+  const bool dense = !c.model.face_image.empty();
+  Detection d = det;
+  FaceAlignment left_al;
+  if (dense) {
+    t0 = Clock::now();
+    left_al = align_face(c.model, c.left_rect, det.H, o.align);
+    tm.align += ms_since(t0);
+    if (!left_al.ok) {
+      return rejected(Reason::left_alignment_failed,
+                      "face not aligned in the left image (correlation " +
+                          std::to_string(left_al.correlation) + ")");
+    }
+    d.H = left_al.H;
+    d.outline = face_outline(c.model, d.H);
+    d.region = cv::boundingRect(d.outline) & cv::Rect(0, 0, c.left_rect.cols, c.left_rect.rows);
+  }
+  t0 = Clock::now();
+  StereoCounts counts;
+  std::vector<StereoObservation> st = stereo_in_region(c.matcher, f, d, &counts, c.cam.baseline());
+  if (dense) {
+    // The aligned face also gives points between the keypoints to match along the rows.
+    const std::vector<StereoObservation> g = stereo_on_face_grid(c.matcher, c.model, d, st);
+    st.insert(st.end(), g.begin(), g.end());
+  }
+  tm.stereo += ms_since(t0);
+  if (static_cast<int>(st.size()) < o.min_stereo_points) {
+    return rejected(counts.out_of_range * 2 > counts.tried ? Reason::out_of_depth_range
+                                                           : Reason::few_stereo_matches,
+                    std::to_string(st.size()) + " stereo points (need " +
+                        std::to_string(o.min_stereo_points) + ")");
+  }
+  t0 = Clock::now();
+  const std::optional<cv::Point2f> centre = edge_centre(c.left_rect, d);
+  tm.centre += ms_since(t0);
+  t0 = Clock::now();
+  std::vector<cv::Point2f> lp;
+  std::vector<int> li;
+  for (const auto& m : d.inliers) {
+    lp.push_back(f.keypoints[static_cast<size_t>(m.queryIdx)].pt);
+    li.push_back(m.trainIdx);
+  }
+  PoseEstimate pe = estimate_pose(c.model, d, st, lp, li, c.cam);
+  tm.pose += ms_since(t0);
+  if (!pe.ok) {
+    return rejected(Reason::no_pose,
+                    "no pose from the " + std::to_string(st.size()) + " stereo points");
+  }
+  std::string source = "stereo_points";  // a model without a face image
+  double lr = -1;
+  if (dense) {
+    // Left-right agreement: the right face aligned from the disparity plane; when it does not
+    // align or fits no rigid pose with the left one, aligned again from the keypoint pose;
+    // then the pose from the left face and the stereo matches alone.
+    t0 = Clock::now();
+    PoseEstimate dp;
+    bool right_aligned = false;
+    double right_corr = -1, fallback_rms = -1;
+    auto try_right = [&](const cv::Matx33d& seed) {
+      const FaceAlignment al = align_face(c.model, c.right_rect, seed, o.align);
+      right_corr = std::max(right_corr, al.correlation);
+      if (!al.ok) return false;
+      right_aligned = true;
+      const PoseEstimate q =
+          refine_pose_dense(c.model, d.H, al.H, c.cam, pe, o.max_lr_disagreement_px);
+      if (q.misfit_px > 0 && (lr < 0 || q.misfit_px < lr)) lr = q.misfit_px;
+      if (q.ok) dp = q;
+      return q.ok;
+    };
+    if (try_right(right_homography(d.H, st)))
+      source = "both_faces";
+    else if (try_right(right_homography_from_pose(c.model, pe.T_rect_obj, c.cam)))
+      source = "both_faces_reseeded";
+    else if (o.stereo_fallback) {
+      const PoseEstimate q =
+          refine_pose_left_stereo(c.model, d.H, st, c.cam, pe, o.max_fallback_rms_px);
+      fallback_rms = q.misfit_px;
+      if (q.ok) {
+        dp = q;
+        source = "left_face_and_stereo_points";
+      }
+    }
+    tm.align += ms_since(t0);
+    if (!dp.ok) {
+      if (right_aligned)
+        return rejected(
+            Reason::stereo_disagreement,
+            "the two aligned faces fit no rigid pose (left-right disagreement " +
+                std::to_string(lr) + " px RMS, limit " + std::to_string(o.max_lr_disagreement_px) +
+                "; left face + stereo points " + std::to_string(fallback_rms) + " px RMS)");
+      else
+        return rejected(Reason::right_alignment_failed,
+                        "face not aligned in the right image (correlation " +
+                            std::to_string(right_corr) + "; left face + stereo points " +
+                            std::to_string(fallback_rms) + " px RMS)");
+    }
+    pe.T_rect_obj = dp.T_rect_obj;
+    pe.covariance = dp.covariance;
+    // The inlier keypoints' left reprojection under the final pose.
+    double sq = 0;
+    for (size_t i = 0; i < lp.size(); ++i) {
+      const cv::Point3f& q = c.model.object_points[static_cast<size_t>(li[i])];
+      const cv::Point2d p = c.cam.project(pe.T_rect_obj * cv::Vec3d(q.x, q.y, q.z));
+      sq += std::pow(p.x - lp[i].x, 2) + std::pow(p.y - lp[i].y, 2);
+    }
+    pe.reprojection_px = std::sqrt(sq / static_cast<double>(std::max<size_t>(1, lp.size())));
+  }
+  const double z = pe.T_rect_obj.translation()[2];
+  if (z < o.z_min || z > o.z_max) {
+    return rejected(Reason::out_of_depth_range,
+                    "depth " + std::to_string(z) + " m outside the working range");
+  }
+  const double size_px = std::sqrt(std::max(1.0, cv::contourArea(d.outline)));
+  const cv::Point2d fc = c.cam.project(pe.feature_centroid);
+  const double check = centre ? std::hypot(centre->x - fc.x, centre->y - fc.y) : 0.0;
+  if (pe.plane_rms_m > o.max_plane_rms) {
+    return rejected(Reason::not_planar, "plane rms " + std::to_string(pe.plane_rms_m) +
+                                            " m (limit " + std::to_string(o.max_plane_rms) + ")");
+  }
+  if (pe.reprojection_px > o.max_reprojection_px) {
+    return rejected(Reason::high_reprojection,
+                    "reprojection " + std::to_string(pe.reprojection_px) + " px RMS (limit " +
+                        std::to_string(o.max_reprojection_px) + ")");
+  }
+  if (check > o.max_centre_disagreement * size_px) {
+    return rejected(Reason::centre_mismatch,
+                    "centre check " + std::to_string(check) + " px (limit " +
+                        std::to_string(o.max_centre_disagreement * size_px) + ")");
+  }
+  Instance in;
+  const cv::Affine3d T_cam_rect(c.cam.R1().t(), cv::Vec3d(0, 0, 0));
+  in.T_cam_obj = T_cam_rect * pe.T_rect_obj;
+  in.T_base_obj = c.T_base_cam * in.T_cam_obj;
+  in.T_base_grasp = in.T_base_obj * c.model.T_obj_grasp;
+  in.inliers = static_cast<int>(d.inliers.size());
+  in.stereo_points = pe.points;
+  in.reprojection_px = pe.reprojection_px;
+  in.correlation = left_al.correlation;
+  in.plane_rms_m = pe.plane_rms_m;
+  // The image measurements' covariance (rectified frame) turned into the left camera frame,
+  // plus what the calibration's own uncertainty adds (zero for a calibration without one).
+  const cv::Matx33d Rc = c.cam.R1().t();
+  const cv::Matx66d C =
+      rotate_covariance(pe.covariance, Rc) +
+      stereo::calibration_pose_covariance(c.calib, face_points(c.model, in.T_cam_obj));
+  cv::Matx33d Sw, Swv, Sv;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      Sw(i, j) = C(i, j);
+      Swv(i, j) = C(i, j + 3);
+      Sv(i, j) = C(i + 3, j + 3);
+    }
+  // The origin moves by -[t]x w + v under the perturbation (w, v).
+  const cv::Matx33d A = -skew(in.T_cam_obj.translation());
+  const cv::Matx33d St = A * Sw * A.t() + A * Swv + Swv.t() * A.t() + Sv;
+  in.sigma_position = sqrt_diag(St);
+  in.sigma_rotation = sqrt_diag(Sw);
+  const double sp = cv::norm(in.sigma_position), sr = cv::norm(in.sigma_rotation);
+  if (sp > o.max_sigma_position || sr > o.max_sigma_rotation_deg * CV_PI / 180) {
+    return rejected(Reason::uncertain_pose, "sigma " + std::to_string(sp * 1e3) + " mm, " +
+                                                std::to_string(sr * 180 / CV_PI) + " deg (limits " +
+                                                std::to_string(o.max_sigma_position * 1e3) +
+                                                " mm, " + std::to_string(o.max_sigma_rotation_deg) +
+                                                " deg)");
+  }
+  const cv::Point2f cp =
+      centre ? *centre : cv::Point2f(static_cast<float>(fc.x), static_cast<float>(fc.y));
+  in.centre_px = c.rectifier.unrectify_left_points({cp})[0];
+  in.centre_check_px = check;
+  in.outline_px = c.rectifier.unrectify_left_points(d.outline);
+  in.lr_disagreement_px = lr;
+  in.pose_source = source;
+  CandidateCheck out;
+  out.ok = true;
+  out.instance = std::move(in);
+  return out;
+}
+
+}  // namespace sg::locate
