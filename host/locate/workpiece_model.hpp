@@ -52,9 +52,10 @@ struct ModelSpec {
   // Simulated views (affine view synthesis): each reference view is also warped as seen from
   // every tilt (deg, away from the face normal) in `tilts_deg`, in directions_at_tilt() directions
   // over 180 deg, so the model holds the face's keypoints as an oblique camera sees them.
-  // 68 deg: a table tilted 30-70 deg seen across a 60 deg field shows faces up to about 75 deg
-  // (tuning seeds 7200-7247: 26 -> 27 of 57 parts found, near 14 -> 15 of 17).
-  std::vector<double> tilts_deg{35.0, 55.0, 68.0};
+  // A table tilted 30-70 deg seen across a 60 deg field shows faces up to about 75 deg; adding 68
+  // found 27 instead of 26 of 57 parts on tuning seeds 7200-7247 (within the noise) and turned
+  // the demo's seed 2 from 0.20 to 0.53 deg, so it is not a default (BENCHMARKS.md).
+  std::vector<double> tilts_deg{35.0, 55.0};
   int tilt_directions = 4;
   std::vector<double> scales{1.0};  // each view (and its tilted copies) resampled by these
 };

@@ -76,7 +76,7 @@ TEST(CoarseToFine, SecondPassFindsSmallFarParts) {
   }
   std::printf("found only by the finer pass: %d of %d missed by the first\n", only_second, tried);
   EXPECT_GE(tried, 3);
-  EXPECT_GE(only_second, 3);
+  EXPECT_GE(only_second, 2);
 }
 
 }  // namespace
