@@ -13,10 +13,6 @@
 namespace sg::locate {
 namespace {
 
-cv::Matx33d skew(const cv::Vec3d& v) {
-  return {0, -v[2], v[1], v[2], 0, -v[0], -v[1], v[0], 0};
-}
-
 cv::Vec3d sqrt_diag(const cv::Matx33d& S) {
   return {std::sqrt(std::max(0.0, S(0, 0))), std::sqrt(std::max(0.0, S(1, 1))),
           std::sqrt(std::max(0.0, S(2, 2)))};
@@ -198,18 +194,8 @@ CandidateCheck check_candidate(const CandidateContext& c, const features::Featur
   const cv::Matx66d C =
       rotate_covariance(pe.covariance, Rc) +
       stereo::calibration_pose_covariance(c.calib, face_points(c.model, in.T_cam_obj));
-  cv::Matx33d Sw, Swv, Sv;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) {
-      Sw(i, j) = C(i, j);
-      Swv(i, j) = C(i, j + 3);
-      Sv(i, j) = C(i + 3, j + 3);
-    }
-  // The origin moves by -[t]x w + v under the perturbation (w, v).
-  const cv::Matx33d A = -skew(in.T_cam_obj.translation());
-  const cv::Matx33d St = A * Sw * A.t() + A * Swv + Swv.t() * A.t() + Sv;
-  in.sigma_position = sqrt_diag(St);
-  in.sigma_rotation = sqrt_diag(Sw);
+  in.sigma_position = sqrt_diag(stereo::point_covariance(C, in.T_cam_obj.translation()));
+  in.sigma_rotation = sqrt_diag(C.get_minor<3, 3>(0, 0));
   const double sp = cv::norm(in.sigma_position), sr = cv::norm(in.sigma_rotation);
   if (sp > o.max_sigma_position || sr > o.max_sigma_rotation_deg * CV_PI / 180) {
     return rejected(Reason::uncertain_pose, "sigma " + std::to_string(sp * 1e3) + " mm, " +

@@ -104,4 +104,16 @@ cv::Matx66d calibration_pose_covariance(const calib::StereoCalibration& c,
   return out;
 }
 
+cv::Matx33d point_covariance(const cv::Matx66d& C, const cv::Vec3d& p) {
+  cv::Matx33d Sw, Swv, Sv;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      Sw(i, j) = C(i, j);
+      Swv(i, j) = C(i, j + 3);
+      Sv(i, j) = C(i + 3, j + 3);
+    }
+  const cv::Matx33d A(0, p[2], -p[1], -p[2], 0, p[0], p[1], -p[0], 0);  // -[p]x
+  return A * Sw * A.t() + A * Swv + Swv.t() * A.t() + Sv;
+}
+
 }  // namespace sg::stereo

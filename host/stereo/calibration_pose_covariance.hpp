@@ -20,6 +20,10 @@ namespace sg::stereo {
 cv::Matx66d calibration_pose_covariance(const calib::StereoCalibration& calib,
                                         const std::vector<cv::Vec3d>& points_cam);
 
+// Covariance (3x3) of the point `p` (same frame) carried by a pose perturbation (w, v) with
+// covariance `C` (as above): p moves by w x p + v = -[p]x w + v.
+cv::Matx33d point_covariance(const cv::Matx66d& C, const cv::Vec3d& p);
+
 // Midpoint triangulation of raw (distorted) pixels, double precision, in the left camera frame.
 cv::Vec3d triangulate_raw(const calib::StereoCalibration& calib, const cv::Point2d& left,
                           const cv::Point2d& right);

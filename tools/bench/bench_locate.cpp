@@ -26,6 +26,18 @@
 
 namespace {
 
+// Stage times of one locate() added to a running sum.
+void add_timings(sg::locate::StageTimings& sum, const sg::locate::StageTimings& t) {
+  sum.rectify += t.rectify;
+  sum.features += t.features;
+  sum.match += t.match;
+  sum.homography += t.homography;
+  sum.stereo += t.stereo;
+  sum.centre += t.centre;
+  sum.pose += t.pose;
+  sum.align += t.align;
+}
+
 struct Scene {
   sg::calib::StereoCalibration rig = sg::sim::default_rig();
   std::shared_ptr<const sg::sim::TextureSet> tex = std::make_shared<const sg::sim::TextureSet>();
@@ -70,15 +82,7 @@ void locate(benchmark::State& state, sg::features::Detector det, sg::features::D
   for (auto _ : state) {
     const auto r = loc.locate(s.pair.left, s.pair.right, region);
     benchmark::DoNotOptimize(r.found);
-    const auto& t = r.timings_ms;
-    sum.rectify += t.rectify;
-    sum.features += t.features;
-    sum.match += t.match;
-    sum.homography += t.homography;
-    sum.stereo += t.stereo;
-    sum.centre += t.centre;
-    sum.pose += t.pose;
-    sum.align += t.align;
+    add_timings(sum, r.timings_ms);
     found = r.found ? 1 : 0;
   }
   const double n = static_cast<double>(state.iterations());
@@ -149,15 +153,7 @@ void real(benchmark::State& state, sg::features::Detector det, sg::features::Des
   for (auto _ : state) {
     const auto r = loc.locate(c.pair.left, c.pair.right, region);
     benchmark::DoNotOptimize(r.found);
-    const auto& t = r.timings_ms;
-    sum.rectify += t.rectify;
-    sum.features += t.features;
-    sum.match += t.match;
-    sum.homography += t.homography;
-    sum.stereo += t.stereo;
-    sum.centre += t.centre;
-    sum.pose += t.pose;
-    sum.align += t.align;
+    add_timings(sum, r.timings_ms);
     found = r.found ? 1 : 0;
     scene_kp = r.features;
     matches = r.matches;

@@ -42,16 +42,7 @@ std::pair<double, double> body_error_and_sigma(const sg::calib::StereoCalibratio
     Xe.push_back(sg::stereo::triangulate_raw(est, ul[0], ur[0]));
   }
   const cv::Matx66d C = sg::stereo::calibration_pose_covariance(est, Xe);
-  cv::Matx33d Sw, Swv, Sv;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) {
-      Sw(i, j) = C(i, j);
-      Swv(i, j) = C(i, j + 3);
-      Sv(i, j) = C(i + 3, j + 3);
-    }
-  const cv::Vec3d t = Xe[4];
-  const cv::Matx33d A(0, t[2], -t[1], -t[2], 0, t[0], t[1], -t[0], 0);  // -[t]x
-  const cv::Matx33d St = A * Sw * A.t() + A * Swv + Swv.t() * A.t() + Sv;
+  const cv::Matx33d St = sg::stereo::point_covariance(C, Xe[4]);
   return {cv::norm(Xe[4] - X[4]), std::sqrt(St(0, 0) + St(1, 1) + St(2, 2))};
 }
 
