@@ -9,6 +9,7 @@ sg_host_library(sg_locate
   model_matching.cpp
   hough_voting.cpp
   recognise.cpp
+  guided_matching.cpp
   stereo_region.cpp
   pose.cpp
   align.cpp

@@ -108,7 +108,8 @@ FaceAlignment align_face(const WorkpieceModel& model, const cv::Mat& grey,
   const std::vector<cv::Point2f> done = face_outline(model, out.H);
   for (size_t i = 0; i < done.size(); ++i)
     moved = std::max(moved, double(cv::norm(done[i] - corners[i])));
-  out.ok = out.correlation >= o.min_correlation && moved <= o.max_shift * size_px;
+  out.moved = moved / size_px;
+  out.ok = out.correlation >= o.min_correlation && out.moved <= o.max_shift;
   return out;
 }
 

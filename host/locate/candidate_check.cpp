@@ -60,7 +60,8 @@ CandidateCheck check_candidate(const CandidateContext& c, const features::Featur
     if (!left_al.ok) {
       return rejected(Reason::left_alignment_failed,
                       "face not aligned in the left image (correlation " +
-                          std::to_string(left_al.correlation) + ")");
+                          std::to_string(left_al.correlation) + ", corners moved " +
+                          std::to_string(left_al.moved) + " x its size)");
     }
     d.H = left_al.H;
     d.outline = face_outline(c.model, d.H);

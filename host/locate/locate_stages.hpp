@@ -30,6 +30,21 @@
 
 namespace sg::locate {
 
+// Guided matching (stage 3c): every image keypoint on the face that H (face mm -> image pixels)
+// predicts is matched to the model keypoints H predicts within `radius` x the face's size of it
+// (at least min_radius_px) whose size agrees within max_scale_ratio; the nearest is kept when it
+// passes the ratio test against the nearest on another face point within that radius, and, for
+// binary descriptors, differs in at most max_distance of the bits.
+struct GuidedOptions {
+  bool enabled = true;
+  double radius = 0.12;          // search radius, x the projected face's size (sqrt of its area)
+  double min_radius_px = 4;      // and at least this
+  double refine_radius = 0.04;   // the second round's radius, after the first round's refit
+  double max_scale_ratio = 2.0;  // keypoint size vs. the model's through H, either way
+  double ratio = 0.9;            // against the nearest other face point within the radius
+  double max_distance = 0.3;     // binary descriptors: fraction of bits
+  double same_point_m = 0.003;   // model points this close are the same face point
+};
 struct RecogniseOptions {
   float ratio = 0.8f;            // Lowe's ratio test ...
   int knn = 6;                   // ... against the nearest of these k neighbours that lies
@@ -46,12 +61,16 @@ struct RecogniseOptions {
   double hough_log_scale = 1.0;  // scale bin (octaves)
   double hough_angle_deg = 30;   // rotation bin
   bool affine_fallback = true;   // an implausible homography outline: try the affine fit
+  GuidedOptions guided;          // each plausible candidate's matches redone by guided matching
 };
 
 // The face's corners (WorkpieceModel::face_corners order) through H (face mm -> image pixels).
 std::vector<cv::Point2f> face_outline(const WorkpieceModel& model, const cv::Matx33d& H);
 // A 9 x 7 grid over the face's central `fraction` of width and height (face mm).
 std::vector<cv::Point2d> face_grid(const WorkpieceModel& model, double fraction);
+
+std::vector<cv::DMatch> guided_matches(const WorkpieceModel& model, const features::Features& image,
+                                       const cv::Matx33d& H, const GuidedOptions& options);
 
 // Image keypoint (queryIdx) -> model keypoint (trainIdx) matches passing the ratio test. With
 // `index` (a matcher trained on the model's descriptors, e.g. LSH for binary ones) the k nearest
@@ -111,6 +130,13 @@ std::vector<std::vector<int>> hough_clusters(const WorkpieceModel& model,
                                              const features::Features& image,
                                              const std::vector<cv::DMatch>& matches,
                                              const RecogniseOptions& options);
+
+// A candidate redone by guided matching, twice (GuidedOptions::radius, then refine_radius around
+// the refitted homography): its homography, outline, inliers and transfer error replaced while
+// the refit has at least as many inliers and a plausible outline. recognise() calls it for every
+// plausible candidate when options.guided.enabled.
+void refine_by_guided_matching(const WorkpieceModel& model, const features::Features& image,
+                               const RecogniseOptions& options, Detection& detection);
 
 // Instances by a generalised Hough transform: each match predicts the face's centre, scale and
 // rotation from its keypoint frame; each well-voted bin gives a homography (RANSAC on its votes,
@@ -179,6 +205,7 @@ struct FaceAlignment {
   bool ok = false;
   cv::Matx33d H = cv::Matx33d::eye();  // face (mm) -> image pixels, refined
   double correlation = 0;              // ECC correlation coefficient (-1..1)
+  double moved = 0;                    // farthest corner's move from H_init, x the face's size
 };
 // Refines H_init (face mm -> pixels of `grey`, rectified 8-bit) by ECC over the face's inside.
 // ok = false (H = H_init) without a face image, when ECC does not converge, or by the options.

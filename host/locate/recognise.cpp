@@ -81,6 +81,40 @@ features::ModelFit fit_cluster(const std::vector<cv::Point2f>& p1,
 
 }  // namespace
 
+void refine_by_guided_matching(const WorkpieceModel& model, const features::Features& image,
+                               const RecogniseOptions& o, Detection& d) {
+  GuidedOptions g = o.guided;
+  for (int round = 0; round < 2; ++round) {
+    if (round == 1) g.radius = o.guided.refine_radius;
+    const std::vector<cv::DMatch> gm = guided_matches(model, image, d.H, g);
+    if (static_cast<int>(gm.size()) < std::max(o.min_inliers, 4)) return;
+    std::vector<cv::Point2f> p1, p2;
+    std::vector<int> all;
+    for (const auto& m : gm) {
+      const cv::Point3f& q = model.object_points[static_cast<size_t>(m.trainIdx)];
+      p1.emplace_back(q.x * 1000.f, q.y * 1000.f);
+      p2.push_back(image.keypoints[static_cast<size_t>(m.queryIdx)].pt);
+      all.push_back(static_cast<int>(all.size()));
+    }
+    const features::ModelFit fit = fit_cluster(p1, p2, all, o);
+    if (!fit.ok || fit.inliers < static_cast<int>(d.inliers.size())) return;
+    const std::vector<cv::Point2f> outline = face_outline(model, fit.H);
+    if (!plausible(outline, o)) return;
+    const std::vector<double> err = features::transfer_errors(p1, p2, fit.H);
+    std::vector<cv::DMatch> inliers;
+    double sq = 0;
+    for (size_t k = 0; k < gm.size(); ++k)
+      if (fit.inlier[k]) {
+        inliers.push_back(gm[k]);
+        sq += err[k] * err[k];
+      }
+    d.H = fit.H;
+    d.outline = outline;
+    d.inliers = std::move(inliers);
+    d.transfer_rms_px = std::sqrt(sq / std::max<size_t>(1, d.inliers.size()));
+  }
+}
+
 std::vector<Detection> recognise(const WorkpieceModel& model, const features::Features& image,
                                  const std::vector<cv::DMatch>& matches, cv::Size image_size,
                                  const RecogniseOptions& options, Reason* why) {
@@ -169,6 +203,7 @@ std::vector<Detection> recognise(const WorkpieceModel& model, const features::Fe
         sq += err[k] * err[k];
       }
     d.transfer_rms_px = std::sqrt(sq / std::max<size_t>(1, d.inliers.size()));
+    if (options.guided.enabled) refine_by_guided_matching(model, image, options, d);
     // Every match inside this instance's outline is used up (its outliers are no other instance).
     for (size_t i = 0; i < matches.size(); ++i)
       if (!used[i] && cv::pointPolygonTest(d.outline, p2[i], true) > -2.0) used[i] = 1;
