@@ -148,6 +148,20 @@ bool board_pose(const cv::Mat& image, const Board& board, const cv::Mat& K, cons
   return true;
 }
 
+std::vector<cv::Affine3d> board_poses(const std::vector<cv::Mat>& images, const Board& board,
+                                      const cv::Mat& K, const cv::Mat& D,
+                                      const std::vector<std::string>& names) {
+  std::vector<cv::Affine3d> out;
+  for (size_t i = 0; i < images.size(); ++i) {
+    cv::Affine3d T;
+    if (!board_pose(images[i], board, K, D, T))
+      throw std::invalid_argument("board (" + board.describe() + ") not found in " +
+                                  (i < names.size() ? names[i] : "view " + std::to_string(i)));
+    out.push_back(T);
+  }
+  return out;
+}
+
 std::vector<cv::Affine3d> load_poses(const std::string& path, const std::string& key) {
   cv::FileStorage fs;
   try {

@@ -42,6 +42,14 @@ HandEyeResult solve_eye_to_hand(const std::vector<cv::Affine3d>& T_base_gripper,
 bool board_pose(const cv::Mat& image, const Board& board, const cv::Mat& K, const cv::Mat& D,
                 cv::Affine3d& T_cam_board);
 
+// The board pose in each of the left-camera images (board_pose), in order: the views
+// `stereograsp handeye --images` gives solve_eye_to_hand. Throws std::invalid_argument
+// "board (chessboard 9x6 25mm) not found in NAME" for the first image without it, NAME being
+// names[i] or, without names, "view i".
+std::vector<cv::Affine3d> board_poses(const std::vector<cv::Mat>& images, const Board& board,
+                                      const cv::Mat& K, const cv::Mat& D,
+                                      const std::vector<std::string>& names = {});
+
 // Arm poses file: YAML with `poses`, a list of 4x4 matrices T_base_gripper (metres). Throws
 // std::runtime_error naming the file on bad content.
 std::vector<cv::Affine3d> load_poses(const std::string& path, const std::string& key = "poses");

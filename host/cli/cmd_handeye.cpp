@@ -46,14 +46,12 @@ void run(const HandEyeArgs& a) {
       if (files.size() != arm.size())
         throw std::invalid_argument(std::to_string(files.size()) + " images but " +
                                     std::to_string(arm.size()) + " arm poses in " + a.poses);
+      std::vector<cv::Mat> images;
       for (const auto& f : files) {
-        const cv::Mat img = cv::imread(f, cv::IMREAD_GRAYSCALE);
-        if (img.empty()) throw std::invalid_argument("cannot read image " + f);
-        cv::Affine3d T;
-        if (!sg::calib::board_pose(img, b, c.K1, c.D1, T))
-          throw std::invalid_argument("board (" + b.describe() + ") not found in " + f);
-        boards.push_back(T);
+        images.push_back(cv::imread(f, cv::IMREAD_GRAYSCALE));
+        if (images.back().empty()) throw std::invalid_argument("cannot read image " + f);
       }
+      boards = sg::calib::board_poses(images, b, c.K1, c.D1, files);
     }
   } catch (const std::exception& e) {
     throw sg::cli::Failure(e.what(), 2);
