@@ -18,8 +18,12 @@ SceneScore score_scene(const locate::LocateResult& result, const sim::SimScene& 
                        double match_radius_m) {
   SceneScore s;
   std::vector<const sim::SimObject*> parts;
-  for (const auto& o : truth.objects)
-    if (o.workpiece) parts.push_back(&o);
+  std::vector<int> object;  // parts[i] is truth.objects[object[i]]
+  for (size_t i = 0; i < truth.objects.size(); ++i)
+    if (truth.objects[i].workpiece) {
+      parts.push_back(&truth.objects[i]);
+      object.push_back(static_cast<int>(i));
+    }
   s.workpieces = static_cast<int>(parts.size());
   std::vector<bool> taken(parts.size(), false);
   for (size_t k = 0; k < result.instances.size(); ++k) {
@@ -41,6 +45,7 @@ SceneScore score_scene(const locate::LocateResult& result, const sim::SimScene& 
     ++s.detected;
     s.errors.push_back(pose_error(in.T_cam_obj, parts[static_cast<size_t>(best)]->T_cam_obj));
     s.errors.back().instance = static_cast<int>(k);
+    s.errors.back().object = object[static_cast<size_t>(best)];
   }
   return s;
 }

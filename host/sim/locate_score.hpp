@@ -13,6 +13,7 @@ struct PoseError {
   double position_m = 0;    // |t_est - t_true|
   double rotation_rad = 0;  // angle of R_true^T R_est
   int instance = -1;        // score_scene: index into LocateResult::instances
+  int object = -1;          // score_scene: index into SimScene::objects of the matched workpiece
 };
 PoseError pose_error(const cv::Affine3d& estimate, const cv::Affine3d& truth);
 
