@@ -21,6 +21,7 @@ target_link_libraries(sg_locate PUBLIC sg_features sg_stereo sg_calib sg_geometr
 
 # Accuracy over generated scenes, SURF_FREAK next to OpenCV peers (tools/locate-accuracy).
 add_executable(sg-locate-accuracy ${PROJECT_SOURCE_DIR}/tools/locate-accuracy/main.cpp
+  ${PROJECT_SOURCE_DIR}/tools/locate-accuracy/generated_hand_eye.cpp
   ${PROJECT_SOURCE_DIR}/tools/locate-accuracy/scene_pool.cpp)
 target_link_libraries(sg-locate-accuracy PRIVATE sg_sim_locate CLI11::CLI11 nlohmann_json::nlohmann_json)
 sg_warnings(sg-locate-accuracy)

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "calib/calibrate_stereo.hpp"
+#include "generated_hand_eye.hpp"
 #include "locate/locate_option_table.hpp"
 #include "locate/locator.hpp"
 #include "scene_pool.hpp"
@@ -38,6 +39,8 @@ struct Tally {
   int scenes = 0, empty_scenes = 0, workpieces = 0, detected = 0, false_in_empty = 0,
       false_in_scenes = 0;
   double pos_sq = 0, rot_sq = 0, pos_max = 0, rot_max = 0, ms = 0;
+  // The same detections in the robot base frame: the pose the arm is sent.
+  double base_pos_sq = 0, base_rot_sq = 0, base_pos_max = 0, base_rot_max = 0;
   std::map<std::string, int> reasons;
   std::vector<double> pos_ratio, rot_ratio;  // |error| / |sigma| of each detection
 };
@@ -103,6 +106,34 @@ sg::calib::StereoCalibration locator_calibration(const std::string& which,
   return rep.calib;
 }
 
+// The locators' hand-eye: the true one, or `stereograsp handeye`'s code on generated arm poses
+// (generated_hand_eye.hpp) with the locators' calibration. Prints on stderr what the generated
+// one costs against the truth.
+sg::tools::GeneratedHandEye locator_hand_eye(const std::string& which,
+                                             const sg::sim::StereoRenderer& renderer,
+                                             const sg::calib::StereoCalibration& calibration,
+                                             const cv::Affine3d& truth, uint64_t seed, int views) {
+  sg::tools::GeneratedHandEye he;
+  if (which == "true") {
+    he.T_base_cam = truth;
+    return he;
+  }
+  if (which != "generated")
+    throw std::invalid_argument("--handeye: '" + which + "' is neither true nor generated");
+  he = sg::tools::generated_hand_eye(renderer, calibration, truth, seed, views);
+  const sg::calib::HandEyeSolution& b = he.result.chosen();
+  std::fprintf(
+      stderr,
+      "hand-eye from %d generated arm poses: kept %s, residual %.3f mm %.3f deg; against "
+      "the truth %.3f mm %.4f deg, at 0.4 / 0.8 / 1.2 m on the axis %.3f / %.3f / %.3f mm\n",
+      he.views, b.method.c_str(), b.rms_mm, b.rms_deg, he.error_position_m * 1e3,
+      he.error_rotation_rad * 180 / CV_PI,
+      sg::tools::hand_eye_error_at(he.T_base_cam, truth, 0.4) * 1e3,
+      sg::tools::hand_eye_error_at(he.T_base_cam, truth, 0.8) * 1e3,
+      sg::tools::hand_eye_error_at(he.T_base_cam, truth, 1.2) * 1e3);
+  return he;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -110,7 +141,8 @@ int main(int argc, char** argv) {
   int scenes = 50, empty = 20, supersample = 2, every_pair = 5;
   uint64_t seed = 0;
   double zmin = 0.5, zmax = 0.8;
-  std::string set = "tuning", pool_name = "classic", calibration = "true", model_source;
+  std::string set = "tuning", pool_name = "classic", calibration = "true", model_source, handeye;
+  int handeye_views = 15;
   std::string methods = "surf_freak,orb,sift";
   bool json = false, verbose = false, plain_light = false;
   sg::locate::LocateOptions lo;
@@ -122,6 +154,11 @@ int main(int argc, char** argv) {
   app.add_option("--calibration", calibration,
                  "the locators' calibration: true (the rig) or generated (calibrated on board "
                  "views)");
+  app.add_option("--handeye", handeye,
+                 "the locators' hand-eye: true (the cell's) or generated (`stereograsp handeye` "
+                 "on generated arm poses with the locators' calibration; default with "
+                 "--calibration generated)");
+  app.add_option("--handeye-views", handeye_views, "arm poses of the generated hand-eye");
   app.add_option("--model", model_source,
                  "the model: photo (the part photographed at 20-35 deg under the scene's light, "
                  "rectified from its corners; default with the varied pool) or texture (the "
@@ -181,6 +218,11 @@ int main(int argc, char** argv) {
     return 2;
   }
   const bool photo_model = model_source == "photo";
+  if (handeye.empty()) handeye = calibration == "generated" ? "generated" : "true";
+  if (handeye != "true" && handeye != "generated") {
+    std::fprintf(stderr, "--handeye: '%s' is neither true nor generated\n", handeye.c_str());
+    return 2;
+  }
   try {
     const uint64_t n = static_cast<uint64_t>(std::max(1, scenes + empty));
     if (!seed) seed = sg::tools::seed_set_first(set);
@@ -214,6 +256,14 @@ int main(int argc, char** argv) {
   auto tex = std::make_shared<const sg::sim::TextureSet>();
   const sg::sim::StereoRenderer renderer(truth, tex);
   const sg::calib::StereoCalibration rig = locator_calibration(calibration, renderer, seed);
+  const cv::Affine3d T_base_cam_true = sg::tools::true_base_cam();
+  sg::tools::GeneratedHandEye he;
+  try {
+    he = locator_hand_eye(handeye, renderer, rig, T_base_cam_true, seed, handeye_views);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 1;
+  }
   // One locator per method and part (texture and size), made when first needed; with photo
   // models one per method and scene (the part is photographed under that scene's light).
   std::map<std::string, std::unique_ptr<sg::locate::Locator>> locators;
@@ -250,10 +300,17 @@ int main(int argc, char** argv) {
         if (photo_model) throw;  // a photo has the resolution it has
         model = sg::sim::build_sim_model(tex, part, spec, 2 * px_per_m);
       }
-      slot = std::make_unique<sg::locate::Locator>(std::move(model), rig, cv::Affine3d::Identity(),
-                                                   lo);
+      slot = std::make_unique<sg::locate::Locator>(std::move(model), rig, he.T_base_cam, lo);
     }
     return *slot;
+  };
+  // A detection's error in the robot base frame: through the locators' hand-eye against the
+  // truth through the true one.
+  auto base_error = [&](const sg::sim::PoseError& e, const sg::locate::LocateResult& r,
+                        const sg::sim::SimScene& scene) {
+    return sg::sim::pose_error(
+        r.instances[static_cast<size_t>(e.instance)].T_base_obj,
+        T_base_cam_true * scene.objects[static_cast<size_t>(e.object)].T_cam_obj);
   };
   const std::vector<std::string> groups{"all", "near", "far_small", "no_model"};
   std::vector<std::map<std::string, Tally>> tally(ms.size());
@@ -318,6 +375,11 @@ int main(int argc, char** argv) {
           t.pos_max = std::max(t.pos_max, e.position_m);
           t.rot_max = std::max(t.rot_max, e.rotation_rad);
           const sg::locate::Instance& in = r.instances[static_cast<size_t>(e.instance)];
+          const sg::sim::PoseError eb = base_error(e, r, scene);
+          t.base_pos_sq += eb.position_m * eb.position_m;
+          t.base_rot_sq += eb.rotation_rad * eb.rotation_rad;
+          t.base_pos_max = std::max(t.base_pos_max, eb.position_m);
+          t.base_rot_max = std::max(t.base_rot_max, eb.rotation_rad);
           t.pos_ratio.push_back(e.position_m / std::max(1e-12, cv::norm(in.sigma_position)));
           t.rot_ratio.push_back(e.rotation_rad / std::max(1e-12, cv::norm(in.sigma_rotation)));
         }
@@ -329,9 +391,12 @@ int main(int argc, char** argv) {
                      static_cast<unsigned long long>(s), ms[k].name.c_str(), ps.group.c_str(),
                      ps.part.texture.c_str(), ps.part.size[0] * 1e3, ps.part.size[1] * 1e3,
                      ps.distance, sc.workpieces, sc.detected, sc.false_detections);
-        for (const auto& e : sc.errors)
-          std::fprintf(stderr, "  [%.2f mm %.3f deg]", e.position_m * 1e3,
-                       e.rotation_rad * 180 / CV_PI);
+        for (const auto& e : sc.errors) {
+          const sg::sim::PoseError eb = base_error(e, r, scene);
+          std::fprintf(stderr, "  [%.2f mm %.3f deg, base %.2f mm %.3f deg]", e.position_m * 1e3,
+                       e.rotation_rad * 180 / CV_PI, eb.position_m * 1e3,
+                       eb.rotation_rad * 180 / CV_PI);
+        }
         if (!r.found) std::fprintf(stderr, "  reason %s", why_not.c_str());
         for (const auto& in : r.instances)
           std::fprintf(stderr, "  sigma %.2f mm %.3f deg lr %.2f px %s",
@@ -346,14 +411,15 @@ int main(int argc, char** argv) {
   nlohmann::json out = nlohmann::json::array();
   if (!json) {
     std::printf(
-        "set %s, seeds %llu-%llu, pool %s, calibration %s, model %s, %d scenes skipped (no "
-        "place)\n",
+        "set %s, seeds %llu-%llu, pool %s, calibration %s, hand-eye %s (%.3f mm %.4f deg off), "
+        "model %s, %d scenes skipped (no place)\n",
         set.c_str(), static_cast<unsigned long long>(seed),
         static_cast<unsigned long long>(seed + static_cast<uint64_t>(scenes + empty) - 1),
-        pool_name.c_str(), calibration.c_str(), model_source.c_str(), skipped);
-    std::printf("%-12s %-10s %9s %9s %11s %12s %8s %9s %8s  %-11s  %s\n", "method", "group",
-                "detected", "rate", "pos RMS mm", "rot RMS deg", "false/0", "false/wp", "ms/pair",
-                "err/sigma", "not found");
+        pool_name.c_str(), calibration.c_str(), handeye.c_str(), he.error_position_m * 1e3,
+        he.error_rotation_rad * 180 / CV_PI, model_source.c_str(), skipped);
+    std::printf("%-12s %-10s %9s %9s %11s %12s %12s %13s %8s %9s %8s  %-11s  %s\n", "method",
+                "group", "detected", "rate", "pos RMS mm", "rot RMS deg", "base pos mm",
+                "base rot deg", "false/0", "false/wp", "ms/pair", "err/sigma", "not found");
   }
   for (size_t k = 0; k < ms.size(); ++k)
     for (const std::string& g : groups) {
@@ -361,6 +427,8 @@ int main(int argc, char** argv) {
       const Tally& t = tally[k].at(g);
       const double n = std::max(1, t.detected);
       const double pos = std::sqrt(t.pos_sq / n) * 1e3, rot = std::sqrt(t.rot_sq / n) * 180 / CV_PI;
+      const double base_pos = std::sqrt(t.base_pos_sq / n) * 1e3,
+                   base_rot = std::sqrt(t.base_rot_sq / n) * 180 / CV_PI;
       const double rate = t.workpieces ? 100.0 * t.detected / t.workpieces : 0;
       const double per = t.ms / std::max(1, t.scenes + t.empty_scenes);
       if (json) {
@@ -370,6 +438,13 @@ int main(int argc, char** argv) {
                        {"first_seed", seed},
                        {"pool", pool_name},
                        {"calibration", calibration},
+                       {"handeye", handeye},
+                       {"handeye_views", he.views},
+                       {"handeye_method", he.views ? he.result.chosen().method : "true"},
+                       {"handeye_residual_mm", he.views ? he.result.chosen().rms_mm : 0.0},
+                       {"handeye_residual_deg", he.views ? he.result.chosen().rms_deg : 0.0},
+                       {"handeye_error_position_m", he.error_position_m},
+                       {"handeye_error_rotation_deg", he.error_rotation_rad * 180 / CV_PI},
                        {"model", model_source},
                        {"scenes", t.scenes},
                        {"empty_scenes", t.empty_scenes},
@@ -380,6 +455,10 @@ int main(int argc, char** argv) {
                        {"position_max_m", t.pos_max},
                        {"orientation_rms_deg", rot},
                        {"orientation_max_deg", t.rot_max * 180 / CV_PI},
+                       {"base_position_rms_m", base_pos / 1e3},
+                       {"base_position_max_m", t.base_pos_max},
+                       {"base_orientation_rms_deg", base_rot},
+                       {"base_orientation_max_deg", t.base_rot_max * 180 / CV_PI},
                        {"false_detections_empty", t.false_in_empty},
                        {"false_detections_with_workpiece", t.false_in_scenes},
                        {"reasons_not_found", t.reasons},
@@ -390,10 +469,12 @@ int main(int argc, char** argv) {
         std::string why;
         for (const auto& [name, count] : t.reasons)
           why += (why.empty() ? "" : ", ") + name + " " + std::to_string(count);
-        std::printf("%-12s %-10s %4d/%-4d %8.1f%% %11.3f %12.3f %8d %9d %8.1f  %5.2f/%-5.2f  %s\n",
-                    ms[k].name.c_str(), g.c_str(), t.detected, t.workpieces, rate, pos, rot,
-                    t.false_in_empty, t.false_in_scenes, per, median(t.pos_ratio),
-                    median(t.rot_ratio), why.c_str());
+        std::printf(
+            "%-12s %-10s %4d/%-4d %8.1f%% %11.3f %12.3f %12.3f %13.3f %8d %9d %8.1f  %5.2f/%-5.2f  "
+            "%s\n",
+            ms[k].name.c_str(), g.c_str(), t.detected, t.workpieces, rate, pos, rot, base_pos,
+            base_rot, t.false_in_empty, t.false_in_scenes, per, median(t.pos_ratio),
+            median(t.rot_ratio), why.c_str());
       }
     }
   if (json) std::cout << out.dump(2) << "\n";
