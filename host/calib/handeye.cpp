@@ -18,6 +18,18 @@ bool proper_rotation(const cv::Mat& R) {
          cv::norm(R * R.t(), cv::Mat::eye(3, 3, CV_64F)) < 1e-3;
 }
 
+// The rotation nearest to M (Frobenius norm).
+cv::Matx33d nearest_rotation(const cv::Mat& M) {
+  cv::Mat w, u, vt;
+  cv::SVD::compute(M, w, u, vt);
+  cv::Mat R = u * vt;
+  if (cv::determinant(R) < 0) {
+    u.col(2) *= -1;
+    R = u * vt;
+  }
+  return cv::Matx33d(R);
+}
+
 // Mean of poses: translations averaged, rotations averaged and projected back onto SO(3).
 cv::Affine3d mean_pose(const std::vector<cv::Affine3d>& v) {
   cv::Matx33d Rs = cv::Matx33d::zeros();
@@ -26,14 +38,7 @@ cv::Affine3d mean_pose(const std::vector<cv::Affine3d>& v) {
     Rs += a.rotation();
     ts += a.translation();
   }
-  cv::Mat w, u, vt;
-  cv::SVD::compute(cv::Mat(Rs), w, u, vt);
-  cv::Mat R = u * vt;
-  if (cv::determinant(R) < 0) {
-    u.col(2) *= -1;
-    R = u * vt;
-  }
-  return cv::Affine3d(cv::Matx33d(R), ts * (1.0 / static_cast<double>(v.size())));
+  return cv::Affine3d(nearest_rotation(cv::Mat(Rs)), ts * (1.0 / static_cast<double>(v.size())));
 }
 
 void residuals(HandEyeSolution& s, const std::vector<cv::Affine3d>& T_bg,
@@ -53,8 +58,17 @@ void residuals(HandEyeSolution& s, const std::vector<cv::Affine3d>& T_bg,
   s.rms_deg = std::sqrt(sa / static_cast<double>(T_bg.size()));
 }
 
+// A solver's rotation projected onto SO(3): the hand-eye file reads nothing less orthonormal than
+// 1e-6, and what `handeye` writes `locate` must read.
 cv::Affine3d affine(const cv::Mat& R, const cv::Mat& t) {
-  return cv::Affine3d(cv::Matx33d(R), cv::Vec3d(t.reshape(1, 3)));
+  return cv::Affine3d(nearest_rotation(R), cv::Vec3d(t.reshape(1, 3)));
+}
+
+// Affine3d::inv() inverts the 4x4 matrix as a whole, which leaves 1e-17s in its last row; the
+// hand-eye file wants 0 0 0 1 there.
+cv::Affine3d rigid_inverse(const cv::Affine3d& T) {
+  const cv::Matx33d Rt = T.rotation().t();
+  return cv::Affine3d(Rt, -(Rt * T.translation()));
 }
 
 }  // namespace
@@ -111,8 +125,8 @@ HandEyeResult solve_eye_to_hand(const std::vector<cv::Affine3d>& T_bg,
       cv::Mat R_wb, t_wb, R_cg, t_cg;  // cam <- base, board <- gripper
       cv::calibrateRobotWorldHandEye(R_bc, t_bc, R_gb, t_gb, R_wb, t_wb, R_cg, t_cg, method);
       if (proper_rotation(R_wb) && proper_rotation(R_cg)) {
-        s.T_base_cam = affine(R_wb, t_wb).inv();
-        s.T_gripper_board = affine(R_cg, t_cg).inv();
+        s.T_base_cam = rigid_inverse(affine(R_wb, t_wb));
+        s.T_gripper_board = rigid_inverse(affine(R_cg, t_cg));
         s.ok = true;
       }
     } catch (const cv::Exception&) {
