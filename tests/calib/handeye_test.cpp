@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <random>
 
+#include <unistd.h>
+
 #include "calib/handeye.hpp"
 #include "geometry/rotation.hpp"
 
@@ -79,6 +81,26 @@ TEST(HandEye, KeepsTheBestMethodUnderNoise) {
   EXPECT_LT(angle_deg(b.T_base_cam.rotation() * d.T_base_cam.rotation().t()), 0.3);
   EXPECT_GT(b.rms_mm, 0.1);  // the residual sees the noise
   EXPECT_LT(b.rms_mm, 2.0);
+}
+
+// Whichever method is kept, the file `handeye` writes is one its reader accepts (a rigid motion
+// to 1e-6, last row exactly 0 0 0 1): on noisy views the solvers' raw rotations are not that.
+TEST(HandEye, EveryMethodsSolutionIsAReadableFile) {
+  const Data d = make(0.5, 0.1, 4);
+  const HandEyeResult r = solve_eye_to_hand(d.arm, d.board);
+  const std::string out = (std::filesystem::temp_directory_path() /
+                           ("sg_he_each_" + std::to_string(getpid()) + ".yaml"))
+                              .string();
+  for (const auto& s : r.solutions) {
+    if (!s.ok) continue;
+    HandEyeFile f;
+    f.T_base_cam = s.T_base_cam;
+    f.T_gripper_board = s.T_gripper_board;
+    f.method = s.method;
+    save_hand_eye(out, f);
+    EXPECT_NO_THROW(load_hand_eye(out)) << s.method;
+  }
+  std::filesystem::remove(out);
 }
 
 TEST(HandEye, FilesRoundTripAndBadInputIsRejected) {
