@@ -30,11 +30,11 @@ sg_add_gtest(test_locate_held_out
 target_include_directories(test_locate_held_out PRIVATE ${PROJECT_SOURCE_DIR}/tools/locate-accuracy)
 
 # The accuracy benchmark's generated hand-eye against the truth, and the benchmark's base-frame
-# errors (it runs sg-locate-accuracy on two scenes).
+# errors (it runs sg-locate-accuracy on two scenes), the same views through `stereograsp handeye`.
 sg_add_gtest(test_locate_accuracy
   SOURCES generated_hand_eye_test.cpp locate_accuracy_tool_test.cpp
           ${PROJECT_SOURCE_DIR}/tools/locate-accuracy/generated_hand_eye.cpp
   LIBS sg_sim_locate nlohmann_json::nlohmann_json
   SUITE_LABELS "GeneratedHandEye*" unit 300 "LocateAccuracyTool*" integration 600)
 target_include_directories(test_locate_accuracy PRIVATE ${PROJECT_SOURCE_DIR}/tools/locate-accuracy)
-add_dependencies(test_locate_accuracy sg-locate-accuracy)
+add_dependencies(test_locate_accuracy sg-locate-accuracy stereograsp)

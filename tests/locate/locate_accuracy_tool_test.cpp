@@ -1,35 +1,56 @@
 // `sg-locate-accuracy` with the hand-eye: the generated hand-eye's error against the truth and the
 // base-frame errors are in the JSON. With the true hand-eye the base frame is the camera frame
 // moved rigidly, so its errors equal the camera frame's; with the generated one they differ by
-// no more than the hand-eye's own error at the parts (triangle inequality).
+// no more than the hand-eye's own error at the parts (triangle inequality). And the benchmark's
+// hand-eye is the command's: its views through `stereograsp handeye --images` give the same pose.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 
 #include <sys/wait.h>
 
+#include <opencv2/imgcodecs.hpp>
+
+#include <unistd.h>
+
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <memory>
 #include <string>
 
+#include "calib/hand_eye_file.hpp"
+#include "calib/handeye.hpp"
+#include "generated_hand_eye.hpp"
+#include "geometry/rotation.hpp"
+#include "sim/default_rig.hpp"
+#include "sim/renderer.hpp"
 #include "test_data.hpp"
 
 namespace {
+
+// The command's output and exit status (stderr dropped).
+std::string run(const std::string& cmd, int& status) {
+  std::string out;
+  FILE* p = popen((cmd + " 2>/dev/null").c_str(), "r");
+  if (!p) return out;
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), p)) out += buf.data();
+  const int st = pclose(p);
+  status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return out;
+}
 
 // The "all" row of surf_freak on two tuning scenes of the classic pool.
 nlohmann::json all_row(const std::string& handeye) {
   const std::string cmd = sg::test::bin_path("sg-locate-accuracy").string() +
                           " --set tuning --pool classic --scenes 2 --empty 0 --methods surf_freak"
                           " --json --handeye " +
-                          handeye + " 2>/dev/null";
-  std::string out;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return {};
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) out += buf.data();
-  const int st = pclose(p);
-  EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << cmd;
+                          handeye;
+  int status = -1;
+  const std::string out = run(cmd, status);
+  EXPECT_EQ(status, 0) << cmd;
   const nlohmann::json j = nlohmann::json::parse(out, nullptr, false);
   if (!j.is_array()) return {};
   for (const auto& row : j)
@@ -75,3 +96,34 @@ TEST(LocateAccuracyTool, GeneratedHandEyeIsReportedInTheBaseFrame) {
 }
 
 }  // namespace
+
+TEST(LocateAccuracyTool, HandEyeIsTheCommands) {
+  const auto rig = sg::sim::default_rig();
+  const sg::sim::StereoRenderer renderer(rig, std::make_shared<const sg::sim::TextureSet>());
+  const sg::tools::GeneratedHandEye he =
+      sg::tools::generated_hand_eye(renderer, rig, sg::tools::true_base_cam(), 7001, 10);
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("sg_locate_accuracy_he_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  sg::calib::save_stereo_calibration((dir / "calib.yaml").string(), rig);
+  sg::calib::save_poses((dir / "arm_poses.yaml").string(), he.T_base_gripper);
+  for (size_t i = 0; i < he.left.size(); ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "left%02zu.png", i);
+    ASSERT_TRUE(cv::imwrite((dir / name).string(), he.left[i]));
+  }
+  int status = -1;
+  run(sg::test::bin_path("stereograsp").string() + " handeye --calib " +
+          (dir / "calib.yaml").string() + " --poses " + (dir / "arm_poses.yaml").string() +
+          " --images '" + (dir / "left*.png").string() + "' --board 9x6 --square 25mm -o " +
+          (dir / "handeye.yaml").string(),
+      status);
+  ASSERT_EQ(status, 0);
+  const sg::calib::HandEyeFile f = sg::calib::load_hand_eye((dir / "handeye.yaml").string());
+  // The same views the same way (grey as read from a PNG): the same solution.
+  EXPECT_LT(cv::norm(f.T_base_cam.translation() - he.T_base_cam.translation()), 1e-9);
+  EXPECT_LT(sg::geometry::rotation_angle_between(f.T_base_cam.rotation(), he.T_base_cam.rotation()),
+            1e-9);
+  EXPECT_EQ(f.method, he.result.chosen().method);
+  std::filesystem::remove_all(dir);
+}

@@ -1,6 +1,9 @@
 #include "generated_hand_eye.hpp"
 
+#include <opencv2/imgcodecs.hpp>
+
 #include <stdexcept>
+#include <vector>
 
 #include "calib/board.hpp"
 #include "geometry/rotation.hpp"
@@ -8,6 +11,17 @@
 #include "sim/demo_cell.hpp"
 
 namespace sg::tools {
+namespace {
+
+// An image as `handeye --images` reads it: a PNG read as grey. imread's conversion rounds apart
+// from cvtColor's, which moves the hand-eye by about 0.05 mm; this way it is the command's.
+cv::Mat as_the_command_reads(const cv::Mat& bgr) {
+  std::vector<uchar> png;
+  cv::imencode(".png", bgr, png);
+  return cv::imdecode(png, cv::IMREAD_GRAYSCALE);
+}
+
+}  // namespace
 
 cv::Affine3d true_base_cam() {
   return sim::demo_cell().T_base_cam;
@@ -29,16 +43,16 @@ GeneratedHandEye generated_hand_eye(const sim::StereoRenderer& renderer,
   // Its own draws: the board views of the calibration come from the same first seed.
   const std::vector<sim::BoardView> shots =
       sim::generate_board_views(renderer, board, views, seed ^ 0x68616e646579ull, vo);
-  std::vector<cv::Affine3d> arm;
-  std::vector<cv::Mat> left;
-  for (const sim::BoardView& v : shots) {
-    arm.push_back(T_base_cam_true * v.T_cam_board * T_gripper_board.inv());
-    left.push_back(v.left);
-  }
   GeneratedHandEye he;
+  std::vector<cv::Mat> grey;
+  for (const sim::BoardView& v : shots) {
+    he.T_base_gripper.push_back(T_base_cam_true * v.T_cam_board * T_gripper_board.inv());
+    he.left.push_back(v.left);
+    grey.push_back(as_the_command_reads(v.left));
+  }
   try {
-    he.result =
-        calib::solve_eye_to_hand(arm, calib::board_poses(left, b, calibration.K1, calibration.D1));
+    he.result = calib::solve_eye_to_hand(
+        he.T_base_gripper, calib::board_poses(grey, b, calibration.K1, calibration.D1));
   } catch (const std::invalid_argument& e) {
     throw std::runtime_error(std::string("generated hand-eye: ") + e.what());
   }

@@ -1,8 +1,9 @@
 // The hand-eye of the accuracy benchmark, found as a user finds it: the arm carries a 9 x 6,
 // 25 mm chessboard (`stereograsp handeye`'s default board) on a fixed mount and moves it through
-// `views` poses in front of the cameras; the left camera's images are rendered by the simulator
-// and go through `stereograsp handeye`'s code (calib::board_poses with the locators' calibration,
-// then calib::solve_eye_to_hand).
+// `views` poses in front of the cameras; the left camera's images are rendered by the simulator,
+// taken as grey the way the command reads its PNG files, and go through `stereograsp handeye`'s
+// code (calib::board_poses with the locators' calibration, then calib::solve_eye_to_hand): the
+// command given these views and poses writes the same T_base_cam.
 //
 //   const auto he = sg::tools::generated_hand_eye(renderer, calibration, truth, seed);
 //   sg::locate::Locator loc(model, calibration, he.T_base_cam);
@@ -15,6 +16,7 @@
 #include <opencv2/core/affine.hpp>
 
 #include <cstdint>
+#include <vector>
 
 #include "calib/handeye.hpp"
 #include "calib/stereo_calibration.hpp"
@@ -28,6 +30,10 @@ struct GeneratedHandEye {
   int views = 0;                  // arm poses used
   double error_position_m = 0;    // |estimate - truth| of the camera's origin
   double error_rotation_rad = 0;  // angle between the estimated and the true rotation
+  // The views it was solved from, what `stereograsp handeye --poses --images` reads: the arm
+  // poses and the left camera's 8-bit BGR image of the board at each.
+  std::vector<cv::Affine3d> T_base_gripper;
+  std::vector<cv::Mat> left;
 };
 
 // The true cell: the simulated demo cell's camera (sim/demo_cell.hpp), about 0.6 m from the work
