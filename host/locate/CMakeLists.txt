@@ -12,6 +12,7 @@ sg_host_library(sg_locate
   stereo_region.cpp
   pose.cpp
   align.cpp
+  align_covariance.cpp
   candidate_check.cpp
   locator.cpp
   locate_option_table.cpp)

@@ -109,6 +109,7 @@ FaceAlignment align_face(const WorkpieceModel& model, const cv::Mat& grey,
   for (size_t i = 0; i < done.size(); ++i)
     moved = std::max(moved, double(cv::norm(done[i] - corners[i])));
   out.ok = out.correlation >= o.min_correlation && moved <= o.max_shift * size_px;
+  if (out.ok) out.has_covariance = alignment_covariance(model, grey, out.H, o, out.covariance);
   return out;
 }
 

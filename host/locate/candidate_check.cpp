@@ -112,8 +112,14 @@ CandidateCheck check_candidate(const CandidateContext& c, const features::Featur
       right_corr = std::max(right_corr, al.correlation);
       if (!al.ok) return false;
       right_aligned = true;
-      const PoseEstimate q =
-          refine_pose_dense(c.model, d.H, al.H, c.cam, pe, o.max_lr_disagreement_px);
+      // The two alignments' own uncertainty, when both have one.
+      AlignmentCovariances ac;
+      ac.left = left_al.covariance;
+      ac.right = al.covariance;
+      ac.shared = o.alignment_error_shared;
+      const bool own = o.alignment_sigma && left_al.has_covariance && al.has_covariance;
+      const PoseEstimate q = refine_pose_dense(c.model, d.H, al.H, c.cam, pe,
+                                               o.max_lr_disagreement_px, own ? &ac : nullptr);
       if (q.misfit_px > 0 && (lr < 0 || q.misfit_px < lr)) lr = q.misfit_px;
       if (q.ok) dp = q;
       return q.ok;

@@ -26,6 +26,8 @@ const std::vector<LocateOptionInfo>& locate_option_table() {
     SG_OPT("max_reprojection_px", "px", false, 0.1, 100, o.max_reprojection_px, "RMS left reprojection; more: high_reprojection"),
     SG_OPT("max_centre_disagreement", "", false, 0, 2, o.max_centre_disagreement, "edge centre vs feature centroid / face size; more: centre_mismatch"),
     SG_OPT("max_lr_disagreement_px", "px", false, 0, 20, o.max_lr_disagreement_px, "left and right aligned faces' RMS misfit to one pose"),
+    SG_OPT("alignment_sigma", "", true, 0, 1, o.alignment_sigma, "1: the pose's sigma from the two alignments' own residuals; 0: from their misfit alone"),
+    SG_OPT("alignment_error_shared", "", false, 0, 1, o.alignment_error_shared, "share of the alignments' error common to both views"),
     SG_OPT("max_sigma_position_m", "m", false, 1e-05, 1, o.max_sigma_position, "reported position 1-sigma; more: uncertain_pose"),
     SG_OPT("max_sigma_rotation_deg", "deg", false, 0.001, 90, o.max_sigma_rotation_deg, "reported rotation 1-sigma; more: uncertain_pose"),
     SG_OPT("stereo_fallback", "", true, 0, 1, o.stereo_fallback, "1: pose from the left face and the stereo matches when the right face fails"),

@@ -179,11 +179,22 @@ struct FaceAlignment {
   bool ok = false;
   cv::Matx33d H = cv::Matx33d::eye();  // face (mm) -> image pixels, refined
   double correlation = 0;              // ECC correlation coefficient (-1..1)
+  // The 1-sigma uncertainty of H's first 8 entries (H normalised to H(2,2) = 1) from the
+  // alignment's own residual (alignment_covariance); has_covariance = false when none was found.
+  cv::Matx<double, 8, 8> covariance = cv::Matx<double, 8, 8>::zeros();
+  bool has_covariance = false;
 };
 // Refines H_init (face mm -> pixels of `grey`, rectified 8-bit) by ECC over the face's inside.
 // ok = false (H = H_init) without a face image, when ECC does not converge, or by the options.
 FaceAlignment align_face(const WorkpieceModel& model, const cv::Mat& grey,
                          const cv::Matx33d& H_init, const AlignOptions& options = {});
+
+// The covariance of an aligned H's first 8 entries (H normalised to H(2,2) = 1): Gauss-Newton at
+// the final warp on the template and `grey` pre-filtered as ECC filters them, the residual of the
+// fit image = gain x template + bias, cluster-robust over blocks of the face (the residual is
+// correlated over neighbouring pixels). False when the face is too small or off the image.
+bool alignment_covariance(const WorkpieceModel& model, const cv::Mat& grey, const cv::Matx33d& H,
+                          const AlignOptions& options, cv::Matx<double, 8, 8>& covariance);
 
 // The face's homography in the right rectified image predicted from the left one and the
 // disparity plane through the stereo observations (a mean disparity when fewer than 3).
@@ -215,9 +226,20 @@ PoseEstimate estimate_pose(const WorkpieceModel& model, const Detection& detecti
 // when the step fails or the two homographies disagree with any rigid pose by more than
 // `max_rms_px`. misfit_px is set whenever the fit ran (also when it is refused): the left-right
 // disagreement.
+//
+// With `alignments` (both FaceAlignment::covariance), the covariance is instead propagated from
+// the two alignments' own uncertainty: each fit's error as a perturbation of the face's
+// coordinates, a share `shared` of it common to both (the template against the scene's shading
+// and blur is the same in both views, and moves the pose without a misfit), the rest
+// independent; scaled up when the misfit is larger than that model predicts.
+struct AlignmentCovariances {
+  cv::Matx<double, 8, 8> left, right;  // of H_left's and H_right's first 8 entries
+  double shared = 0.5;                 // correlation of the two fits' errors (0..1)
+};
 PoseEstimate refine_pose_dense(const WorkpieceModel& model, const cv::Matx33d& H_left,
                                const cv::Matx33d& H_right, const stereo::RectifiedRig& cam,
-                               const PoseEstimate& initial, double max_rms_px = 0.5);
+                               const PoseEstimate& initial, double max_rms_px = 0.5,
+                               const AlignmentCovariances* alignments = nullptr);
 
 // The face's homography in the right rectified image under a pose in the rectified left frame
 // (the face plane z = thickness / 2 of the object frame): the seed of a second right alignment

@@ -39,13 +39,17 @@ struct LocateOptions {
   double max_plane_rms = 0.004;           // m; a less planar face is rejected: not_planar
   double max_reprojection_px = 8.0;       // RMS; more: high_reprojection
   double max_centre_disagreement = 0.35;  // edge centre vs feature centroid, / sqrt(outline area)
-  double max_lr_disagreement_px = 0.5;
+  double max_lr_disagreement_px = 0.5;    // RMS misfit of the two aligned faces to a rigid pose
+  // The dense pose's covariance from the two alignments' own residuals (alignment_covariance),
+  // a share alignment_error_shared of their error common to both views; off: from the left-right
+  // misfit alone, which cannot see an error both alignments make.
+  bool alignment_sigma = true;
+  double alignment_error_shared = 0.5;
   // A pose whose reported 1-sigma (norm over the axes) exceeds these is not given: uncertain_pose.
   // On tuning seeds 7200-7247 (true rig) the poses the finer pass found 12-13 mm off reported 4.6
   // and 10.4 mm; the good far ones at most 1.4 mm.
   double max_sigma_position = 0.003;  // m
-  double max_sigma_rotation_deg =
-      2.0;  // deg    // RMS misfit of the two aligned faces to a rigid pose
+  double max_sigma_rotation_deg = 2.0;
   // When the right alignment fails or disagrees: the right alignment again, seeded from the
   // keypoint pose, then (stereo_fallback) the pose from the left face and the stereo matches,
   // accepted up to this RMS residual (px).

@@ -153,13 +153,72 @@ Eigen::Matrix<double, 6, 6> dense_pose_covariance_from(const std::vector<cv::Poi
   return s2 * K * K.transpose();
 }
 
-Eigen::Matrix<double, 6, 6> dense_pose_covariance(const std::vector<Obs>& obs,
-                                                  const cv::Matx33d& H_left,
-                                                  const cv::Matx33d& H_right,
-                                                  const Eigen::MatrixXd& J,
-                                                  const Eigen::VectorXd& r) {
+// The change of H's normalised first 8 entries (8 x 8) under a perturbation D of the face's
+// coordinates, H' = H (I + D), D's first 8 entries free: a fit's error in the face's frame.
+Eigen::Matrix<double, 8, 8> face_perturbation_map(const cv::Matx33d& H) {
+  const cv::Matx33d Hn = H * (1.0 / H(2, 2));
+  Eigen::Matrix<double, 8, 8> M;
+  for (int j = 0; j < 8; ++j) {
+    cv::Matx33d E = cv::Matx33d::zeros();
+    E.val[j] = 1;
+    const cv::Matx33d dH = Hn * E;
+    for (int i = 0; i < 8; ++i) M(i, j) = dH.val[i] - Hn.val[i] * dH(2, 2);
+  }
+  return M;
+}
+
+// The dense pose's covariance from the two alignments' own covariances (AlignmentCovariances):
+// each fit's error expressed as a perturbation of the face's coordinates (face_perturbation_map),
+// of which a share rho is common to both, so that the two fits' 16 perturbation coordinates have
+// the covariance [[(1 - rho) Cl + rho M, rho M], [rho M, (1 - rho) Cr + rho M]], M = (Cl + Cr) / 2.
+// B (3n x 16) maps them to the grid's left u, v and disparity errors; the pose's covariance is
+// K S K^T with K = N^-1 J^T B. The misfit predicted by that model is tr(E S E^T), E = B - J K;
+// when the misfit is larger, something the alignments' residuals do not show differs between
+// the two views, and the covariance is scaled by the ratio (never down).
+Eigen::Matrix<double, 6, 6> dense_pose_covariance_from_alignments(
+    const std::vector<cv::Point2d>& grid, const cv::Matx33d& H_left, const cv::Matx33d& H_right,
+    const Eigen::MatrixXd& J, const Eigen::VectorXd& r, const AlignmentCovariances& a) {
+  const Eigen::Index n = static_cast<Eigen::Index>(grid.size());
+  const Eigen::Matrix<double, 8, 8> Ml = face_perturbation_map(H_left);
+  const Eigen::Matrix<double, 8, 8> Mr = face_perturbation_map(H_right);
+  Eigen::Matrix<double, 8, 8> Cl, Cr;
+  for (int i = 0; i < 8; ++i)
+    for (int j = 0; j < 8; ++j) {
+      Cl(i, j) = a.left(i, j);
+      Cr(i, j) = a.right(i, j);
+    }
+  const Eigen::Matrix<double, 8, 8> Mli = Ml.inverse(), Mri = Mr.inverse();
+  const Eigen::Matrix<double, 8, 8> Dl = Mli * Cl * Mli.transpose();
+  const Eigen::Matrix<double, 8, 8> Dr = Mri * Cr * Mri.transpose();
+  const double rho = std::clamp(a.shared, 0.0, 1.0);
+  const Eigen::Matrix<double, 8, 8> Ms = 0.5 * (Dl + Dr);
+  Eigen::Matrix<double, 16, 16> S;
+  S << (1 - rho) * Dl + rho * Ms, rho * Ms, rho * Ms, (1 - rho) * Dr + rho * Ms;
+  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(3 * n, 16);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const cv::Point2d& q = grid[static_cast<size_t>(i)];
+    const Eigen::Matrix<double, 2, 8> gl = homography_jacobian(H_left, q) * Ml;
+    const Eigen::Matrix<double, 2, 8> gr = homography_jacobian(H_right, q) * Mr;
+    B.block<1, 8>(3 * i, 0) = gl.row(0);       // left u
+    B.block<1, 8>(3 * i + 1, 0) = gl.row(1);   // left v
+    B.block<1, 8>(3 * i + 2, 0) = gl.row(0);   // disparity: + left u
+    B.block<1, 8>(3 * i + 2, 8) = -gr.row(0);  //            - right u
+  }
+  const Eigen::Matrix<double, 6, 6> Ninv = (J.transpose() * J).inverse();
+  const Eigen::MatrixXd K = Ninv * (J.transpose() * B);  // 6 x 16
+  const Eigen::MatrixXd E = B - J * K;
+  const double predicted = (E * S * E.transpose()).trace();
+  const double scale = std::max(1.0, r.squaredNorm() / std::max(predicted, 1e-12));
+  return scale * K * S * K.transpose();
+}
+
+Eigen::Matrix<double, 6, 6> dense_pose_covariance(
+    const std::vector<Obs>& obs, const cv::Matx33d& H_left, const cv::Matx33d& H_right,
+    const Eigen::MatrixXd& J, const Eigen::VectorXd& r, const AlignmentCovariances* alignments) {
   std::vector<cv::Point2d> grid;
   for (const Obs& o : obs) grid.emplace_back(o.Q[0] * 1000.0, o.Q[1] * 1000.0);
+  if (alignments)
+    return dense_pose_covariance_from_alignments(grid, H_left, H_right, J, r, *alignments);
   return dense_pose_covariance_from(grid, H_left, H_right, J, r);
 }
 
@@ -257,7 +316,8 @@ PoseEstimate estimate_pose(const WorkpieceModel& model, const Detection& det,
 
 PoseEstimate refine_pose_dense(const WorkpieceModel& model, const cv::Matx33d& H_left,
                                const cv::Matx33d& H_right, const stereo::RectifiedRig& cam,
-                               const PoseEstimate& initial, double max_rms_px) {
+                               const PoseEstimate& initial, double max_rms_px,
+                               const AlignmentCovariances* alignments) {
   PoseEstimate pe = initial;
   pe.ok = false;
   if (!initial.ok) return pe;
@@ -283,7 +343,8 @@ PoseEstimate refine_pose_dense(const WorkpieceModel& model, const cv::Matx33d& H
   pe.T_rect_obj = cv::Affine3d(R, t);
   pe.misfit_px = rms;
   pe.ok = std::isfinite(rms) && rms <= max_rms_px;
-  const Eigen::Matrix<double, 6, 6> cov = dense_pose_covariance(obs, H_left, H_right, J, r);
+  const Eigen::Matrix<double, 6, 6> cov =
+      dense_pose_covariance(obs, H_left, H_right, J, r, alignments);
   if (pe.ok && cov.allFinite())
     for (int i = 0; i < 6; ++i)
       for (int j = 0; j < 6; ++j) pe.covariance(i, j) = cov(i, j);

@@ -7,6 +7,8 @@
 
 #include <opencv2/calib3d.hpp>
 
+#include <Eigen/Dense>
+
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -43,6 +45,59 @@ cv::Matx33d noisy_fit(const cv::Matx33d& H, double w_mm, double h_mm, double sig
   cv::Matx33d F;
   cv::findHomography(src, dst, 0).convertTo(cv::Mat(3, 3, CV_64F, F.val), CV_64F);
   return F;
+}
+
+// The covariance of noisy_fit's first 8 entries (H(2,2) = 1) for a pixel noise sigma_px, and
+// for a noise sigma_mm of the face points themselves (the same for every view of them).
+cv::Matx<double, 8, 8> fit_covariance(const cv::Matx33d& H, double w_mm, double h_mm,
+                                      double sigma_px, double sigma_mm) {
+  const cv::Matx33d Hn = H * (1.0 / H(2, 2));
+  Eigen::Matrix<double, 8, 8> N = Eigen::Matrix<double, 8, 8>::Zero();
+  Eigen::Matrix<double, 8, 8> Q = Eigen::Matrix<double, 8, 8>::Zero();
+  for (int j = 0; j < 24; ++j)
+    for (int i = 0; i < 30; ++i) {
+      const cv::Point2d q((i / 29.0 - 0.5) * w_mm, (j / 23.0 - 0.5) * h_mm);
+      const double w = Hn(2, 0) * q.x + Hn(2, 1) * q.y + 1.0;
+      const cv::Vec3d p = Hn * cv::Vec3d(q.x, q.y, 1);
+      const double u = p[0] / w, v = p[1] / w;
+      Eigen::Matrix<double, 2, 8> g;
+      g << q.x / w, q.y / w, 1 / w, 0, 0, 0, -u * q.x / w, -u * q.y / w, 0, 0, 0, q.x / w, q.y / w,
+          1 / w, -v * q.x / w, -v * q.y / w;
+      // The image displacement of a face point moved by (dx, dy) mm.
+      Eigen::Matrix2d A;
+      A << Hn(0, 0) - u * Hn(2, 0), Hn(0, 1) - u * Hn(2, 1), Hn(1, 0) - v * Hn(2, 0),
+          Hn(1, 1) - v * Hn(2, 1);
+      A /= w;
+      N += g.transpose() * g;
+      Q += g.transpose() * A * A.transpose() * g;
+    }
+  const Eigen::Matrix<double, 8, 8> Ni = N.inverse();
+  const Eigen::Matrix<double, 8, 8> C =
+      sigma_px * sigma_px * Ni + sigma_mm * sigma_mm * Ni * Q * Ni;
+  cv::Matx<double, 8, 8> out;
+  for (int i = 0; i < 8; ++i)
+    for (int j = 0; j < 8; ++j) out(i, j) = C(i, j);
+  return out;
+}
+
+// Left and right fits to the images of the same face points moved by a noise sigma_mm (shared),
+// each with its own pixel noise sigma_px.
+void noisy_fits(const cv::Matx33d& Hl, const cv::Matx33d& Hr, double w_mm, double h_mm,
+                double sigma_px, double sigma_mm, std::mt19937& rng, cv::Matx33d& Fl,
+                cv::Matx33d& Fr) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::vector<cv::Point2d> src, dl, dr;
+  for (int j = 0; j < 24; ++j)
+    for (int i = 0; i < 30; ++i) {
+      const cv::Point2d q((i / 29.0 - 0.5) * w_mm, (j / 23.0 - 0.5) * h_mm);
+      const cv::Point2d m = q + cv::Point2d(sigma_mm * n(rng), sigma_mm * n(rng));
+      const cv::Vec3d pl = Hl * cv::Vec3d(m.x, m.y, 1), pr = Hr * cv::Vec3d(m.x, m.y, 1);
+      src.push_back(q);
+      dl.emplace_back(pl[0] / pl[2] + sigma_px * n(rng), pl[1] / pl[2] + sigma_px * n(rng));
+      dr.emplace_back(pr[0] / pr[2] + sigma_px * n(rng), pr[1] / pr[2] + sigma_px * n(rng));
+    }
+  cv::findHomography(src, dl, 0).convertTo(cv::Mat(3, 3, CV_64F, Fl.val), CV_64F);
+  cv::findHomography(src, dr, 0).convertTo(cv::Mat(3, 3, CV_64F, Fr.val), CV_64F);
 }
 
 TEST(DensePoseSigma, MatchesTheMonteCarloSpreadOfTheHomographiesNoise) {
@@ -91,6 +146,69 @@ TEST(DensePoseSigma, MatchesTheMonteCarloSpreadOfTheHomographiesNoise) {
     EXPECT_LT(pos_ratio, 1.15) << "depth " << depth;
     std::printf("depth %.1f m: rotation RMS error / sigma %.3f, translation %.3f (%d trials)\n",
                 depth, rot_ratio, pos_ratio, used);
+  }
+}
+
+// The same from the alignments' own covariances (AlignmentCovariances), which the misfit cannot
+// replace when the two fits share an error: the face points moved by a noise common to both views
+// (as a template that differs from the scene moves both alignments alike) and a smaller pixel noise
+// each. The covariance given to each fit is its own (shared and independent noise together);
+// `shared` is the share of the first in the fits' error.
+TEST(DensePoseSigma, FromTheAlignmentsCovariancesWithAnErrorBothShare) {
+  const sg::stereo::RectifiedRig cam(620.0, 320.0, 240.0, 0.06);
+  sg::locate::WorkpieceModel model;
+  model.face_width = 0.10;
+  model.face_height = 0.08;
+  model.thickness = 0.03;
+  const double z = model.thickness / 2;
+  cv::Matx33d R;
+  cv::Rodrigues(cv::Vec3d(CV_PI * 0.75, 0.3, 0.2), R);
+  for (const double depth : {0.5, 1.0}) {
+    const cv::Affine3d truth(R, cv::Vec3d(0.05, -0.03, depth));
+    const cv::Matx33d Hl = face_homography(cam, truth, z, 0.0);
+    const cv::Matx33d Hr = face_homography(cam, truth, z, cam.baseline());
+    sg::locate::PoseEstimate initial;
+    initial.ok = true;
+    initial.T_rect_obj = truth;
+    // Pixel noise 0.1 px, face noise 0.5 mm (a fraction of a pixel at these depths).
+    const double sigma_px = 0.1, sigma_mm = 0.5;
+    sg::locate::AlignmentCovariances ac;
+    ac.left = fit_covariance(Hl, 100.0, 80.0, sigma_px, sigma_mm);
+    ac.right = fit_covariance(Hr, 100.0, 80.0, sigma_px, sigma_mm);
+    const cv::Matx<double, 8, 8> shared_only = fit_covariance(Hl, 100.0, 80.0, 0, sigma_mm);
+    ac.shared = cv::trace(shared_only) / cv::trace(ac.left);
+    std::mt19937 rng(16);
+    double rot_sq = 0, rot_var = 0, pos_sq = 0, pos_var = 0, misfit_rot_var = 0;
+    const int trials = 300;
+    for (int k = 0; k < trials; ++k) {
+      cv::Matx33d nl, nr;
+      noisy_fits(Hl, Hr, 100.0, 80.0, sigma_px, sigma_mm, rng, nl, nr);
+      const sg::locate::PoseEstimate pe =
+          sg::locate::refine_pose_dense(model, nl, nr, cam, initial, 5.0, &ac);
+      const sg::locate::PoseEstimate old =
+          sg::locate::refine_pose_dense(model, nl, nr, cam, initial, 5.0);
+      ASSERT_TRUE(pe.ok && old.ok);
+      const cv::Matx33d dR = pe.T_rect_obj.rotation() * R.t();
+      cv::Vec3d w;
+      cv::Rodrigues(dR, w);
+      const cv::Vec3d v = pe.T_rect_obj.translation() - dR * truth.translation();
+      rot_sq += w.dot(w);
+      pos_sq += v.dot(v);
+      rot_var += pe.covariance(0, 0) + pe.covariance(1, 1) + pe.covariance(2, 2);
+      pos_var += pe.covariance(3, 3) + pe.covariance(4, 4) + pe.covariance(5, 5);
+      misfit_rot_var += old.covariance(0, 0) + old.covariance(1, 1) + old.covariance(2, 2);
+    }
+    const double rot_ratio = std::sqrt(rot_sq / rot_var), pos_ratio = std::sqrt(pos_sq / pos_var);
+    std::printf(
+        "depth %.1f m, shared %.2f: rotation RMS error / sigma %.3f, translation %.3f "
+        "(misfit alone: rotation %.3f)\n",
+        depth, ac.shared, rot_ratio, pos_ratio, std::sqrt(rot_sq / misfit_rot_var));
+    EXPECT_GT(rot_ratio, 0.8) << "depth " << depth;
+    EXPECT_LT(rot_ratio, 1.25) << "depth " << depth;
+    EXPECT_GT(pos_ratio, 0.8) << "depth " << depth;
+    EXPECT_LT(pos_ratio, 1.25) << "depth " << depth;
+    // The misfit alone does not see the shared error: its sigma is too small.
+    EXPECT_GT(std::sqrt(rot_sq / misfit_rot_var), 1.25) << "depth " << depth;
   }
 }
 
