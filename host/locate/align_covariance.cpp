@@ -92,8 +92,9 @@ bool alignment_covariance(const WorkpieceModel& model, const cv::Mat& grey, cons
   const int nbx = (templ.cols + bw - 1) / bw, nby = (templ.rows + bh - 1) / bh;
   using Vec10 = Eigen::Matrix<double, 10, 1>;
   std::vector<Vec10> score(static_cast<size_t>(nbx * nby), Vec10::Zero());
-  Eigen::Matrix<double, 10, 10> N = Eigen::Matrix<double, 10, 10>::Zero();
-  long used = 0;
+  // The rows of J, for one matrix product (J^T J over every pixel is the cost here).
+  Eigen::Matrix<double, Eigen::Dynamic, 10, Eigen::RowMajor> Jm(templ.rows * templ.cols, 10);
+  Eigen::Index used = 0;
   for (int v = 0; v < templ.rows; ++v)
     for (int u = 0; u < templ.cols; ++u) {
       if (!valid.at<uchar>(v, u)) continue;
@@ -113,10 +114,10 @@ bool alignment_covariance(const WorkpieceModel& model, const cv::Mat& grey, cons
       j << ix * u, ix * v, ix, iy * u, iy * v, iy, -(ix * px + iy * py) * u,
           -(ix * px + iy * py) * v, -t, -1.0;
       const double r = iw.at<float>(v, u) - gain_bias[0] * t - gain_bias[1];
-      N += j * j.transpose();
+      Jm.row(used++) = j.transpose();
       score[static_cast<size_t>((v / bh) * nbx + u / bw)] += j * r;
-      ++used;
     }
+  const Eigen::Matrix<double, 10, 10> N = Jm.topRows(used).transpose() * Jm.topRows(used);
   Eigen::Matrix<double, 10, 10> M = Eigen::Matrix<double, 10, 10>::Zero();
   int blocks = 0;
   for (const Vec10& g : score) {
@@ -126,7 +127,8 @@ bool alignment_covariance(const WorkpieceModel& model, const cv::Mat& grey, cons
   if (blocks < 20 || used < 200) return false;
   // The usual small-sample factor of a cluster-robust covariance.
   const double k = 10;
-  const double factor = blocks / (blocks - 1.0) * (used - 1.0) / (used - k);
+  const double n = static_cast<double>(used);
+  const double factor = blocks / (blocks - 1.0) * (n - 1.0) / (n - k);
   const Eigen::Matrix<double, 10, 10> Ninv = N.inverse();
   const Eigen::Matrix<double, 8, 8> Cw = (factor * Ninv * M * Ninv).topLeftCorner<8, 8>();
 
