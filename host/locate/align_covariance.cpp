@@ -85,9 +85,10 @@ bool alignment_covariance(const WorkpieceModel& model, const cv::Mat& grey, cons
   if (A(1, 1) < 100 || A.determinant() <= 0) return false;
   const Eigen::Vector2d gain_bias = A.ldlt().solve(y);
   if (!(gain_bias[0] > 0)) return false;
-  // Residuals are correlated over a few pixels (the pre-filter, the template's resampling, the
-  // scene's shading and blur against the template): the middle of the sandwich sums each block's
-  // score before its outer product (a cluster-robust covariance), 12 x 12 blocks over the face.
+  // The residual is correlated over neighbouring pixels (the pre-filter, the template's
+  // resampling) and, where the template differs from the scene (shading, blur, a photographed
+  // face), over much of the face: the middle of the sandwich sums each block's score before its
+  // outer product (a cluster-robust covariance), blocks of 1/12 of the face here, merged below.
   const int bw = std::max(3, templ.cols / 12), bh = std::max(3, templ.rows / 12);
   const int nbx = (templ.cols + bw - 1) / bw, nby = (templ.rows + bh - 1) / bh;
   using Vec10 = Eigen::Matrix<double, 10, 1>;
@@ -118,19 +119,37 @@ bool alignment_covariance(const WorkpieceModel& model, const cv::Mat& grey, cons
       score[static_cast<size_t>((v / bh) * nbx + u / bw)] += j * r;
     }
   const Eigen::Matrix<double, 10, 10> N = Jm.topRows(used).transpose() * Jm.topRows(used);
-  Eigen::Matrix<double, 10, 10> M = Eigen::Matrix<double, 10, 10>::Zero();
-  int blocks = 0;
-  for (const Vec10& g : score) {
-    M += g * g.transpose();
-    blocks += g.squaredNorm() > 0 ? 1 : 0;
-  }
-  if (blocks < 20 || used < 200) return false;
-  // The usual small-sample factor of a cluster-robust covariance.
-  const double k = 10;
-  const double n = static_cast<double>(used);
-  const double factor = blocks / (blocks - 1.0) * (n - 1.0) / (n - k);
+  if (used < 200) return false;
   const Eigen::Matrix<double, 10, 10> Ninv = N.inverse();
-  const Eigen::Matrix<double, 8, 8> Cw = (factor * Ninv * M * Ninv).topLeftCorner<8, 8>();
+  // Blocks of 1/12, 1/6 and 1/4 of the face: the residual's correlation length is not known, and
+  // too small a block sees only part of it. The largest covariance (relative to the white-noise
+  // one, tr(C N)) of the three, each with the usual small-sample factor.
+  Eigen::Matrix<double, 8, 8> Cw = Eigen::Matrix<double, 8, 8>::Zero();
+  double largest = -1;
+  for (const int f : {1, 2, 3}) {
+    const int mbx = (nbx + f - 1) / f, mby = (nby + f - 1) / f;
+    std::vector<Vec10> merged(static_cast<size_t>(mbx * mby), Vec10::Zero());
+    for (int by = 0; by < nby; ++by)
+      for (int bx = 0; bx < nbx; ++bx)
+        merged[static_cast<size_t>((by / f) * mbx + bx / f)] +=
+            score[static_cast<size_t>(by * nbx + bx)];
+    Eigen::Matrix<double, 10, 10> M = Eigen::Matrix<double, 10, 10>::Zero();
+    int blocks = 0;
+    for (const Vec10& g : merged) {
+      M += g * g.transpose();
+      blocks += g.squaredNorm() > 0 ? 1 : 0;
+    }
+    if (blocks < 12) continue;
+    const double k = 10, n = static_cast<double>(used);
+    const double factor = blocks / (blocks - 1.0) * (n - 1.0) / (n - k);
+    const Eigen::Matrix<double, 10, 10> C = factor * Ninv * M * Ninv;
+    const double size = (C * N).trace();
+    if (size > largest) {
+      largest = size;
+      Cw = C.topLeftCorner<8, 8>();
+    }
+  }
+  if (largest <= 0) return false;
 
   // To the entries of H (face mm -> image pixels) = T^-1 W S^-1, normalised: linear in W.
   const cv::Matx33d Ti(1, 0, roi.x, 0, 1, roi.y, 0, 0, 1), Si = S.inv();

@@ -116,7 +116,7 @@ CandidateCheck check_candidate(const CandidateContext& c, const features::Featur
       AlignmentCovariances ac;
       ac.left = left_al.covariance;
       ac.right = al.covariance;
-      ac.shared = o.alignment_error_shared;
+      ac.scale = o.alignment_sigma_scale;
       const bool own = o.alignment_sigma && left_al.has_covariance && al.has_covariance;
       const PoseEstimate q = refine_pose_dense(c.model, d.H, al.H, c.cam, pe,
                                                o.max_lr_disagreement_px, own ? &ac : nullptr);

@@ -227,14 +227,13 @@ PoseEstimate estimate_pose(const WorkpieceModel& model, const Detection& detecti
 // `max_rms_px`. misfit_px is set whenever the fit ran (also when it is refused): the left-right
 // disagreement.
 //
-// With `alignments` (both FaceAlignment::covariance), the covariance is instead propagated from
-// the two alignments' own uncertainty: each fit's error as a perturbation of the face's
-// coordinates, a share `shared` of it common to both (the template against the scene's shading
-// and blur is the same in both views, and moves the pose without a misfit), the rest
-// independent; scaled up when the misfit is larger than that model predicts.
+// With `alignments` (both FaceAlignment::covariance), the error the two fits share is added: the
+// mean of their own covariances (x scale^2) as a perturbation of the face's coordinates common
+// to both views (the template against the scene's shading and blur is the same in both views and
+// moves the pose without a misfit).
 struct AlignmentCovariances {
   cv::Matx<double, 8, 8> left, right;  // of H_left's and H_right's first 8 entries
-  double shared = 0.5;                 // correlation of the two fits' errors (0..1)
+  double scale = 1;                    // their sigma's factor in the shared error
 };
 PoseEstimate refine_pose_dense(const WorkpieceModel& model, const cv::Matx33d& H_left,
                                const cv::Matx33d& H_right, const stereo::RectifiedRig& cam,

@@ -40,11 +40,14 @@ struct LocateOptions {
   double max_reprojection_px = 8.0;       // RMS; more: high_reprojection
   double max_centre_disagreement = 0.35;  // edge centre vs feature centroid, / sqrt(outline area)
   double max_lr_disagreement_px = 0.5;    // RMS misfit of the two aligned faces to a rigid pose
-  // The dense pose's covariance from the two alignments' own residuals (alignment_covariance),
-  // a share alignment_error_shared of their error common to both views; off: from the left-right
-  // misfit alone, which cannot see an error both alignments make.
+  // The dense pose's covariance: the left-right misfit's (the two alignments' independent error)
+  // plus, with alignment_sigma, the error both alignments share, from their own residuals
+  // (alignment_covariance) with their sigma x alignment_sigma_scale. The residual's covariance
+  // holds the template's mismatch only as far as it is correlated within a quarter of the face,
+  // hence the factor: on tuning seeds 7200-7247 (varied pool, 0.4-1.2 m) the rotation's median
+  // |error| / sigma was 1.3-1.6 with the misfit alone, 1.2-1.3 with factor 1, about 0.8 with 2.
   bool alignment_sigma = true;
-  double alignment_error_shared = 0.5;
+  double alignment_sigma_scale = 1.5;
   // A pose whose reported 1-sigma (norm over the axes) exceeds these is not given: uncertain_pose.
   // On tuning seeds 7200-7247 (true rig) the poses the finer pass found 12-13 mm off reported 4.6
   // and 10.4 mm; the good far ones at most 1.4 mm.

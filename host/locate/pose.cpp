@@ -130,7 +130,7 @@ Eigen::MatrixXd homography_basis(const cv::Matx33d& H, const std::vector<cv::Poi
 // and the pose's covariance is the sandwich s^2 N^-1 J^T B B^T J N^-1, N = J^T J.
 // The misfit sees only what differs between the two fits: an error both share (the template
 // against the scene's shading, shadows and highlights, the same in both views' face coordinates)
-// moves the pose without a misfit and is not in this covariance.
+// moves the pose without a misfit and is not in this covariance (dense_pose_shared_covariance).
 Eigen::Matrix<double, 6, 6> dense_pose_covariance_from(const std::vector<cv::Point2d>& grid,
                                                        const cv::Matx33d& H_left,
                                                        const cv::Matx33d& H_right,
@@ -167,17 +167,19 @@ Eigen::Matrix<double, 8, 8> face_perturbation_map(const cv::Matx33d& H) {
   return M;
 }
 
-// The dense pose's covariance from the two alignments' own covariances (AlignmentCovariances):
-// each fit's error expressed as a perturbation of the face's coordinates (face_perturbation_map),
-// of which a share rho is common to both, so that the two fits' 16 perturbation coordinates have
-// the covariance [[(1 - rho) Cl + rho M, rho M], [rho M, (1 - rho) Cr + rho M]], M = (Cl + Cr) / 2.
-// B (3n x 16) maps them to the grid's left u, v and disparity errors; the pose's covariance is
-// K S K^T with K = N^-1 J^T B. The misfit predicted by that model is tr(E S E^T), E = B - J K;
-// when the misfit is larger, something the alignments' residuals do not show differs between
-// the two views, and the covariance is scaled by the ratio (never down).
-Eigen::Matrix<double, 6, 6> dense_pose_covariance_from_alignments(
-    const std::vector<cv::Point2d>& grid, const cv::Matx33d& H_left, const cv::Matx33d& H_right,
-    const Eigen::MatrixXd& J, const Eigen::VectorXd& r, const AlignmentCovariances& a) {
+// What the two alignments' own covariances (AlignmentCovariances) add to the dense pose's
+// covariance: the error both fits share. Each fit's covariance is expressed as a perturbation of
+// the face's coordinates (face_perturbation_map); their mean M, scaled by scale^2, is taken as
+// common to both views, so that their 16 perturbation coordinates have the covariance
+// [[M, M], [M, M]]; B (3n x 16) maps them to the grid's left u, v and disparity errors, and the
+// pose's covariance is K S K^T with K = N^-1 J^T B. Such an error moves the pose mostly without a
+// misfit (a shared perspective error tilts the face; the disparity, b / z times less sensitive,
+// hardly objects), which is why the misfit's covariance does not hold it.
+Eigen::Matrix<double, 6, 6> dense_pose_shared_covariance(const std::vector<cv::Point2d>& grid,
+                                                         const cv::Matx33d& H_left,
+                                                         const cv::Matx33d& H_right,
+                                                         const Eigen::MatrixXd& J,
+                                                         const AlignmentCovariances& a) {
   const Eigen::Index n = static_cast<Eigen::Index>(grid.size());
   const Eigen::Matrix<double, 8, 8> Ml = face_perturbation_map(H_left);
   const Eigen::Matrix<double, 8, 8> Mr = face_perturbation_map(H_right);
@@ -188,12 +190,10 @@ Eigen::Matrix<double, 6, 6> dense_pose_covariance_from_alignments(
       Cr(i, j) = a.right(i, j);
     }
   const Eigen::Matrix<double, 8, 8> Mli = Ml.inverse(), Mri = Mr.inverse();
-  const Eigen::Matrix<double, 8, 8> Dl = Mli * Cl * Mli.transpose();
-  const Eigen::Matrix<double, 8, 8> Dr = Mri * Cr * Mri.transpose();
-  const double rho = std::clamp(a.shared, 0.0, 1.0);
-  const Eigen::Matrix<double, 8, 8> Ms = 0.5 * (Dl + Dr);
+  const Eigen::Matrix<double, 8, 8> M =
+      0.5 * a.scale * a.scale * (Mli * Cl * Mli.transpose() + Mri * Cr * Mri.transpose());
   Eigen::Matrix<double, 16, 16> S;
-  S << (1 - rho) * Dl + rho * Ms, rho * Ms, rho * Ms, (1 - rho) * Dr + rho * Ms;
+  S << M, M, M, M;
   Eigen::MatrixXd B = Eigen::MatrixXd::Zero(3 * n, 16);
   for (Eigen::Index i = 0; i < n; ++i) {
     const cv::Point2d& q = grid[static_cast<size_t>(i)];
@@ -206,10 +206,7 @@ Eigen::Matrix<double, 6, 6> dense_pose_covariance_from_alignments(
   }
   const Eigen::Matrix<double, 6, 6> Ninv = (J.transpose() * J).inverse();
   const Eigen::MatrixXd K = Ninv * (J.transpose() * B);  // 6 x 16
-  const Eigen::MatrixXd E = B - J * K;
-  const double predicted = (E * S * E.transpose()).trace();
-  const double scale = std::max(1.0, r.squaredNorm() / std::max(predicted, 1e-12));
-  return scale * K * S * K.transpose();
+  return K * S * K.transpose();
 }
 
 Eigen::Matrix<double, 6, 6> dense_pose_covariance(
@@ -217,9 +214,9 @@ Eigen::Matrix<double, 6, 6> dense_pose_covariance(
     const Eigen::MatrixXd& J, const Eigen::VectorXd& r, const AlignmentCovariances* alignments) {
   std::vector<cv::Point2d> grid;
   for (const Obs& o : obs) grid.emplace_back(o.Q[0] * 1000.0, o.Q[1] * 1000.0);
-  if (alignments)
-    return dense_pose_covariance_from_alignments(grid, H_left, H_right, J, r, *alignments);
-  return dense_pose_covariance_from(grid, H_left, H_right, J, r);
+  Eigen::Matrix<double, 6, 6> C = dense_pose_covariance_from(grid, H_left, H_right, J, r);
+  if (alignments) C += dense_pose_shared_covariance(grid, H_left, H_right, J, *alignments);
+  return C;
 }
 
 }  // namespace

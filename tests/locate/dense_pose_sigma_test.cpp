@@ -149,11 +149,11 @@ TEST(DensePoseSigma, MatchesTheMonteCarloSpreadOfTheHomographiesNoise) {
   }
 }
 
-// The same from the alignments' own covariances (AlignmentCovariances), which the misfit cannot
-// replace when the two fits share an error: the face points moved by a noise common to both views
-// (as a template that differs from the scene moves both alignments alike) and a smaller pixel noise
-// each. The covariance given to each fit is its own (shared and independent noise together);
-// `shared` is the share of the first in the fits' error.
+// With an error both fits share, which the misfit cannot see: the face points moved by a noise
+// common to both views (as a template that differs from the scene moves both alignments alike)
+// and a smaller pixel noise each. Given that shared error's covariance (AlignmentCovariances),
+// refine_pose_dense adds it to the misfit's and matches the spread; the misfit's alone is too
+// small.
 TEST(DensePoseSigma, FromTheAlignmentsCovariancesWithAnErrorBothShare) {
   const sg::stereo::RectifiedRig cam(620.0, 320.0, 240.0, 0.06);
   sg::locate::WorkpieceModel model;
@@ -173,10 +173,8 @@ TEST(DensePoseSigma, FromTheAlignmentsCovariancesWithAnErrorBothShare) {
     // Pixel noise 0.1 px, face noise 0.5 mm (a fraction of a pixel at these depths).
     const double sigma_px = 0.1, sigma_mm = 0.5;
     sg::locate::AlignmentCovariances ac;
-    ac.left = fit_covariance(Hl, 100.0, 80.0, sigma_px, sigma_mm);
-    ac.right = fit_covariance(Hr, 100.0, 80.0, sigma_px, sigma_mm);
-    const cv::Matx<double, 8, 8> shared_only = fit_covariance(Hl, 100.0, 80.0, 0, sigma_mm);
-    ac.shared = cv::trace(shared_only) / cv::trace(ac.left);
+    ac.left = fit_covariance(Hl, 100.0, 80.0, 0, sigma_mm);
+    ac.right = fit_covariance(Hr, 100.0, 80.0, 0, sigma_mm);
     std::mt19937 rng(16);
     double rot_sq = 0, rot_var = 0, pos_sq = 0, pos_var = 0, misfit_rot_var = 0;
     const int trials = 300;
@@ -200,9 +198,9 @@ TEST(DensePoseSigma, FromTheAlignmentsCovariancesWithAnErrorBothShare) {
     }
     const double rot_ratio = std::sqrt(rot_sq / rot_var), pos_ratio = std::sqrt(pos_sq / pos_var);
     std::printf(
-        "depth %.1f m, shared %.2f: rotation RMS error / sigma %.3f, translation %.3f "
+        "depth %.1f m: rotation RMS error / sigma %.3f, translation %.3f "
         "(misfit alone: rotation %.3f)\n",
-        depth, ac.shared, rot_ratio, pos_ratio, std::sqrt(rot_sq / misfit_rot_var));
+        depth, rot_ratio, pos_ratio, std::sqrt(rot_sq / misfit_rot_var));
     EXPECT_GT(rot_ratio, 0.8) << "depth " << depth;
     EXPECT_LT(rot_ratio, 1.25) << "depth " << depth;
     EXPECT_GT(pos_ratio, 0.8) << "depth " << depth;
