@@ -44,8 +44,10 @@ struct LocateOptions {
   // plus, with alignment_sigma, the error both alignments share, from their own residuals
   // (alignment_covariance) with their sigma x alignment_sigma_scale. The residual's covariance
   // holds the template's mismatch only as far as it is correlated within a quarter of the face,
-  // hence the factor: on tuning seeds 7200-7247 (varied pool, 0.4-1.2 m) the rotation's median
-  // |error| / sigma was 1.3-1.6 with the misfit alone, 1.2-1.3 with factor 1, about 0.8 with 2.
+  // hence the factor. Tuning seeds 7200-7247 (varied pool, 0.4-1.2 m, SURF_FREAK), median
+  // |error| / sigma of rotation (position): misfit alone 1.33 (0.81) with a generated
+  // calibration and the photo model, 1.62 (0.80) with the true rig and the texture model; factor
+  // 1: about 1.2 and 1.3; factor 1.5: 0.88 (0.79) and 1.04 (0.73), the same detections.
   bool alignment_sigma = true;
   double alignment_sigma_scale = 1.5;
   // A pose whose reported 1-sigma (norm over the axes) exceeds these is not given: uncertain_pose.
