@@ -179,8 +179,8 @@ struct FaceAlignment {
   bool ok = false;
   cv::Matx33d H = cv::Matx33d::eye();  // face (mm) -> image pixels, refined
   double correlation = 0;              // ECC correlation coefficient (-1..1)
-  // The 1-sigma uncertainty of H's first 8 entries (H normalised to H(2,2) = 1) from the
-  // alignment's own residual (alignment_covariance); has_covariance = false when none was found.
+  // The covariance of H's first 8 entries (H normalised to H(2,2) = 1) from the alignment's own
+  // residual (alignment_covariance); has_covariance = false when none was found.
   cv::Matx<double, 8, 8> covariance = cv::Matx<double, 8, 8>::zeros();
   bool has_covariance = false;
 };
@@ -192,7 +192,8 @@ FaceAlignment align_face(const WorkpieceModel& model, const cv::Mat& grey,
 // The covariance of an aligned H's first 8 entries (H normalised to H(2,2) = 1): Gauss-Newton at
 // the final warp on the template and `grey` pre-filtered as ECC filters them, the residual of the
 // fit image = gain x template + bias, cluster-robust over blocks of the face (the residual is
-// correlated over neighbouring pixels). False when the face is too small or off the image.
+// correlated over neighbouring pixels and more): the largest over blocks of 1/12, 1/6 and 1/4 of
+// the face's side. False when the face is too small or off the image.
 bool alignment_covariance(const WorkpieceModel& model, const cv::Mat& grey, const cv::Matx33d& H,
                           const AlignOptions& options, cv::Matx<double, 8, 8>& covariance);
 
