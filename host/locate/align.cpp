@@ -110,6 +110,7 @@ FaceAlignment align_face(const WorkpieceModel& model, const cv::Mat& grey,
     moved = std::max(moved, double(cv::norm(done[i] - corners[i])));
   out.moved = moved / size_px;
   out.ok = out.correlation >= o.min_correlation && out.moved <= o.max_shift;
+  if (out.ok) out.has_covariance = alignment_covariance(model, grey, out.H, o, out.covariance);
   return out;
 }
 

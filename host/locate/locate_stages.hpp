@@ -206,11 +206,23 @@ struct FaceAlignment {
   cv::Matx33d H = cv::Matx33d::eye();  // face (mm) -> image pixels, refined
   double correlation = 0;              // ECC correlation coefficient (-1..1)
   double moved = 0;                    // farthest corner's move from H_init, x the face's size
+  // The covariance of H's first 8 entries (H normalised to H(2,2) = 1) from the alignment's own
+  // residual (alignment_covariance); has_covariance = false when none was found.
+  cv::Matx<double, 8, 8> covariance = cv::Matx<double, 8, 8>::zeros();
+  bool has_covariance = false;
 };
 // Refines H_init (face mm -> pixels of `grey`, rectified 8-bit) by ECC over the face's inside.
 // ok = false (H = H_init) without a face image, when ECC does not converge, or by the options.
 FaceAlignment align_face(const WorkpieceModel& model, const cv::Mat& grey,
                          const cv::Matx33d& H_init, const AlignOptions& options = {});
+
+// The covariance of an aligned H's first 8 entries (H normalised to H(2,2) = 1): Gauss-Newton at
+// the final warp on the template and `grey` pre-filtered as ECC filters them, the residual of the
+// fit image = gain x template + bias, cluster-robust over blocks of the face (the residual is
+// correlated over neighbouring pixels and more): the largest over blocks of 1/12, 1/6 and 1/4 of
+// the face's side. False when the face is too small or off the image.
+bool alignment_covariance(const WorkpieceModel& model, const cv::Mat& grey, const cv::Matx33d& H,
+                          const AlignOptions& options, cv::Matx<double, 8, 8>& covariance);
 
 // The face's homography in the right rectified image predicted from the left one and the
 // disparity plane through the stereo observations (a mean disparity when fewer than 3).
@@ -242,9 +254,19 @@ PoseEstimate estimate_pose(const WorkpieceModel& model, const Detection& detecti
 // when the step fails or the two homographies disagree with any rigid pose by more than
 // `max_rms_px`. misfit_px is set whenever the fit ran (also when it is refused): the left-right
 // disagreement.
+//
+// With `alignments` (both FaceAlignment::covariance), the error the two fits share is added: the
+// mean of their own covariances (x scale^2) as a perturbation of the face's coordinates common
+// to both views (the template against the scene's shading and blur is the same in both views and
+// moves the pose without a misfit).
+struct AlignmentCovariances {
+  cv::Matx<double, 8, 8> left, right;  // of H_left's and H_right's first 8 entries
+  double scale = 1;                    // their sigma's factor in the shared error
+};
 PoseEstimate refine_pose_dense(const WorkpieceModel& model, const cv::Matx33d& H_left,
                                const cv::Matx33d& H_right, const stereo::RectifiedRig& cam,
-                               const PoseEstimate& initial, double max_rms_px = 0.5);
+                               const PoseEstimate& initial, double max_rms_px = 0.5,
+                               const AlignmentCovariances* alignments = nullptr);
 
 // The face's homography in the right rectified image under a pose in the rectified left frame
 // (the face plane z = thickness / 2 of the object frame): the seed of a second right alignment
