@@ -204,6 +204,14 @@ std::vector<Detection> recognise(const WorkpieceModel& model, const features::Fe
       }
     d.transfer_rms_px = std::sqrt(sq / std::max<size_t>(1, d.inliers.size()));
     if (options.guided.enabled) refine_by_guided_matching(model, image, options, d);
+    // Guided matching looks at every keypoint, used or not: a candidate it moved onto an instance
+    // already accepted is that instance again, not a second one.
+    const cv::Vec3d c = d.H * cv::Vec3d(0, 0, 1);
+    const cv::Point2f centre(static_cast<float>(c[0] / c[2]), static_cast<float>(c[1] / c[2]));
+    bool again = false;
+    for (const Detection& prev : out)
+      again = again || cv::pointPolygonTest(prev.outline, centre, false) >= 0;
+    if (again) continue;
     // Every match inside this instance's outline is used up (its outliers are no other instance).
     for (size_t i = 0; i < matches.size(); ++i)
       if (!used[i] && cv::pointPolygonTest(d.outline, p2[i], true) > -2.0) used[i] = 1;
