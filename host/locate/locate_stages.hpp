@@ -4,6 +4,8 @@
 //   match_to_model   left features -> model (k-NN, Lowe's ratio test)
 //   recognise        Hough voting (centre, scale, rotation) then a homography face -> image per
 //                    candidate, one per instance, with the region it bounds
+//   guided_matches   each candidate's matches redone near where its homography puts the model's
+//                    keypoints (refine_by_guided_matching refits it, twice)
 //   stereo_in_region inlier keypoints -> right image: epipolar limits + ZNCC region matching
 //   edge_centre      Canny, an open and a close, the mean of the edge points inside the region
 //   estimate_pose    plane fit (face normal) + homography (in-plane rotation), refined by a
