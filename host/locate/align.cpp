@@ -89,11 +89,15 @@ FaceAlignment align_face(const WorkpieceModel& model, const cv::Mat& grey,
   if (roi.width < 16 || roi.height < 16) return out;
   const cv::Matx33d T(1, 0, -roi.x, 0, 1, -roi.y, 0, 0, 1);
   cv::Matx33d H = T * H_init;
-  // Coarse to fine: half resolution first (a wider basin, a quarter of the pixels), where a
-  // candidate that is not the workpiece is given up early.
+  // Coarse to fine: a reduced resolution first (a wider basin, fewer pixels), where a candidate
+  // that is not the workpiece is given up early. The reduction is the power of two that leaves
+  // the face 48-96 px across: a candidate homography claiming a face of hundreds of pixels (a
+  // wrong one, usually) costs then what a true face costs, not 4-16 times more.
   const double size_px = std::sqrt(cv::contourArea(corners));
   if (size_px >= 4 * 24) {
-    const Level coarse = ecc_at(model, grey(roi), H, 0.5, o.coarse_iterations, 1e-4, o);
+    double k = 0.5;
+    while (size_px * k >= 4 * 24 && k > 1.0 / 16) k *= 0.5;
+    const Level coarse = ecc_at(model, grey(roi), H, k, o.coarse_iterations, 1e-4, o);
     out.correlation = coarse.correlation;
     if (!coarse.ok || coarse.correlation < o.min_correlation - o.coarse_slack) return out;
     H = coarse.H;

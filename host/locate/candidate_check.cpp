@@ -13,6 +13,9 @@
 namespace sg::locate {
 namespace {
 
+// How much larger than fronto-parallel at z_min a face's outline (sqrt of its area) may be.
+constexpr double kLargestFaceSlack = 1.5;
+
 cv::Vec3d sqrt_diag(const cv::Matx33d& S) {
   return {std::sqrt(std::max(0.0, S(0, 0))), std::sqrt(std::max(0.0, S(1, 1))),
           std::sqrt(std::max(0.0, S(2, 2)))};
@@ -47,6 +50,18 @@ CandidateCheck check_candidate(const CandidateContext& c, const features::Featur
     out.why = std::move(why);
     return out;
   };
+  // A face larger than it appears at the nearest depth of the range (with room for perspective
+  // and tilt) is a wrong homography: it would fail the depth check after the most expensive
+  // stage, the alignment of a template of that size.
+  const double claimed_px = std::sqrt(std::max(0.0, cv::contourArea(det.outline)));
+  const double largest_px = kLargestFaceSlack * c.cam.focal() *
+                            std::sqrt(c.model.face_width * c.model.face_height) / o.z_min;
+  if (claimed_px > largest_px) {
+    return rejected(Reason::implausible_outline, "face " + std::to_string(claimed_px) +
+                                                     " px across, larger than at the nearest " +
+                                                     "depth (" + std::to_string(largest_px) +
+                                                     " px)");
+  }
   auto t0 = Clock::now();
   // Dense alignment of the face in the left image: verifies the detection (a wrong
   // homography does not correlate) and makes its outline exact for the edge centre.

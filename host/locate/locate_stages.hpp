@@ -63,7 +63,8 @@ std::vector<cv::DMatch> match_to_model(const WorkpieceModel& model, const featur
 // Why a candidate (or the whole image) gave no instance, most specific first in the pipeline:
 //   no_match               too few ratio-test matches, or no Hough bin with enough votes
 //   too_few_inliers        no candidate's homography had enough inliers
-//   implausible_outline    the homography's projected face is too small or too skewed
+//   implausible_outline    the homography's projected face is too small or too skewed, or larger
+//                          than the face can appear within the depth range
 //   left_alignment_failed  the model's face did not correlate in the left image
 //   few_stereo_matches     too few of the face's points matched along the rows of the right image
 //   no_pose                no pose from the stereo points (degenerate spread)
@@ -167,7 +168,7 @@ std::optional<cv::Point2f> edge_centre(const cv::Mat& grey_left, const Detection
 struct AlignOptions {
   double margin = 0.06;          // fraction of the face left out at each side (its edges)
   int roi_margin_px = 10;        // image margin around the predicted outline
-  int coarse_iterations = 15;    // ECC iterations at half resolution (faces >= 48 px)
+  int coarse_iterations = 15;    // ECC iterations at the reduced resolution (faces >= 96 px)
   double coarse_slack = 0.25;    // half resolution correlation below min - slack: rejected
   int max_iterations = 15;       // ECC iterations at full resolution
   double epsilon = 1e-4;         // ECC stops when the correlation gains less

@@ -84,6 +84,10 @@ int run(int argc, char** argv) {
     }
   }
   sg::locate::check_locate_options(opt);
+  // Every parallel_for_ on this thread: callgrind's --toggle-collect counts only the thread that
+  // is inside sg_locate_pair, so work a pool thread took would be missed (counts varied by 10 %
+  // from run to run with OPENCV_FOR_THREADS_NUM=1 alone).
+  cv::setNumThreads(1);
   const cv::Mat l = cv::imread(dir + "/left.png", cv::IMREAD_COLOR);
   const cv::Mat r = cv::imread(dir + "/right.png", cv::IMREAD_COLOR);
   if (l.empty() || r.empty()) throw std::runtime_error("no left.png / right.png in " + dir);
