@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cfloat>
 #include <climits>
+#include <cstdint>
+#include <cstring>
 #include <stdexcept>
 
 namespace sg::features {
@@ -57,6 +59,23 @@ std::vector<Knn2> from_opencv(const std::vector<std::vector<cv::DMatch>>& m, int
 
 }  // namespace
 
+#if defined(__x86_64__) && defined(__GNUC__)
+// On x86-64 the 128-bit popcount is a dozen instructions per 16 bytes (SSE2 has none); the 64-bit
+// popcnt instruction, where the CPU has it (chosen once at load time), is one per 8 bytes.
+__attribute__((target_clones("popcnt", "default"))) int hamming_distance(const std::uint8_t* a,
+                                                                         const std::uint8_t* b,
+                                                                         int bytes) {
+  int d = 0, i = 0;
+  for (; i + 8 <= bytes; i += 8) {
+    std::uint64_t x, y;
+    std::memcpy(&x, a + i, 8);
+    std::memcpy(&y, b + i, 8);
+    d += __builtin_popcountll(x ^ y);
+  }
+  for (; i < bytes; ++i) d += __builtin_popcount(static_cast<unsigned>(a[i] ^ b[i]));
+  return d;
+}
+#else
 int hamming_distance(const std::uint8_t* a, const std::uint8_t* b, int bytes) {
   int d = 0, i = 0;
   for (; i + 16 <= bytes; i += 256)
@@ -65,6 +84,7 @@ int hamming_distance(const std::uint8_t* a, const std::uint8_t* b, int bytes) {
     d += __builtin_popcount(static_cast<unsigned>(a[i] ^ b[i]));
   return d;
 }
+#endif
 
 void hamming_knn2(const cv::Mat& query, const cv::Mat& train, std::vector<Knn2>& out) {
   check_pair(query, train, CV_8U);
