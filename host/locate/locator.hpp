@@ -67,10 +67,14 @@ struct LocateOptions {
   // Binary descriptors: a model of at least this many rows is searched through a multi-index
   // hash built once in the constructor (features/binary_index.hpp: 16-bit substrings, buckets
   // within multi_index_radius bits probed; exact within 32 * (radius + 1) - 1 bits of FREAK's 512)
-  // instead of brute force; 0: never. lsh_index, when set, takes precedence. Approximate like
-  // LSH, so off by default: on the tuning seeds it found the same parts (15/28), but one held-out
-  // scene of tests/locate gave a 7.6 deg pose (BENCHMARKS.md, "Cell: locate").
-  int multi_index_min_rows = 0;
+  // instead of brute force; 0: never. lsh_index, when set, takes precedence. The matches an
+  // index passes are searched again exhaustively (match_to_model), so they are brute force's,
+  // less the few whose nearest neighbour the index missed: on by default for models of
+  // thousands of rows such as one taught from a photo (tuning seeds 7200-7247, photo models:
+  // 14/56 found against brute force's 13/56, the same RMS; BENCHMARKS.md). Smaller models cost
+  // brute force little, and on the tuning scenes of tests/locate/coarse_to_fine_test.cpp
+  // (simulated models) the hash lost one of the two parts the finer pass finds.
+  int multi_index_min_rows = 1000;
   int multi_index_radius = 1;
 };
 

@@ -4,11 +4,13 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
 #include <stdexcept>
 
+#include "features/binary_index.hpp"
 #include "features/extractor.hpp"
 #include "locate/locator.hpp"
 #include "sim/default_rig.hpp"
@@ -62,6 +64,43 @@ TEST(Recognise, NothingInNoise) {
       fx.model, f, sg::locate::match_to_model(fx.model, f, ex.norm(), ro), img.size(), ro, &why);
   EXPECT_TRUE(dets.empty());
   EXPECT_NE(why, sg::locate::Reason::none);
+}
+
+// An approximate index may miss a query's second neighbour and so pass matches brute force turns
+// down; match_to_model searches every match the index passes again, exhaustively. Checked on a
+// generated scene: every indexed match is brute force's (same model row, same distance), and the
+// index keeps most of brute force's.
+TEST(MatchToModel, IndexedMatchesAreBruteForceMatches) {
+  const Fixture& fx = fixture();
+  const auto rig = sg::sim::default_rig();
+  sg::sim::SceneOptions so;
+  so.min_distance = 0.45;
+  so.max_distance = 0.55;
+  const auto pair = sg::sim::StereoRenderer(rig, fx.tex)
+                        .render(sg::sim::generate_scene(rig, *fx.tex, so, 7001), 0, 2);
+  cv::Mat grey;
+  cv::cvtColor(pair.left, grey, cv::COLOR_BGR2GRAY);
+  auto ex = sg::features::make_extractor(fx.model.detector, fx.model.descriptor,
+                                         sg::locate::locate_extractor_options());
+  const auto f = ex.extract(grey);
+  const sg::locate::RecogniseOptions ro;
+  const auto brute = sg::locate::match_to_model(fx.model, f, ex.norm(), ro);
+  ASSERT_GE(brute.size(), 20u);
+  for (const auto& index : {sg::features::make_binary_index_matcher(fx.model.descriptors),
+                            sg::features::make_binary_index_matcher(fx.model.descriptors, {0})}) {
+    const auto hashed = sg::locate::match_to_model(fx.model, f, ex.norm(), ro, index.get());
+    size_t kept = 0;
+    for (const auto& h : hashed) {
+      const auto b = std::find_if(brute.begin(), brute.end(),
+                                  [&](const cv::DMatch& m) { return m.queryIdx == h.queryIdx; });
+      ASSERT_NE(b, brute.end()) << "query " << h.queryIdx << " passed only through the index";
+      EXPECT_EQ(b->distance, h.distance);
+      EXPECT_EQ(b->trainIdx, h.trainIdx);
+      ++kept;
+    }
+    std::printf("indexed: %zu of brute force's %zu matches\n", kept, brute.size());
+    EXPECT_GE(kept * 10, brute.size() * 7) << kept << " of " << brute.size();
+  }
 }
 
 // Generated scenes at 0.45-0.65 m. Checked: no false detection anywhere (with and without the

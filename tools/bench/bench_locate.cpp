@@ -136,6 +136,7 @@ void real(benchmark::State& state, sg::features::Detector det, sg::features::Des
   sg::locate::LocateOptions opt;
   opt.threads = 1;
   opt.lsh_index = state.range(1) == 1;
+  opt.multi_index_min_rows = 0;
   if (state.range(1) >= 2) {
     opt.multi_index_min_rows = 1;
     opt.multi_index_radius = static_cast<int>(state.range(1) - 2);
