@@ -91,12 +91,13 @@ FaceAlignment align_face(const WorkpieceModel& model, const cv::Mat& grey,
   cv::Matx33d H = T * H_init;
   // Coarse to fine: a reduced resolution first (a wider basin, fewer pixels), where a candidate
   // that is not the workpiece is given up early. The reduction is the power of two that leaves
-  // the face 48-96 px across: a candidate homography claiming a face of hundreds of pixels (a
-  // wrong one, usually) costs then what a true face costs, not 4-16 times more.
+  // the face 48-192 px across (half resolution up to 384 px): a candidate homography claiming a
+  // face of hundreds of pixels costs then about what a true face costs. Not coarser: a low-
+  // contrast face (wood at noise 16, AlignmentCovariance test) loses its texture at a quarter.
   const double size_px = std::sqrt(cv::contourArea(corners));
   if (size_px >= 4 * 24) {
     double k = 0.5;
-    while (size_px * k >= 4 * 24 && k > 1.0 / 16) k *= 0.5;
+    while (size_px * k >= 8 * 24 && k > 1.0 / 16) k *= 0.5;
     const Level coarse = ecc_at(model, grey(roi), H, k, o.coarse_iterations, 1e-4, o);
     out.correlation = coarse.correlation;
     if (!coarse.ok || coarse.correlation < o.min_correlation - o.coarse_slack) return out;
