@@ -13,9 +13,6 @@
 namespace sg::locate {
 namespace {
 
-// How much larger than fronto-parallel at z_min a face's outline (sqrt of its area) may be.
-constexpr double kLargestFaceSlack = 1.5;
-
 cv::Vec3d sqrt_diag(const cv::Matx33d& S) {
   return {std::sqrt(std::max(0.0, S(0, 0))), std::sqrt(std::max(0.0, S(1, 1))),
           std::sqrt(std::max(0.0, S(2, 2)))};
@@ -41,6 +38,10 @@ std::vector<cv::Vec3d> face_points(const WorkpieceModel& m, const cv::Affine3d& 
 
 }  // namespace
 
+double largest_face_px(const WorkpieceModel& model, double focal_px, double z_min) {
+  return 1.5 * focal_px * std::sqrt(model.face_width * model.face_height) / z_min;
+}
+
 CandidateCheck check_candidate(const CandidateContext& c, const features::Features& f,
                                const Detection& det, StageTimings& tm) {
   const LocateOptions& o = c.options;
@@ -54,8 +55,7 @@ CandidateCheck check_candidate(const CandidateContext& c, const features::Featur
   // and tilt) is a wrong homography: it would fail the depth check after the most expensive
   // stage, the alignment of a template of that size.
   const double claimed_px = std::sqrt(std::max(0.0, cv::contourArea(det.outline)));
-  const double largest_px = kLargestFaceSlack * c.cam.focal() *
-                            std::sqrt(c.model.face_width * c.model.face_height) / o.z_min;
+  const double largest_px = largest_face_px(c.model, c.cam.focal(), o.z_min);
   if (claimed_px > largest_px) {
     return rejected(Reason::implausible_outline, "face " + std::to_string(claimed_px) +
                                                      " px across, larger than at the nearest " +

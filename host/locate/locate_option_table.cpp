@@ -41,6 +41,7 @@ const std::vector<LocateOptionInfo>& locate_option_table() {
     SG_OPT("max_instances", "", true, 1, 32, o.recognise.max_instances, "instances searched for in one image"),
     SG_OPT("min_side_px", "px", false, 4, 1000, o.recognise.min_side_px, "smallest projected face side"),
     SG_OPT("max_anisotropy", "", false, 1, 20, o.recognise.max_anisotropy, "longest / shortest projected side"),
+    SG_OPT("max_face_px", "px", false, 0, 100000, o.recognise.max_face_px, "largest projected face (sqrt of its area); 0: from z_min and the face's size"),
     SG_OPT("min_votes", "", true, 2, 1000, o.recognise.min_votes, "Hough votes of a candidate"),
     SG_OPT("max_clusters", "", true, 1, 200, o.recognise.max_clusters, "Hough candidates tried"),
     SG_OPT("hough_position", "", false, 0.05, 2, o.recognise.hough_position, "centre bin / face diagonal"),

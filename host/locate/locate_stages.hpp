@@ -57,6 +57,8 @@ struct RecogniseOptions {
   int max_instances = 4;         // instances searched for in one image
   double min_side_px = 12;       // smallest projected face side accepted
   double max_anisotropy = 4;     // longest / shortest projected side ratio accepted
+  double max_face_px = 0;        // largest projected face (sqrt of its area); 0: any (locate
+                                 // sets it from z_min, largest_face_px)
   int min_votes = 3;             // Hough bin votes (distinct image keypoints) for a candidate
   int max_clusters = 12;         // candidates tried, most votes first
   double hough_position = 0.25;  // centre bin, as a fraction of the face diagonal

@@ -234,8 +234,10 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv
     res.matches += static_cast<int>(matches.size());
     t0 = Clock::now();
     Reason pass_why = Reason::none;
+    RecogniseOptions ro = o.recognise;
+    if (ro.max_face_px <= 0) ro.max_face_px = largest_face_px(s.model, s.cam.focal(), o.z_min);
     const std::vector<Detection> dets =
-        recognise(s.model, f, matches, left_rect.size(), o.recognise, &pass_why);
+        recognise(s.model, f, matches, left_rect.size(), ro, &pass_why);
     tm.homography += ms_since(t0);
     if (first_reject && stage_of(pass_why) >= stage_of(why)) why = pass_why;
 

@@ -29,6 +29,9 @@ bool plausible(const std::vector<cv::Point2f>& q, const RecogniseOptions& o) {
     smin = std::min(smin, s);
     smax = std::max(smax, s);
   }
+  // A face larger than it can appear is a wrong homography; kept, its huge outline would use up
+  // the matches of every part inside it.
+  if (o.max_face_px > 0 && std::sqrt(std::abs(cv::contourArea(q))) > o.max_face_px) return false;
   return smin >= o.min_side_px && smax <= o.max_anisotropy * smin;
 }
 

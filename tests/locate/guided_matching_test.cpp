@@ -58,35 +58,51 @@ cv::Matx33d perturbed(const WorkpieceModel& m, const cv::Matx33d& H, double shif
   return out;
 }
 
-TEST(GuidedMatching, FindsTheSteepSmallFacesCorrectMatches) {
-  SG_REQUIRE_DATA("oxford-affine/graf/img4.png");
+// Graf image 1's crop taught as the face, image 4 shrunk as the scene, the true homography.
+struct GrafScene {
+  WorkpieceModel model;
+  sg::features::Features f;
+  cv::Matx33d H_true;
+  double k = 0.45;
+};
+
+GrafScene graf_scene() {
+  GrafScene g;
   const cv::Mat img1 =
       cv::imread(sg::test::data_path("oxford-affine/graf/img1.png").string(), cv::IMREAD_GRAYSCALE);
   const cv::Mat img4 =
       cv::imread(sg::test::data_path("oxford-affine/graf/img4.png").string(), cv::IMREAD_GRAYSCALE);
-  ASSERT_FALSE(img1.empty());
-  ASSERT_FALSE(img4.empty());
+  EXPECT_FALSE(img1.empty());
+  EXPECT_FALSE(img4.empty());
   // The face: a 360 x 240 px crop of image 1 taught as 120 x 80 mm (3 px per mm).
   const cv::Rect crop(220, 200, 360, 240);
   sg::locate::ModelSpec spec;
   spec.face_width = 0.12;
   spec.face_height = 0.08;
-  const WorkpieceModel model = sg::locate::build_model({{img1, crop, {}}}, spec);
-  ASSERT_GE(model.size(), 200);
-
+  g.model = sg::locate::build_model({{img1, crop, {}}}, spec);
   // The scene: image 4 at 0.45 (the face about 110 px wide, seen some 50 deg off its normal).
-  const double k = 0.45;
+  const double k = g.k;
   cv::Mat scene;
   cv::resize(img4, scene, {}, k, k, cv::INTER_AREA);
   // face mm (x right, y up, centre 0) -> image-1 pixels -> image-4 pixels -> scene pixels.
   const cv::Matx33d A(3, 0, crop.x + crop.width / 2.0 - 0.5, 0, -3,
                       crop.y + crop.height / 2.0 - 0.5, 0, 0, 1);
   const cv::Matx33d S(k, 0, 0.5 * k - 0.5, 0, k, 0.5 * k - 0.5, 0, 0, 1);
-  const cv::Matx33d H_true = S * read_h(sg::test::data_path("oxford-affine/graf/H1to4p")) * A;
-
-  auto extractor = sg::features::make_extractor(model.detector, model.descriptor,
+  g.H_true = S * read_h(sg::test::data_path("oxford-affine/graf/H1to4p")) * A;
+  auto extractor = sg::features::make_extractor(g.model.detector, g.model.descriptor,
                                                 sg::locate::locate_extractor_options());
-  const sg::features::Features f = extractor.extract(scene);
+  g.f = extractor.extract(scene);
+  return g;
+}
+
+TEST(GuidedMatching, FindsTheSteepSmallFacesCorrectMatches) {
+  SG_REQUIRE_DATA("oxford-affine/graf/img4.png");
+  const GrafScene g = graf_scene();
+  const WorkpieceModel& model = g.model;
+  const sg::features::Features& f = g.f;
+  const cv::Matx33d& H_true = g.H_true;
+  const double k = g.k;
+  ASSERT_GE(model.size(), 200);
   const sg::locate::RecogniseOptions ro;
   const Counts ratio =
       count(model, f, sg::locate::match_to_model(model, f, cv::NORM_HAMMING, ro), H_true);
@@ -121,6 +137,32 @@ TEST(GuidedMatching, FindsTheSteepSmallFacesCorrectMatches) {
   const Counts wrong = count(model, f, sg::locate::guided_matches(model, f, aside, go), H_true);
   std::printf("guided (face a width aside): %d matches\n", wrong.total);
   EXPECT_LE(wrong.total, guided.correct / 3);
+}
+
+// recognise() turns down a face larger than it can appear (LocateOptions' depth range sets
+// max_face_px): its outline would use up the matches of every part inside it.
+TEST(Recognise, FaceLargerThanItCanAppearIsImplausible) {
+  SG_REQUIRE_DATA("oxford-affine/graf/img4.png");
+  const GrafScene g = graf_scene();
+  sg::locate::RecogniseOptions ro;
+  const auto matches = sg::locate::match_to_model(g.model, g.f, cv::NORM_HAMMING, ro);
+  const double size_px = std::sqrt(cv::contourArea(sg::locate::face_outline(g.model, g.H_true)));
+  const cv::Size image(360, 288);
+  sg::locate::Reason why = sg::locate::Reason::none;
+  ro.max_face_px = 2 * size_px;
+  const auto found = sg::locate::recognise(g.model, g.f, matches, image, ro, &why);
+  ASSERT_FALSE(found.empty()) << sg::locate::to_string(why);
+  const auto got = sg::locate::face_outline(g.model, found[0].H);
+  const auto truth = sg::locate::face_outline(g.model, g.H_true);
+  for (size_t i = 0; i < 4; ++i) EXPECT_LT(cv::norm(got[i] - truth[i]), 0.08 * size_px) << i;
+
+  ro.max_face_px = 0.5 * size_px;
+  const auto none = sg::locate::recognise(g.model, g.f, matches, image, ro, &why);
+  for (const auto& d : none)
+    EXPECT_LE(std::sqrt(cv::contourArea(d.outline)), ro.max_face_px + 1e-6);
+  EXPECT_TRUE(none.empty() ? why == sg::locate::Reason::implausible_outline ||
+                                 why == sg::locate::Reason::too_few_inliers
+                           : true);
 }
 
 }  // namespace
