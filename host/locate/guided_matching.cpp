@@ -8,8 +8,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <unordered_map>
 
+#include "features/matching.hpp"
 #include "locate/locate_stages.hpp"
 
 namespace sg::locate {
@@ -51,7 +53,6 @@ std::vector<cv::DMatch> guided_matches(const WorkpieceModel& model, const featur
   const double r2 = radius * radius;
   const float same_point_m2 = static_cast<float>(o.same_point_m * o.same_point_m);
   const bool binary = image.descriptors.depth() == CV_8U;
-  const int norm = binary ? cv::NORM_HAMMING : cv::NORM_L2;
   // Binary descriptors: an absolute bound too (unrelated FREAK descriptors differ in about half
   // of their bits); float ones have no such scale and rely on the ratio alone.
   const double max_bits = o.max_distance * 8.0 * image.descriptors.cols;
@@ -75,7 +76,11 @@ std::vector<cv::DMatch> guided_matches(const WorkpieceModel& model, const featur
           const double expect = model.size_mm[static_cast<size_t>(i)] * px_per_mm;
           if (kp.size > o.max_scale_ratio * expect || kp.size * o.max_scale_ratio < expect)
             continue;
-          const double dist = cv::norm(d, model.descriptors.row(i), norm);
+          const double dist =
+              binary ? features::hamming_distance(d.ptr<std::uint8_t>(),
+                                                  model.descriptors.ptr<std::uint8_t>(i),
+                                                  image.descriptors.cols)
+                     : cv::norm(d, model.descriptors.row(i), cv::NORM_L2);
           if (dist < bd) {
             // The old best becomes the second unless it is the same face point (another view).
             if (best >= 0) {
