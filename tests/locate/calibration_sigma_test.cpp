@@ -55,14 +55,23 @@ TEST(CalibrationSigma, GrowsWithTheCalibrationsUncertaintyAndCoversItsError) {
   // 4.5 mm of depth at 0.75 m).
   // Its sigma is beyond what locate gives a grasp by default (uncertain_pose): that limit is
   // lifted.
+  // Guided matching is off: with its extra keypoints near the face's edges this perturbed rig's
+  // stereo points lie 4.1-4.2 mm RMS off their plane (not_planar, limit 4 mm), and with that
+  // limit lifted the pose kept is another one (0.8 mm off); the sigma is what is tested here.
   sg::locate::LocateOptions o;
   o.max_sigma_position = 0.1;
+  o.recognise.guided.enabled = false;
   sg::locate::Locator plain(model, perturbed_rig(1.0, 0.3, false), cv::Affine3d::Identity(), o);
   sg::locate::Locator honest(model, perturbed_rig(1.0, 0.3, true), cv::Affine3d::Identity(), o);
   const auto a = plain.locate(pair.left, pair.right);
   const auto b = honest.locate(pair.left, pair.right);
-  ASSERT_TRUE(a.found);
-  ASSERT_TRUE(b.found);
+  auto why = [](const sg::locate::LocateResult& r) {
+    std::string s = sg::locate::to_string(r.reason);
+    for (const auto& line : r.rejected) s += "\n  " + line;
+    return s;
+  };
+  ASSERT_TRUE(a.found) << why(a);
+  ASSERT_TRUE(b.found) << why(b);
   const double sa = cv::norm(a.instances[0].sigma_position);
   const double sb = cv::norm(b.instances[0].sigma_position);
   EXPECT_GT(sb, 2 * sa) << "sigma " << sa * 1e3 << " mm -> " << sb * 1e3 << " mm";
