@@ -59,10 +59,19 @@ struct Running {
     if (thread.joinable()) thread.join();
     fs::remove(temp_file("log.jsonl"));
   }
+  // A grasp's outcome: succeeded, or failed for the last time (a failed attempt that the cell
+  // retries is an event too, with "final": false; on a loaded machine a step can time out once).
+  bool decided() const {
+    for (const auto& e : obs->events()) {
+      const std::string name = e.value("event", "");
+      if (name == "grasp_succeeded" || (name == "grasp_failed" && e.value("final", true)))
+        return true;
+    }
+    return false;
+  }
   RunReport finish(std::chrono::seconds limit) {
     const auto until = std::chrono::steady_clock::now() + limit;
-    while (std::chrono::steady_clock::now() < until && !obs->has_event("grasp_succeeded") &&
-           !obs->has_event("grasp_failed"))
+    while (std::chrono::steady_clock::now() < until && !decided())
       std::this_thread::sleep_for(50ms);
     stop = true;
     thread.join();
@@ -115,7 +124,11 @@ TEST(DaemonCommands, StoppedCellLocatesButNeverGraspsUntilStartAndEstopNeedsRese
   // Start: the part is grasped, the events say so in order.
   ASSERT_TRUE(ask(*r.daemon, "start").ok);
   const RunReport rep = r.finish(90s);
-  ASSERT_EQ(rep.succeeded, 1) << (rep.grasps.empty() ? "no grasp" : rep.grasps.back().reason);
+  std::string failures;
+  for (const auto& e : o.events())
+    if (e.value("event", "") == "grasp_failed") failures += " [" + e.value("reason", "") + "]";
+  ASSERT_EQ(rep.succeeded, 1) << (rep.grasps.empty() ? "no grasp" : rep.grasps.back().reason)
+                              << "; failed attempts:" << failures;
   std::vector<std::string> names;
   for (const auto& e : o.events()) names.push_back(e.value("event", ""));
   const auto started = std::find(names.begin(), names.end(), "grasp_started");
