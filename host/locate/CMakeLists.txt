@@ -14,6 +14,7 @@ sg_host_library(sg_locate
   pose.cpp
   align.cpp
   align_covariance.cpp
+  face_template.cpp
   candidate_check.cpp
   locator.cpp
   locate_option_table.cpp)

@@ -7,18 +7,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "locate/face_template.hpp"
 #include "locate/locate_stages.hpp"
 
 namespace sg::locate {
-namespace {
-
-cv::Point2d apply(const cv::Matx33d& H, double x, double y) {
-  const cv::Vec3d h = H * cv::Vec3d(x, y, 1);
-  return {h[0] / h[2], h[1] / h[2]};
-}
-
-}  // namespace
-
 namespace {
 
 struct Level {
@@ -32,25 +24,13 @@ struct Level {
 Level ecc_at(const WorkpieceModel& model, const cv::Mat& roi, const cv::Matx33d& H_roi, double k,
              int iterations, double epsilon, const AlignOptions& o) {
   Level out;
-  const double w = 1000.0 * model.face_width, h = 1000.0 * model.face_height;  // mm
-  // Image pixels per face millimetre at the face centre: the template is sampled at that pitch.
-  const cv::Point2d c = apply(H_roi, 0, 0), cx = apply(H_roi, 1, 0), cy = apply(H_roi, 0, 1);
-  const double s = k * std::sqrt(std::abs((cx - c).cross(cy - c)));
-  // A degenerate homography can claim any pitch: a template larger than the ROI it is aligned
-  // in (or not finite) cannot be this face.
-  const double roi_side = k * std::max(roi.cols, roi.rows);
-  if (!std::isfinite(s) || w * s > 2 * roi_side || h * s > 2 * roi_side) return out;
-  const int fw = static_cast<int>(std::lround(w * s)), fh = static_cast<int>(std::lround(h * s));
-  const int mx = static_cast<int>(std::ceil(o.margin * fw));
-  const int my = static_cast<int>(std::ceil(o.margin * fh));
-  if (fw - 2 * mx < 12 || fh - 2 * my < 12) return out;
-  cv::Mat face;
-  cv::resize(model.face_image, face, {fw, fh}, 0, 0,
-             fw < model.face_image.cols ? cv::INTER_AREA : cv::INTER_LINEAR);
-  const cv::Mat templ = face(cv::Rect(mx, my, fw - 2 * mx, fh - 2 * my));
-  // Template pixel (u, v) -> face mm (x right, y up).
-  const cv::Matx33d S(w / fw, 0, -w / 2 + (mx + 0.5) * w / fw, 0, -h / fh,
-                      h / 2 - (my + 0.5) * h / fh, 0, 0, 1);
+  // A degenerate homography can claim any pitch: a template larger than twice the ROI it is
+  // aligned in cannot be this face.
+  FaceTemplate ft;
+  if (!sample_face_template(model, H_roi, k, o.margin, 2 * k * std::max(roi.cols, roi.rows), ft))
+    return out;
+  const cv::Mat& templ = ft.image;
+  const cv::Matx33d& S = ft.to_face;
   // ROI pixel -> scaled pixel (pixel centres: x_k = k (x + 0.5) - 0.5).
   const cv::Matx33d K(k, 0, 0.5 * k - 0.5, 0, k, 0.5 * k - 0.5, 0, 0, 1);
   cv::Mat image = roi;

@@ -8,15 +8,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "locate/face_template.hpp"
 #include "locate/locate_stages.hpp"
 
 namespace sg::locate {
 namespace {
-
-cv::Point2d apply(const cv::Matx33d& H, double x, double y) {
-  const cv::Vec3d h = H * cv::Vec3d(x, y, 1);
-  return {h[0] / h[2], h[1] / h[2]};
-}
 
 // The first eight entries of a homography normalised to (2, 2) = 1.
 Eigen::Matrix<double, 8, 1> entries(const cv::Matx33d& H) {
@@ -30,22 +26,13 @@ Eigen::Matrix<double, 8, 1> entries(const cv::Matx33d& H) {
 bool alignment_covariance(const WorkpieceModel& model, const cv::Mat& grey, const cv::Matx33d& H,
                           const AlignOptions& o, cv::Matx<double, 8, 8>& covariance) {
   if (model.face_image.empty() || grey.empty() || grey.type() != CV_8UC1) return false;
-  // The template as the alignment sampled it: the face image at the image's pitch at the face
-  // centre, its border margin left out.
-  const double w = 1000.0 * model.face_width, h = 1000.0 * model.face_height;  // mm
-  const cv::Point2d c = apply(H, 0, 0), cx = apply(H, 1, 0), cy = apply(H, 0, 1);
-  const double s = std::sqrt(std::abs((cx - c).cross(cy - c)));
-  if (!std::isfinite(s) || w * s > 4 * std::max(grey.cols, grey.rows)) return false;
-  const int fw = static_cast<int>(std::lround(w * s)), fh = static_cast<int>(std::lround(h * s));
-  const int mx = static_cast<int>(std::ceil(o.margin * fw));
-  const int my = static_cast<int>(std::ceil(o.margin * fh));
-  if (fw - 2 * mx < 12 || fh - 2 * my < 12) return false;
-  cv::Mat face, templ;
-  cv::resize(model.face_image, face, {fw, fh}, 0, 0,
-             fw < model.face_image.cols ? cv::INTER_AREA : cv::INTER_LINEAR);
-  face(cv::Rect(mx, my, fw - 2 * mx, fh - 2 * my)).convertTo(templ, CV_32F);
-  const cv::Matx33d S(w / fw, 0, -w / 2 + (mx + 0.5) * w / fw, 0, -h / fh,
-                      h / 2 - (my + 0.5) * h / fh, 0, 0, 1);
+  // The template as the alignment sampled it.
+  FaceTemplate ft;
+  if (!sample_face_template(model, H, 1.0, o.margin, 4.0 * std::max(grey.cols, grey.rows), ft))
+    return false;
+  cv::Mat templ;
+  ft.image.convertTo(templ, CV_32F);
+  const cv::Matx33d& S = ft.to_face;
 
   // The image around the face, pre-filtered as ECC filters it.
   const std::vector<cv::Point2f> outline = face_outline(model, H);

@@ -38,10 +38,6 @@ std::vector<cv::Vec3d> face_points(const WorkpieceModel& m, const cv::Affine3d& 
 
 }  // namespace
 
-double largest_face_px(const WorkpieceModel& model, double focal_px, double z_min) {
-  return 1.5 * focal_px * std::sqrt(model.face_width * model.face_height) / z_min;
-}
-
 CandidateCheck check_candidate(const CandidateContext& c, const features::Features& f,
                                const Detection& det, StageTimings& tm) {
   const LocateOptions& o = c.options;
@@ -51,17 +47,6 @@ CandidateCheck check_candidate(const CandidateContext& c, const features::Featur
     out.why = std::move(why);
     return out;
   };
-  // A face larger than it appears at the nearest depth of the range (with room for perspective
-  // and tilt) is a wrong homography: it would fail the depth check after the most expensive
-  // stage, the alignment of a template of that size.
-  const double claimed_px = std::sqrt(std::max(0.0, cv::contourArea(det.outline)));
-  const double largest_px = largest_face_px(c.model, c.cam.focal(), o.z_min);
-  if (claimed_px > largest_px) {
-    return rejected(Reason::implausible_outline, "face " + std::to_string(claimed_px) +
-                                                     " px across, larger than at the nearest " +
-                                                     "depth (" + std::to_string(largest_px) +
-                                                     " px)");
-  }
   auto t0 = Clock::now();
   // Dense alignment of the face in the left image: verifies the detection (a wrong
   // homography does not correlate) and makes its outline exact for the edge centre.

@@ -24,10 +24,6 @@ inline double ms_since(Clock::time_point t0) {
 }
 
 // What every candidate of one locate() call shares (rectified images, the matcher over them).
-// The largest a face can appear (sqrt of its projected area, px): fronto-parallel at z_min, x 1.5
-// for perspective and tilt. A larger candidate is a wrong homography (implausible_outline).
-double largest_face_px(const WorkpieceModel& model, double focal_px, double z_min);
-
 struct CandidateContext {
   const WorkpieceModel& model;
   const calib::StereoCalibration& calib;

@@ -35,11 +35,8 @@ std::vector<cv::DMatch> guided_matches(const WorkpieceModel& model, const featur
 
   // Every model keypoint's predicted image position, bucketed in cells of the search radius.
   const float inv_cell = static_cast<float>(1.0 / radius);
-  auto cell_key = [&](float x, float y) {
-    const auto ix = static_cast<long long>(std::floor(x * inv_cell));
-    const auto iy = static_cast<long long>(std::floor(y * inv_cell));
-    return (ix << 32) ^ (iy & 0xffffffffLL);
-  };
+  auto cell_of = [&](float v) { return static_cast<long long>(std::floor(v * inv_cell)); };
+  auto cell_key = [](long long ix, long long iy) { return (ix << 32) ^ (iy & 0xffffffffLL); };
   std::vector<cv::Point2f> predicted(static_cast<size_t>(model.size()));
   std::unordered_map<long long, std::vector<int>> cells;
   for (int i = 0; i < model.size(); ++i) {
@@ -48,7 +45,7 @@ std::vector<cv::DMatch> guided_matches(const WorkpieceModel& model, const featur
     if (!(h[2] > 0)) continue;
     const cv::Point2f p(static_cast<float>(h[0] / h[2]), static_cast<float>(h[1] / h[2]));
     predicted[static_cast<size_t>(i)] = p;
-    cells[cell_key(p.x, p.y)].push_back(i);
+    cells[cell_key(cell_of(p.x), cell_of(p.y))].push_back(i);
   }
   const double r2 = radius * radius;
   const float same_point_m2 = static_cast<float>(o.same_point_m * o.same_point_m);
@@ -62,11 +59,10 @@ std::vector<cv::DMatch> guided_matches(const WorkpieceModel& model, const featur
     const cv::Mat d = image.descriptors.row(k);
     int best = -1, second = -1;
     double bd = 1e18, sd = 1e18;
-    const auto ix = static_cast<long long>(std::floor(kp.pt.x * inv_cell));
-    const auto iy = static_cast<long long>(std::floor(kp.pt.y * inv_cell));
+    const long long ix = cell_of(kp.pt.x), iy = cell_of(kp.pt.y);
     for (long long gx = ix - 1; gx <= ix + 1; ++gx)
       for (long long gy = iy - 1; gy <= iy + 1; ++gy) {
-        const auto it = cells.find((gx << 32) ^ (gy & 0xffffffffLL));
+        const auto it = cells.find(cell_key(gx, gy));
         if (it == cells.end()) continue;
         for (int i : it->second) {
           const cv::Point2f e = predicted[static_cast<size_t>(i)] - kp.pt;

@@ -68,6 +68,11 @@ struct RecogniseOptions {
   GuidedOptions guided;          // each plausible candidate's matches redone by guided matching
 };
 
+// The largest a face can appear (sqrt of its projected area, px): fronto-parallel at z_min, x 1.5
+// for perspective and tilt; Locator sets RecogniseOptions::max_face_px to it. A larger candidate
+// is a wrong homography, and aligning a template of its size would be the costliest stage.
+double largest_face_px(const WorkpieceModel& model, double focal_px, double z_min);
+
 // The face's corners (WorkpieceModel::face_corners order) through H (face mm -> image pixels).
 std::vector<cv::Point2f> face_outline(const WorkpieceModel& model, const cv::Matx33d& H);
 // A 9 x 7 grid over the face's central `fraction` of width and height (face mm).

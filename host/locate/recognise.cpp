@@ -84,6 +84,10 @@ features::ModelFit fit_cluster(const std::vector<cv::Point2f>& p1,
 
 }  // namespace
 
+double largest_face_px(const WorkpieceModel& model, double focal_px, double z_min) {
+  return 1.5 * focal_px * std::sqrt(model.face_width * model.face_height) / z_min;
+}
+
 void refine_by_guided_matching(const WorkpieceModel& model, const features::Features& image,
                                const RecogniseOptions& o, Detection& d) {
   GuidedOptions g = o.guided;
