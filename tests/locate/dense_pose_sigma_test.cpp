@@ -100,6 +100,26 @@ void noisy_fits(const cv::Matx33d& Hl, const cv::Matx33d& Hr, double w_mm, doubl
   cv::findHomography(src, dr, 0).convertTo(cv::Mat(3, 3, CV_64F, Fr.val), CV_64F);
 }
 
+// Pose errors over trials against the covariance reported for them: the error as the
+// perturbation (w, v) that maps the truth onto the estimate, and the traces of the reported
+// rotation and translation blocks.
+struct Spread {
+  double rot_sq = 0, pos_sq = 0, rot_var = 0, pos_var = 0;
+  void add(const sg::locate::PoseEstimate& pe, const cv::Affine3d& truth) {
+    const cv::Matx33d dR = pe.T_rect_obj.rotation() * truth.rotation().t();
+    cv::Vec3d w;
+    cv::Rodrigues(dR, w);
+    const cv::Vec3d v = pe.T_rect_obj.translation() - dR * truth.translation();
+    rot_sq += w.dot(w);
+    pos_sq += v.dot(v);
+    rot_var += pe.covariance(0, 0) + pe.covariance(1, 1) + pe.covariance(2, 2);
+    pos_var += pe.covariance(3, 3) + pe.covariance(4, 4) + pe.covariance(5, 5);
+  }
+  // RMS error over the RMS reported sigma (of the 3-vectors): 1 for an honest covariance.
+  double rot_ratio() const { return std::sqrt(rot_sq / rot_var); }
+  double pos_ratio() const { return std::sqrt(pos_sq / pos_var); }
+};
+
 TEST(DensePoseSigma, MatchesTheMonteCarloSpreadOfTheHomographiesNoise) {
   const sg::stereo::RectifiedRig cam(620.0, 320.0, 240.0, 0.06);
   sg::locate::WorkpieceModel model;
@@ -118,7 +138,7 @@ TEST(DensePoseSigma, MatchesTheMonteCarloSpreadOfTheHomographiesNoise) {
     initial.T_rect_obj = truth;
     std::mt19937 rng(15);
     const int trials = 300;
-    double rot_sq = 0, pos_sq = 0, rot_var = 0, pos_var = 0;
+    Spread sp;
     int used = 0;
     for (int k = 0; k < trials; ++k) {
       const cv::Matx33d nl = noisy_fit(Hl, 100.0, 80.0, 0.3, rng);
@@ -126,20 +146,11 @@ TEST(DensePoseSigma, MatchesTheMonteCarloSpreadOfTheHomographiesNoise) {
       const sg::locate::PoseEstimate pe =
           sg::locate::refine_pose_dense(model, nl, nr, cam, initial, 5.0);
       ASSERT_TRUE(pe.ok);
-      // The error as the perturbation (w, v) that maps the truth onto the estimate.
-      const cv::Matx33d dR = pe.T_rect_obj.rotation() * R.t();
-      cv::Vec3d w;
-      cv::Rodrigues(dR, w);
-      const cv::Vec3d v = pe.T_rect_obj.translation() - dR * truth.translation();
-      rot_sq += w.dot(w);
-      pos_sq += v.dot(v);
-      rot_var += pe.covariance(0, 0) + pe.covariance(1, 1) + pe.covariance(2, 2);
-      pos_var += pe.covariance(3, 3) + pe.covariance(4, 4) + pe.covariance(5, 5);
+      sp.add(pe, truth);
       ++used;
     }
-    // RMS error over the RMS reported sigma (of the 3-vectors): 1 for an honest covariance; 300
-    // trials leave a few per cent of scatter.
-    const double rot_ratio = std::sqrt(rot_sq / rot_var), pos_ratio = std::sqrt(pos_sq / pos_var);
+    // 300 trials leave a few per cent of scatter.
+    const double rot_ratio = sp.rot_ratio(), pos_ratio = sp.pos_ratio();
     EXPECT_GT(rot_ratio, 0.85) << "depth " << depth;
     EXPECT_LT(rot_ratio, 1.15) << "depth " << depth;
     EXPECT_GT(pos_ratio, 0.85) << "depth " << depth;
@@ -176,7 +187,7 @@ TEST(DensePoseSigma, FromTheAlignmentsCovariancesWithAnErrorBothShare) {
     ac.left = fit_covariance(Hl, 100.0, 80.0, 0, sigma_mm);
     ac.right = fit_covariance(Hr, 100.0, 80.0, 0, sigma_mm);
     std::mt19937 rng(16);
-    double rot_sq = 0, rot_var = 0, pos_sq = 0, pos_var = 0, misfit_rot_var = 0;
+    Spread sp, misfit;  // the same errors against the new sigma and the misfit's alone
     const int trials = 300;
     for (int k = 0; k < trials; ++k) {
       cv::Matx33d nl, nr;
@@ -186,27 +197,22 @@ TEST(DensePoseSigma, FromTheAlignmentsCovariancesWithAnErrorBothShare) {
       const sg::locate::PoseEstimate old =
           sg::locate::refine_pose_dense(model, nl, nr, cam, initial, 5.0);
       ASSERT_TRUE(pe.ok && old.ok);
-      const cv::Matx33d dR = pe.T_rect_obj.rotation() * R.t();
-      cv::Vec3d w;
-      cv::Rodrigues(dR, w);
-      const cv::Vec3d v = pe.T_rect_obj.translation() - dR * truth.translation();
-      rot_sq += w.dot(w);
-      pos_sq += v.dot(v);
-      rot_var += pe.covariance(0, 0) + pe.covariance(1, 1) + pe.covariance(2, 2);
-      pos_var += pe.covariance(3, 3) + pe.covariance(4, 4) + pe.covariance(5, 5);
-      misfit_rot_var += old.covariance(0, 0) + old.covariance(1, 1) + old.covariance(2, 2);
+      sp.add(pe, truth);
+      sg::locate::PoseEstimate same_error = old;
+      same_error.T_rect_obj = pe.T_rect_obj;
+      misfit.add(same_error, truth);
     }
-    const double rot_ratio = std::sqrt(rot_sq / rot_var), pos_ratio = std::sqrt(pos_sq / pos_var);
+    const double rot_ratio = sp.rot_ratio(), pos_ratio = sp.pos_ratio();
     std::printf(
         "depth %.1f m: rotation RMS error / sigma %.3f, translation %.3f "
         "(misfit alone: rotation %.3f)\n",
-        depth, rot_ratio, pos_ratio, std::sqrt(rot_sq / misfit_rot_var));
+        depth, rot_ratio, pos_ratio, misfit.rot_ratio());
     EXPECT_GT(rot_ratio, 0.8) << "depth " << depth;
     EXPECT_LT(rot_ratio, 1.25) << "depth " << depth;
     EXPECT_GT(pos_ratio, 0.8) << "depth " << depth;
     EXPECT_LT(pos_ratio, 1.25) << "depth " << depth;
     // The misfit alone does not see the shared error: its sigma is too small.
-    EXPECT_GT(std::sqrt(rot_sq / misfit_rot_var), 1.25) << "depth " << depth;
+    EXPECT_GT(misfit.rot_ratio(), 1.25) << "depth " << depth;
   }
 }
 
