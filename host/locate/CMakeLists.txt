@@ -10,6 +10,8 @@ sg_host_library(sg_locate
   hough_voting.cpp
   recognise.cpp
   guided_matching.cpp
+  outline_quads.cpp
+  outline_candidates.cpp
   stereo_region.cpp
   pose.cpp
   align.cpp

@@ -6,6 +6,7 @@
 //                    candidate, one per instance, with the region it bounds
 //   guided_matches   each candidate's matches redone near where its homography puts the model's
 //                    keypoints (refine_by_guided_matching refits it, twice)
+//   outline_candidates  nothing found by keypoints: candidates from the face's outline
 //   stereo_in_region inlier keypoints -> right image: epipolar limits + ZNCC region matching
 //   edge_centre      Canny, an open and a close, the mean of the edge points inside the region
 //   estimate_pose    plane fit (face normal) + homography (in-plane rotation), refined by a
@@ -155,6 +156,38 @@ void refine_by_guided_matching(const WorkpieceModel& model, const features::Feat
 std::vector<Detection> recognise(const WorkpieceModel& model, const features::Features& image,
                                  const std::vector<cv::DMatch>& matches, cv::Size image_size,
                                  const RecogniseOptions& options, Reason* why);
+
+// Outline candidates (stage 3d), for an image where the keypoints gave no instance: the line
+// segments (LSD on the image blurred by blur_sigma, at least min_segment_px, pieces on one line
+// joined) that form the face's outline: four meeting end to end (within max_junction_gap_px),
+// three (a "U": the fourth side from the calibration and the face's size), two meeting at a
+// corner (an "L", P3P with the face's size; corner_quads), or a closed contour of the segments
+// drawn segment_extend_px longer (filling min_fill of its hull). Each corner assignment whose
+// rectangle fits a rigid pose (IPPE) within max_shape_misfit x its size, facing the camera at
+// 0.8 z_min..1.2 z_max, is scored by the correlation of its inside with the face image at about
+// 40 px across; scores below min_score are dropped, a second assignment of one outline goes on
+// when it scores within keep_second_within of the first (a near-symmetric face). At most
+// max_candidates, best first, one per outline, the sides refitted to Canny edges (canny_low,
+// canny_high) within side_band_px. The detections have no inliers: ECC and the stereo checks
+// verify them. Tuning seeds 7200-7247 (varied pool, photo model, generated calibration): 14 ->
+// 17 of 56 parts found, no false pose in 48 + 16 empty scenes; without corner_quads 16.
+struct OutlineOptions {
+  bool enabled = true;
+  double blur_sigma = 1.0;
+  double canny_low = 20, canny_high = 50;
+  double min_segment_px = 8, segment_extend_px = 3, max_junction_gap_px = 8;
+  bool corner_quads = true;
+  double min_fill = 0.8;
+  double side_band_px = 2.5;
+  double max_shape_misfit = 0.03;
+  double min_score = 0.3;
+  double keep_second_within = 0.15;
+  int max_candidates = 6;
+};
+std::vector<Detection> outline_candidates(const WorkpieceModel& model, const cv::Mat& grey,
+                                          const cv::Rect& area, const stereo::RectifiedRig& cam,
+                                          double z_min, double z_max, double min_side_px,
+                                          double max_face_px, const OutlineOptions& options);
 
 // A left point matched into the right image on the same row (rectified pixels).
 struct StereoObservation {

@@ -53,9 +53,10 @@ int stage_of(Reason r) {
   return 0;
 }
 
-std::string format_factor(double k) {
+// A keypoint pass's name in the rejected lines: its resampling ("x1.5").
+std::string pass_name(double k) {
   char b[16];
-  std::snprintf(b, sizeof b, "%g", k);
+  std::snprintf(b, sizeof b, "x%g", k);
   return b;
 }
 
@@ -202,6 +203,51 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv
   std::optional<stereo::RegionMatcher> matcher;  // made when the first candidate needs it
   Reason why = Reason::none;
   bool first_reject = true;
+  // Every candidate of a pass verified (check_candidate); `pass` names the pass in the lines of
+  // the ones turned down, k is the pass's resampling.
+  auto verify = [&](const std::vector<Detection>& dets, const features::Features& f, double k,
+                    const std::string& pass) {
+    if (dets.empty()) return;
+    if (!matcher) {
+      if (right_future.valid()) {
+        right_rect = right_future.get();
+      } else {
+        right_rect = prepare_right();
+        tm.rectify += right_ms;
+      }
+      t0 = Clock::now();
+      matcher.emplace(left_rect, right_rect, s.region);
+      tm.stereo += ms_since(t0);
+    }
+    const CandidateContext ctx{s.model, s.calib,   s.cam,      s.rectifier, s.T_base_cam,
+                               o,       left_rect, right_rect, *matcher};
+    // A candidate turned down: a line for the user; the farthest one's reason is the result's.
+    auto reject = [&](Reason r, const std::string& what) {
+      if (first_reject || stage_of(r) > stage_of(why)) why = r;
+      first_reject = false;
+      res.rejected.push_back("candidate " + std::to_string(++res.candidates) + " (" + pass +
+                             "): " + to_string(r) + ": " + what);
+      res.rejected_reasons.push_back(r);
+    };
+    for (const Detection& det : dets) {
+      CandidateCheck v = check_candidate(ctx, f, det, tm);
+      if (!v.ok) {
+        reject(v.reason, v.why);
+        continue;
+      }
+      // One face found twice (outline candidates of one face, or a keypoint pass's): the first.
+      const double apart = 0.5 * std::min(s.model.face_width, s.model.face_height);
+      bool duplicate = false;
+      for (const Instance& in : res.instances)
+        duplicate = duplicate || cv::norm(in.T_cam_obj.translation() -
+                                          v.instance.T_cam_obj.translation()) < apart;
+      if (duplicate) continue;
+      v.instance.upsample = k;
+      v.instance.found_by = pass == "outline" ? "outline" : "keypoints";
+      ++res.candidates;
+      res.instances.push_back(std::move(v.instance));
+    }
+  };
   // One pass: features of the left image resampled by k, matched, recognised, and every
   // candidate verified; the instances and rejections are added to res.
   auto run_pass = [&](double k) {
@@ -241,44 +287,23 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv
     tm.homography += ms_since(t0);
     if (first_reject && stage_of(pass_why) >= stage_of(why)) why = pass_why;
 
-    if (!dets.empty()) {
-      if (!matcher) {
-        if (right_future.valid()) {
-          right_rect = right_future.get();
-        } else {
-          right_rect = prepare_right();
-          tm.rectify += right_ms;
-        }
-        t0 = Clock::now();
-        matcher.emplace(left_rect, right_rect, s.region);
-        tm.stereo += ms_since(t0);
-      }
-      const CandidateContext ctx{s.model, s.calib,   s.cam,      s.rectifier, s.T_base_cam,
-                                 o,       left_rect, right_rect, *matcher};
-      // A candidate turned down: a line for the user; the farthest one's reason is the result's.
-      auto reject = [&](Reason r, const std::string& what) {
-        if (first_reject || stage_of(r) > stage_of(why)) why = r;
-        first_reject = false;
-        res.rejected.push_back("candidate " + std::to_string(++res.candidates) + " (x" +
-                               format_factor(k) + "): " + to_string(r) + ": " + what);
-        res.rejected_reasons.push_back(r);
-      };
-      for (const Detection& det : dets) {
-        CandidateCheck v = check_candidate(ctx, f, det, tm);
-        if (!v.ok) {
-          reject(v.reason, v.why);
-          continue;
-        }
-        v.instance.upsample = k;
-        ++res.candidates;
-        res.instances.push_back(std::move(v.instance));
-      }
-    }
+    verify(dets, f, k, pass_name(k));
   };
   run_pass(o.upsample);
   // Coarse to fine: a small or far face shows SURF too few of its fine features at the first
   // pass's resampling; when that pass found nothing, the image is searched again finer.
   if (res.instances.empty() && o.retry_upsample > o.upsample) run_pass(o.retry_upsample);
+  // Neither found it: the outlines, for a face too plain, small or steep for its keypoints.
+  if (res.instances.empty() && o.outline.enabled && !s.model.face_image.empty()) {
+    t0 = Clock::now();
+    RecogniseOptions ro = o.recognise;
+    const double max_px =
+        ro.max_face_px > 0 ? ro.max_face_px : largest_face_px(s.model, s.cam.focal(), o.z_min);
+    const std::vector<Detection> dets = outline_candidates(
+        s.model, left_rect, area, s.cam, o.z_min, o.z_max, ro.min_side_px, max_px, o.outline);
+    tm.homography += ms_since(t0);
+    verify(dets, features::Features{}, 1.0, "outline");
+  }
   if (right_future.valid()) right_future.get();
   std::sort(res.instances.begin(), res.instances.end(),
             [](const Instance& a, const Instance& b) { return a.inliers > b.inliers; });

@@ -34,6 +34,9 @@ struct LocateOptions {
     return r;
   }();
   AlignOptions align;  // dense alignment (models with a face image)
+  // When neither pass found an instance: candidates from closed outlines (models with a face
+  // image), verified as the keypoints' are.
+  OutlineOptions outline;
   features::ExtractorOptions extractor = locate_extractor_options();
   int min_stereo_points = 6;              // fewer: too_few_inliers
   double max_plane_rms = 0.004;           // m; a less planar face is rejected: not_planar
@@ -109,6 +112,9 @@ struct Instance {
   // right alignment failed or disagreed) or "stereo_points" (model without a face image).
   std::string pose_source;
   double upsample = 0;  // the resampling of the pass that found it (LocateOptions)
+  // What proposed it: "keypoints" (a pass's matches) or "outline" (LocateOptions::outline; then
+  // inliers is 0).
+  std::string found_by = "keypoints";
 };
 
 // Milliseconds per stage of the last locate() call.

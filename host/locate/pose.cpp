@@ -284,6 +284,15 @@ PoseEstimate estimate_pose(const WorkpieceModel& model, const Detection& det,
     }
     obs.push_back(o);
   }
+  if (obs.empty()) {
+    // No keypoints (an outline candidate): the stereo points, placed on the face through H.
+    const cv::Matx33d Hi = det.H.inv();
+    for (const auto& st : stereo) {
+      const cv::Vec3d f = Hi * cv::Vec3d(st.left.x, st.left.y, 1);
+      obs.push_back({cv::Vec3d(f[0] / f[2] / 1000.0, f[1] / f[2] / 1000.0, model.thickness / 2),
+                     st.left, st.left.x - st.xr, std::max(0.05, st.disparity_sigma)});
+    }
+  }
   const double sigma_px = 1.0;
   int m = 0;
   for (const auto& o : obs) m += o.disparity > 0 ? 3 : 2;

@@ -24,7 +24,7 @@ sg_add_gtest(test_locate_config
 # Held-out scenes of the accuracy benchmark's varied pool, and look-alike scenes; the coarse-to-fine
 # pass and the steep model views on tuning scenes.
 sg_add_gtest(test_locate_held_out
-  SOURCES held_out_scenes_test.cpp coarse_to_fine_test.cpp
+  SOURCES held_out_scenes_test.cpp coarse_to_fine_test.cpp outline_candidates_test.cpp
           ${PROJECT_SOURCE_DIR}/tools/locate-accuracy/scene_pool.cpp
   LIBS sg_sim_locate
   LABELS unit)

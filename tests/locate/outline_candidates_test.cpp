@@ -1,0 +1,130 @@
+// Outline candidates (locate stage 3d): a face that the keypoints miss (plain, small or seen
+// steeply) is found from its outline. Scenes of the accuracy benchmark's varied pool with the
+// model from a photo of the part and the true rig; seeds outside the tuning range the stage was
+// tuned on (7200-7247). Checked: the stage proposes the face's true outline, and locate then
+// finds the part within the far/small bounds where the keypoints alone found nothing; never a
+// false pose.
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+
+#include "locate/locate_stages.hpp"
+#include "locate/locator.hpp"
+#include "scene_pool.hpp"
+#include "seed_sets.hpp"
+#include "sim/default_rig.hpp"
+#include "sim/locate_score.hpp"
+#include "sim/renderer.hpp"
+#include "sim/scene_generator.hpp"
+#include "sim/workpiece_photo.hpp"
+#include "sim/workpiece_reference.hpp"
+#include "stereo/rectifier.hpp"
+#include "stereo/triangulate.hpp"
+
+namespace {
+
+struct Case {
+  sg::sim::SimScene scene;
+  sg::locate::WorkpieceModel model;
+  sg::sim::RenderedPair pair;
+};
+
+bool make_case(uint64_t seed, Case& c) {
+  static const auto tex = std::make_shared<const sg::sim::TextureSet>();
+  const auto rig = sg::sim::default_rig();
+  sg::tools::seed_set("tuning", seed, 1);
+  const sg::tools::PoolScene ps =
+      sg::tools::draw_scene(sg::tools::Pool::varied, seed, false, 0.4, 1.2, tex->names());
+  try {
+    c.scene = sg::sim::generate_scene(rig, *tex, ps.options, seed);
+    c.model =
+        sg::sim::build_photo_model(tex, ps.part, c.scene, sg::sim::sim_model_spec(ps.part), seed);
+  } catch (const std::exception&) {
+    return false;
+  }
+  c.pair = sg::sim::StereoRenderer(rig, tex).render(c.scene, 0, 2);
+  return true;
+}
+
+// The largest corner distance (px) between an outline and the truth, over the 4 rotations of
+// the corner order (a near-square face may be proposed turned; ECC tells).
+double corner_error(const std::vector<cv::Point2f>& a, const std::vector<cv::Point2f>& truth) {
+  double best = 1e9;
+  for (int s = 0; s < 4; ++s) {
+    double e = 0;
+    for (int i = 0; i < 4; ++i) e = std::max(e, double(cv::norm(a[(i + s) % 4] - truth[i])));
+    best = std::min(best, e);
+  }
+  return best;
+}
+
+// Seeds (tuning set, past the range the stage was tuned on) whose part the keypoint passes miss.
+const std::vector<uint64_t> kSeeds = {7311, 7319, 7341, 7370, 7374};
+
+TEST(OutlineCandidates, ProposesThePlainFacesTrueOutline) {
+  const auto rig = sg::sim::default_rig();
+  const sg::stereo::Rectifier rectifier(rig);
+  const sg::stereo::RectifiedRig cam(rig);
+  int tried = 0, proposed = 0;
+  for (const uint64_t seed : kSeeds) {
+    Case c;
+    if (!make_case(seed, c)) continue;
+    ++tried;
+    const cv::Mat left = rectifier.rectify_grey(sg::stereo::Rectifier::Camera::left, c.pair.left);
+    cv::Affine3d T;
+    for (const auto& ob : c.scene.objects)
+      if (ob.workpiece) T = cv::Affine3d(cam.R1(), cv::Vec3d()) * ob.T_cam_obj;
+    std::vector<cv::Point2f> truth;
+    for (const auto& q : c.model.face_corners())
+      truth.emplace_back(cam.project(T * cv::Vec3d(q.x, q.y, q.z)));
+    const double size = std::sqrt(cv::contourArea(truth));
+    const auto dets = sg::locate::outline_candidates(
+        c.model, left, cv::Rect(0, 0, left.cols, left.rows), cam, 0.4, 1.2, 12, 1e9, {});
+    double best = 1e9;
+    for (const auto& d : dets) best = std::min(best, corner_error(d.outline, truth));
+    std::printf("seed %llu: face %.0f px, %zu candidates, nearest %.2f px off\n",
+                static_cast<unsigned long long>(seed), size, dets.size(), best);
+    if (best < std::max(2.0, 0.04 * size)) ++proposed;
+  }
+  EXPECT_GE(tried, 3);
+  EXPECT_GE(proposed, 3);
+}
+
+TEST(OutlineCandidates, LocateFindsWhatTheKeypointsMiss) {
+  const auto rig = sg::sim::default_rig();
+  int missed = 0, found = 0;
+  for (const uint64_t seed : kSeeds) {
+    Case c;
+    if (!make_case(seed, c)) continue;
+    sg::locate::LocateOptions off;
+    off.outline.enabled = false;
+    const auto r0 = sg::locate::Locator(c.model, rig, cv::Affine3d::Identity(), off)
+                        .locate(c.pair.left, c.pair.right);
+    EXPECT_EQ(sg::sim::score_scene(r0, c.scene).false_detections, 0) << seed;
+    if (r0.found) continue;  // the keypoints found it here: nothing to show
+    ++missed;
+    const sg::locate::LocateOptions on;
+    ASSERT_TRUE(on.outline.enabled);  // on by default
+    const auto r1 = sg::locate::Locator(c.model, rig, cv::Affine3d::Identity(), on)
+                        .locate(c.pair.left, c.pair.right);
+    const auto sc = sg::sim::score_scene(r1, c.scene);
+    EXPECT_EQ(sc.false_detections, 0) << seed;
+    EXPECT_LE(r1.instances.size(), 1u) << seed;  // one face, not one per outline candidate
+    if (!r1.found) continue;
+    ASSERT_EQ(sc.detected, 1) << seed;
+    EXPECT_LT(sc.errors[0].position_m, 0.004) << seed;
+    EXPECT_LT(sc.errors[0].rotation_rad * 180 / CV_PI, 2.0) << seed;
+    EXPECT_EQ(r1.instances[0].found_by, "outline") << seed;
+    EXPECT_EQ(r1.instances[0].inliers, 0) << seed;
+    ++found;
+  }
+  std::printf("found by their outline: %d of %d the keypoints missed\n", found, missed);
+  EXPECT_GE(missed, 3);
+  EXPECT_GE(found, 3);
+}
+
+}  // namespace
