@@ -105,6 +105,7 @@ std::vector<Detection> outline_candidates(const WorkpieceModel& model, const cv:
   }
   const bool front_clockwise = signed_area(face_outline(model, {1, 0, 0, 0, -1, 0, 0, 0, 1})) > 0;
   const cv::Matx33d K_full(cam.focal(), 0, cam.cx(), 0, cam.focal(), cam.cy(), 0, 0, 1);
+  const cv::Matx33d K_inv = K_full.inv();
   const double max_px = max_face_px > 0 ? max_face_px : 1e9;
   // The smallest the face can appear: at z_max, foreshortened to a quarter of its area (75 deg).
   const double min_px = std::max(
@@ -137,20 +138,28 @@ std::vector<Detection> outline_candidates(const WorkpieceModel& model, const cv:
     const double size = std::sqrt(std::abs(signed_area(q)));
     if (size > max_px) continue;
     std::vector<Scored> mine;
+    // The corner orders 2 and 3 are 0 and 1 with the face turned half a turn: H R180.
+    cv::Matx33d H_order[4];
+    for (int shift = 0; shift < 2; ++shift) {
+      Quad img(4);
+      for (int i = 0; i < 4; ++i) img[i] = q[static_cast<size_t>((i + shift) % 4)];
+      H_order[shift] = cv::Matx33d(cv::getPerspectiveTransform(face_mm, img));
+      H_order[shift + 2] = H_order[shift] * cv::Matx33d(-1, 0, 0, 0, -1, 0, 0, 0, 1);
+    }
     for (int shift = 0; shift < 4; ++shift) {
       Quad img(4);
-      for (int i = 0; i < 4; ++i) img[i] = q[(i + shift) % 4];
+      for (int i = 0; i < 4; ++i) img[i] = q[static_cast<size_t>((i + shift) % 4)];
+      const cv::Matx33d& H_img = H_order[shift];
       // The face's rectangle through a rigid pose must give this quadrilateral: a rectangle of
       // another aspect (the wrong corner assignment, or another object) does not fit one.
       // First the cheap test: K^-1 H's first two columns are orthogonal and of equal length for
       // a rigid pose.
-      const cv::Matx33d M = K_full.inv() * cv::Matx33d(cv::getPerspectiveTransform(face_mm, img));
+      const cv::Matx33d M = K_inv * H_img;
       const cv::Vec3d m1(M(0, 0), M(1, 0), M(2, 0)), m2(M(0, 1), M(1, 1), M(2, 1));
       const double n1 = cv::norm(m1), n2 = cv::norm(m2);
       if (!(n1 > 0) || !(n2 > 0) || std::abs(m1.dot(m2)) > 0.15 * n1 * n2 ||
           std::abs(n1 / n2 - 1) > 0.15)
         continue;
-      const cv::Matx33d H_img = cv::Matx33d(cv::getPerspectiveTransform(face_mm, img));
       const cv::Matx33d H_roi0 = cv::Matx33d(1, 0, -roi.x, 0, 1, -roi.y, 0, 0, 1) * H_img;
       if (sparse_score(sparse, levels, H_roi0, size) < o.min_score - 0.1) continue;
       // Its depth (face mm -> m) within the range, before the exact fit.
@@ -170,7 +179,7 @@ std::vector<Detection> outline_candidates(const WorkpieceModel& model, const cv:
       if (t[2] < 0.8 * z_min || t[2] > 1.2 * z_max) continue;
       if (cv::Vec3d(R(0, 2), R(1, 2), R(2, 2)).dot(t) >= 0) continue;  // seen from behind
       Scored s;
-      s.det.H = cv::Matx33d(cv::getPerspectiveTransform(face_mm, img));
+      s.det.H = H_img;
       s.det.outline = img;
       s.det.region = cv::boundingRect(img) & cv::Rect(0, 0, grey.cols, grey.rows);
       cv::Matx33d H_roi = cv::Matx33d(1, 0, -roi.x, 0, 1, -roi.y, 0, 0, 1) * s.det.H;

@@ -37,9 +37,11 @@ std::vector<Segment> merge_collinear(std::vector<Segment> s) {
   bool merged = true;
   while (merged) {
     merged = false;
+    std::vector<cv::Vec3d> line(s.size());
+    for (size_t i = 0; i < s.size(); ++i) line[i] = s[i].line();
     for (size_t i = 0; i < s.size(); ++i)
       for (size_t j = i + 1; j < s.size(); ++j) {
-        const cv::Vec3d li = s[i].line(), lj = s[j].line();
+        const cv::Vec3d &li = line[i], &lj = line[j];
         if (std::abs(li[0] * lj[0] + li[1] * lj[1]) < cos_max) continue;
         const cv::Point2f u = (s[i].b - s[i].a) * static_cast<float>(1.0 / s[i].length());
         auto along = [&](cv::Point2f p) { return (p - s[i].a).dot(u); };
@@ -61,7 +63,9 @@ std::vector<Segment> merge_collinear(std::vector<Segment> s) {
         for (const cv::Point2f& e : ends) fits = fits && line_distance(l, e) <= 1.5;
         if (!fits) continue;
         s[i] = joined;
+        line[i] = joined.line();
         s.erase(s.begin() + static_cast<long>(j));
+        line.erase(line.begin() + static_cast<long>(j));
         merged = true;
         --j;
       }
@@ -82,14 +86,25 @@ std::vector<Quad> segment_quads(const std::vector<Segment>& s, const cv::Matx33d
   const size_t n = s.size();
   std::vector<std::vector<Junction>> at_end(2 * n);  // index 2 * segment + end
   const double min_sin = std::sin(20 * CV_PI / 180);
+  std::vector<cv::Vec3d> line(n);
+  std::vector<double> end_tol(n);
+  for (size_t i = 0; i < n; ++i) {
+    line[i] = s[i].line();
+    end_tol[i] = std::min(o.max_junction_gap_px, 2 + 0.25 * s[i].length());
+  }
+  auto dist2 = [](cv::Point2f p, cv::Point2f q) { return (p - q).dot(p - q); };
   for (size_t i = 0; i < n; ++i)
     for (size_t j = i + 1; j < n; ++j) {
-      const cv::Vec3d li = s[i].line(), lj = s[j].line();
+      const double ti = end_tol[i], tj = end_tol[j];
+      // Both ends within their tolerance of one crossing: two ends within the sum of each other.
+      const float reach = static_cast<float>((ti + tj) * (ti + tj));
+      if (dist2(s[i].a, s[j].a) > reach && dist2(s[i].a, s[j].b) > reach &&
+          dist2(s[i].b, s[j].a) > reach && dist2(s[i].b, s[j].b) > reach)
+        continue;
+      const cv::Vec3d &li = line[i], &lj = line[j];
       if (std::abs(li[0] * lj[1] - li[1] * lj[0]) < min_sin) continue;
       const cv::Vec3d x = li.cross(lj);
       const cv::Point2f X(static_cast<float>(x[0] / x[2]), static_cast<float>(x[1] / x[2]));
-      const double ti = std::min(o.max_junction_gap_px, 2 + 0.25 * s[i].length());
-      const double tj = std::min(o.max_junction_gap_px, 2 + 0.25 * s[j].length());
       for (int ei = 0; ei < 2; ++ei)
         for (int ej = 0; ej < 2; ++ej) {
           if (cv::norm(X - (ei ? s[i].b : s[i].a)) > ti) continue;
