@@ -62,7 +62,8 @@ nlohmann::json PoseEvent::to_json() const {
           {"inliers", in.inliers},
           {"stereo_points", in.stereo_points},
           {"reprojection_px", r6(in.reprojection_px)},
-          {"pose_source", in.pose_source}};
+          {"pose_source", in.pose_source},
+          {"found_by", in.found_by}};
 }
 
 nlohmann::json CellStatus::to_json() const {

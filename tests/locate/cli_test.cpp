@@ -127,8 +127,9 @@ TEST_F(LocateCli, ModelCreateThenLocateJson) {
   ASSERT_TRUE(j["found"].get<bool>()) << r.out;
   for (const char* k :
        {"position_cam", "quaternion_cam", "position_base", "quaternion_base", "grasp_base",
-        "inliers", "reprojection_px", "lr_disagreement_px", "pose_source"})
+        "inliers", "reprojection_px", "lr_disagreement_px", "pose_source", "found_by"})
     EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_EQ(j["found_by"], "keypoints") << r.out;  // a textured face in plain view
   EXPECT_TRUE(j["rejected_reasons"].is_array());
   // The left and right aligned faces agree (RMS misfit to one pose, px) unless the pose came
   // from the fallback.
