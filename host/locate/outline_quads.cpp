@@ -73,10 +73,14 @@ std::vector<Segment> merge_collinear(std::vector<Segment> s) {
   return s;
 }
 
-// Quadrilaterals whose four sides are segments meeting end to end: where two segments' lines
-// cross within a tolerance of an end of each (2 px + 25 % of the segment, at most 8 px) at
-// 20-160 deg, a junction; a cycle of four junctions through both ends of each segment, a quad
-// (its corners the crossings).
+// At most this many quadrilaterals from one image (a cluttered 640 x 480 scene gives about 3600).
+constexpr size_t kMaxQuads = 4000;
+
+// Quadrilaterals from segments meeting end to end: where two segments' lines cross within a
+// tolerance of an end of each (2 px + 25 % of the segment, at most 8 px) at 20-160 deg, a
+// junction. Four junctions in a cycle through both ends of each segment, three sides (a "U") or
+// two (an "L"), in that order (outline_quads.hpp).
+
 std::vector<Quad> segment_quads(const std::vector<Segment>& s, const cv::Matx33d& K, double face_w,
                                 double face_h, const OutlineOptions& o) {
   struct Junction {
@@ -114,6 +118,23 @@ std::vector<Quad> segment_quads(const std::vector<Segment>& s, const cv::Matx33d
         }
     }
   std::vector<Quad> out;
+  // Four sides first (the strongest evidence, kept when the cap below is reached).
+  for (size_t s1 = 0; s1 < n; ++s1)
+    for (const Junction& j1 : at_end[2 * s1 + 1])
+      for (const Junction& j2 :
+           at_end[2 * static_cast<size_t>(j1.seg) + static_cast<size_t>(1 - j1.end)]) {
+        if (j2.seg == static_cast<int>(s1)) continue;
+        for (const Junction& j3 :
+             at_end[2 * static_cast<size_t>(j2.seg) + static_cast<size_t>(1 - j2.end)]) {
+          if (j3.seg == static_cast<int>(s1) || j3.seg == j1.seg) continue;
+          for (const Junction& j4 :
+               at_end[2 * static_cast<size_t>(j3.seg) + static_cast<size_t>(1 - j3.end)]) {
+            if (j4.seg != static_cast<int>(s1) || j4.end != 0) continue;
+            out.push_back({j4.at, j1.at, j2.at, j3.at});
+            if (out.size() >= kMaxQuads) return out;
+          }
+        }
+      }
   // Three sides (a "U": a segment with a junction at each end, both others going the same way):
   // the rectangle's fourth side follows from the calibration and the face's size, for each of
   // the two ways its sides can lie (the vanishing point of the two parallel sides gives their
@@ -161,7 +182,7 @@ std::vector<Quad> segment_quads(const std::vector<Segment>& s, const cv::Matx33d
           if (cv::norm(free1 - A) > cv::norm(D - A) + tol) continue;
           if (cv::norm(free3 - B) > cv::norm(C - B) + tol) continue;
           out.push_back({A, B, C, D});
-          if (out.size() >= 4000) return out;
+          if (out.size() >= kMaxQuads) return out;
         }
       }
   // Two sides (an "L" whose legs end at the face's other corners): the right angle and the two
@@ -192,27 +213,11 @@ std::vector<Quad> segment_quads(const std::vector<Segment>& s, const cv::Matx33d
               const cv::Vec3d C3 = R * cv::Vec3d(obj3[way][1].x, obj3[way][2].y, 0) + t;
               if (C3[2] <= 0) continue;
               out.push_back({A, B, project(C3), D});
-              if (out.size() >= 4000) return out;
+              if (out.size() >= kMaxQuads) return out;
             }
           }
         }
   }
-  for (size_t s1 = 0; s1 < n; ++s1)
-    for (const Junction& j1 : at_end[2 * s1 + 1])
-      for (const Junction& j2 :
-           at_end[2 * static_cast<size_t>(j1.seg) + static_cast<size_t>(1 - j1.end)]) {
-        if (j2.seg == static_cast<int>(s1)) continue;
-        for (const Junction& j3 :
-             at_end[2 * static_cast<size_t>(j2.seg) + static_cast<size_t>(1 - j2.end)]) {
-          if (j3.seg == static_cast<int>(s1) || j3.seg == j1.seg) continue;
-          for (const Junction& j4 :
-               at_end[2 * static_cast<size_t>(j3.seg) + static_cast<size_t>(1 - j3.end)]) {
-            if (j4.seg != static_cast<int>(s1) || j4.end != 0) continue;
-            out.push_back({j4.at, j1.at, j2.at, j3.at});
-            if (out.size() >= 4000) return out;
-          }
-        }
-      }
   return out;
 }
 
