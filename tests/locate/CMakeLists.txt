@@ -22,7 +22,8 @@ sg_add_gtest(test_locate_config
   LABELS unit)
 
 # Held-out scenes of the accuracy benchmark's varied pool, and look-alike scenes; the coarse-to-fine
-# pass and the steep model views on tuning scenes.
+# pass and the steep model views on tuning scenes; the outline candidates on scenes past the range
+# they were tuned on.
 sg_add_gtest(test_locate_held_out
   SOURCES held_out_scenes_test.cpp coarse_to_fine_test.cpp outline_candidates_test.cpp
           ${PROJECT_SOURCE_DIR}/tools/locate-accuracy/scene_pool.cpp
