@@ -58,6 +58,7 @@ const std::vector<LocateOptionInfo>& locate_option_table() {
     SG_OPT("outline_corner_quads", "", true, 0, 1, o.outline.corner_quads, "1: also from two sides meeting at a corner (P3P with the face's size)"),
     SG_OPT("outline_min_score", "", false, -1, 1, o.outline.min_score, "outline candidates: least correlation with the face image at 40 px"),
     SG_OPT("outline_max_candidates", "", true, 0, 100, o.outline.max_candidates, "outline candidates verified, best first"),
+    SG_OPT("outline_lsd_scale", "", false, 0.1, 1, o.outline.lsd_scale, "the line segment detector's resampling of the image"),
     SG_OPT("outline_min_segment_px", "px", false, 2, 1000, o.outline.min_segment_px, "shortest line segment used as a side"),
     SG_OPT("align_margin", "", false, 0, 0.4, o.align.margin, "face fraction left out at each side in ECC"),
     SG_OPT("align_roi_margin_px", "px", true, 0, 200, o.align.roi_margin_px, "image margin around the predicted outline"),

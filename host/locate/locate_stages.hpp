@@ -175,6 +175,7 @@ struct OutlineOptions {
   bool enabled = true;
   double blur_sigma = 1.0;
   double canny_low = 20, canny_high = 50;
+  double lsd_scale = 0.8;  // LSD's own resampling of the image (its default)
   double min_segment_px = 8, segment_extend_px = 3, max_junction_gap_px = 8;
   bool corner_quads = true;
   double min_fill = 0.8;

@@ -228,7 +228,7 @@ std::vector<Quad> outline_quads(const cv::Mat& smooth, const cv::Matx33d& K, dou
   std::vector<Segment> segments;
   {
     std::vector<cv::Vec4f> found;
-    cv::createLineSegmentDetector(cv::LSD_REFINE_STD)->detect(smooth, found);
+    cv::createLineSegmentDetector(cv::LSD_REFINE_STD, o.lsd_scale)->detect(smooth, found);
     for (const cv::Vec4f& l : found) {
       Segment g{{l[0], l[1]}, {l[2], l[3]}};
       if (g.length() >= o.min_segment_px) segments.push_back(g);
