@@ -3,7 +3,7 @@
 // model from a photo of the part and the true rig; seeds outside the tuning range the stage was
 // tuned on (7200-7247). Checked: the stage proposes the face's true outline, and locate then
 // finds the part within the far/small bounds where the keypoints alone found nothing; never a
-// false pose.
+// false pose, also with the part taken away.
 #include <gtest/gtest.h>
 
 #include <opencv2/imgproc.hpp>
@@ -28,6 +28,7 @@
 namespace {
 
 struct Case {
+  sg::tools::PoolScene drawn;
   sg::sim::SimScene scene;
   sg::locate::WorkpieceModel model;
   sg::sim::RenderedPair pair;
@@ -37,8 +38,8 @@ bool make_case(uint64_t seed, Case& c) {
   static const auto tex = std::make_shared<const sg::sim::TextureSet>();
   const auto rig = sg::sim::default_rig();
   sg::tools::seed_set("tuning", seed, 1);
-  const sg::tools::PoolScene ps =
-      sg::tools::draw_scene(sg::tools::Pool::varied, seed, false, 0.4, 1.2, tex->names());
+  c.drawn = sg::tools::draw_scene(sg::tools::Pool::varied, seed, false, 0.4, 1.2, tex->names());
+  const sg::tools::PoolScene& ps = c.drawn;
   try {
     c.scene = sg::sim::generate_scene(rig, *tex, ps.options, seed);
     c.model =
@@ -125,6 +126,37 @@ TEST(OutlineCandidates, LocateFindsWhatTheKeypointsMiss) {
   std::printf("found by their outline: %d of %d the keypoints missed\n", found, missed);
   EXPECT_GE(missed, 3);
   EXPECT_GE(found, 3);
+}
+
+// The same scenes with the part taken away (its look-alikes in the clutter stay: boxes of every
+// texture and size), the model still the part's: the outlines must give no pose.
+TEST(OutlineCandidates, NoPoseWithoutThePart) {
+  static const auto tex = std::make_shared<const sg::sim::TextureSet>();
+  const auto rig = sg::sim::default_rig();
+  int tried = 0, outline_candidates_seen = 0;
+  for (const uint64_t seed : kSeeds) {
+    Case c;
+    if (!make_case(seed, c)) continue;
+    sg::tools::PoolScene empty = c.drawn;
+    empty.options.workpieces.clear();
+    sg::sim::SimScene scene;
+    try {
+      scene = sg::sim::generate_scene(rig, *tex, empty.options, seed);
+    } catch (const std::exception&) {
+      continue;
+    }
+    const auto pair = sg::sim::StereoRenderer(rig, tex).render(scene, 0, 2);
+    const auto r = sg::locate::Locator(c.model, rig).locate(pair.left, pair.right);
+    ++tried;
+    EXPECT_FALSE(r.found) << seed;
+    EXPECT_TRUE(r.instances.empty()) << seed;
+    for (const auto& line : r.rejected)
+      if (line.find("(outline)") != std::string::npos) ++outline_candidates_seen;
+  }
+  std::printf("scenes without the part: %d, outline candidates turned down: %d\n", tried,
+              outline_candidates_seen);
+  EXPECT_GE(tried, 4);
+  EXPECT_GT(outline_candidates_seen, 0);  // the stage ran and proposed something to turn down
 }
 
 }  // namespace
