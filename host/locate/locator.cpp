@@ -206,7 +206,7 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv
   // Every candidate of a pass verified (check_candidate); `pass` names the pass in the lines of
   // the ones turned down, k is the pass's resampling.
   auto verify = [&](const std::vector<Detection>& dets, const features::Features& f, double k,
-                    const std::string& pass) {
+                    const std::string& pass, const char* found_by) {
     if (dets.empty()) return;
     if (!matcher) {
       if (right_future.valid()) {
@@ -243,11 +243,14 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv
                                           v.instance.T_cam_obj.translation()) < apart;
       if (duplicate) continue;
       v.instance.upsample = k;
-      v.instance.found_by = pass == "outline" ? "outline" : "keypoints";
+      v.instance.found_by = found_by;
       ++res.candidates;
       res.instances.push_back(std::move(v.instance));
     }
   };
+  // The largest face a candidate may claim (RecogniseOptions::max_face_px, else from z_min).
+  RecogniseOptions ro = o.recognise;
+  if (ro.max_face_px <= 0) ro.max_face_px = largest_face_px(s.model, s.cam.focal(), o.z_min);
   // One pass: features of the left image resampled by k, matched, recognised, and every
   // candidate verified; the instances and rejections are added to res.
   auto run_pass = [&](double k) {
@@ -280,14 +283,12 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv
     res.matches += static_cast<int>(matches.size());
     t0 = Clock::now();
     Reason pass_why = Reason::none;
-    RecogniseOptions ro = o.recognise;
-    if (ro.max_face_px <= 0) ro.max_face_px = largest_face_px(s.model, s.cam.focal(), o.z_min);
     const std::vector<Detection> dets =
         recognise(s.model, f, matches, left_rect.size(), ro, &pass_why);
     tm.homography += ms_since(t0);
     if (first_reject && stage_of(pass_why) >= stage_of(why)) why = pass_why;
 
-    verify(dets, f, k, pass_name(k));
+    verify(dets, f, k, pass_name(k), "keypoints");
   };
   run_pass(o.upsample);
   // Coarse to fine: a small or far face shows SURF too few of its fine features at the first
@@ -296,13 +297,11 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv
   // Neither found it: the outlines, for a face too plain, small or steep for its keypoints.
   if (res.instances.empty() && o.outline.enabled && !s.model.face_image.empty()) {
     t0 = Clock::now();
-    RecogniseOptions ro = o.recognise;
-    const double max_px =
-        ro.max_face_px > 0 ? ro.max_face_px : largest_face_px(s.model, s.cam.focal(), o.z_min);
-    const std::vector<Detection> dets = outline_candidates(
-        s.model, left_rect, area, s.cam, o.z_min, o.z_max, ro.min_side_px, max_px, o.outline);
+    const std::vector<Detection> dets =
+        outline_candidates(s.model, left_rect, area, s.cam, o.z_min, o.z_max, ro.min_side_px,
+                           ro.max_face_px, o.outline);
     tm.homography += ms_since(t0);
-    verify(dets, features::Features{}, 1.0, "outline");
+    verify(dets, features::Features{}, 1.0, "outline", "outline");
   }
   if (right_future.valid()) right_future.get();
   std::sort(res.instances.begin(), res.instances.end(),

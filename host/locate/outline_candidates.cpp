@@ -134,22 +134,23 @@ std::vector<Detection> outline_candidates(const WorkpieceModel& model, const cv:
   std::vector<cv::Mat> levels;
   cv::buildPyramid(smooth, levels, 4);
   std::vector<Scored> scored;
+  const cv::Matx33d to_roi(1, 0, -roi.x, 0, 1, -roi.y, 0, 0, 1);  // image -> ROI pixels
   for (const Quad& q : quads) {
     const double size = std::sqrt(std::abs(signed_area(q)));
-    if (size > max_px) continue;
     std::vector<Scored> mine;
-    // The corner orders 2 and 3 are 0 and 1 with the face turned half a turn: H R180.
+    // The 4 corner orders; 2 and 3 are 0 and 1 with the face turned half a turn: H R180.
+    Quad order[4];
     cv::Matx33d H_order[4];
+    for (int shift = 0; shift < 4; ++shift)
+      for (int i = 0; i < 4; ++i) order[shift].push_back(q[static_cast<size_t>((i + shift) % 4)]);
     for (int shift = 0; shift < 2; ++shift) {
-      Quad img(4);
-      for (int i = 0; i < 4; ++i) img[i] = q[static_cast<size_t>((i + shift) % 4)];
-      H_order[shift] = cv::Matx33d(cv::getPerspectiveTransform(face_mm, img));
+      H_order[shift] = cv::Matx33d(cv::getPerspectiveTransform(face_mm, order[shift]));
       H_order[shift + 2] = H_order[shift] * cv::Matx33d(-1, 0, 0, 0, -1, 0, 0, 0, 1);
     }
     for (int shift = 0; shift < 4; ++shift) {
-      Quad img(4);
-      for (int i = 0; i < 4; ++i) img[i] = q[static_cast<size_t>((i + shift) % 4)];
+      const Quad& img = order[shift];
       const cv::Matx33d& H_img = H_order[shift];
+      const cv::Matx33d H_roi = to_roi * H_img;
       // The face's rectangle through a rigid pose must give this quadrilateral: a rectangle of
       // another aspect (the wrong corner assignment, or another object) does not fit one.
       // First the cheap test: K^-1 H's first two columns are orthogonal and of equal length for
@@ -160,8 +161,7 @@ std::vector<Detection> outline_candidates(const WorkpieceModel& model, const cv:
       if (!(n1 > 0) || !(n2 > 0) || std::abs(m1.dot(m2)) > 0.15 * n1 * n2 ||
           std::abs(n1 / n2 - 1) > 0.15)
         continue;
-      const cv::Matx33d H_roi0 = cv::Matx33d(1, 0, -roi.x, 0, 1, -roi.y, 0, 0, 1) * H_img;
-      if (sparse_score(sparse, levels, H_roi0, size) < o.min_score - 0.1) continue;
+      if (sparse_score(sparse, levels, H_roi, size) < o.min_score - 0.1) continue;
       // Its depth (face mm -> m) within the range, before the exact fit.
       const double z_quick = 1e-3 * M(2, 2) / (0.5 * (n1 + n2));
       if (std::abs(z_quick) < 0.7 * z_min || std::abs(z_quick) > 1.3 * z_max) continue;
@@ -182,7 +182,6 @@ std::vector<Detection> outline_candidates(const WorkpieceModel& model, const cv:
       s.det.H = H_img;
       s.det.outline = img;
       s.det.region = cv::boundingRect(img) & cv::Rect(0, 0, grey.cols, grey.rows);
-      cv::Matx33d H_roi = cv::Matx33d(1, 0, -roi.x, 0, 1, -roi.y, 0, 0, 1) * s.det.H;
       s.score = quick_score(coarse, smooth, H_roi);
       if (s.score >= o.min_score) mine.push_back(std::move(s));
     }
