@@ -3,12 +3,19 @@
 //   stereograsp model create --out part.yaml --width 90mm --height 60mm [--thickness 35mm]
 //       [--crop x,y,w,h | --mask MASK.png | --corners x,y,x,y,x,y,x,y]
 //       [--detector surf --descriptor freak]
-//       [--grasp-xyz 0,0,0 (m)] [--grasp-rpy 180,0,0 (deg)] REF.png [REF2.png ...] [--json]
+//       [--grasp-xyz 0,0,0 (m)] [--grasp-rpy 180,0,0 (deg)]
+//       [--tilts 35,55,70 | --max-view-angle DEG | --calibration C.yaml --handeye H.yaml]
+//       [--scales 1,0.6,0.36] REF.png [REF2.png ...] [--json]
 //   stereograsp model create --sim-part [--texture baboon] --out part.yaml   (simulator's part)
 //
 // --corners: the face photographed at an angle; its corners (top-left, top-right, bottom-right,
 // bottom-left, px) in every image, rectified onto the face's size (locate::rectified_view).
-// Sizes take a unit (m, mm). JSON: {"out", "keypoints", "views", "detector", "descriptor"}.
+// Sizes take a unit (m, mm). JSON: {"out", "keypoints", "views", "detector", "descriptor",
+// "face_width", "face_height", "thickness", "tilts_deg", "scales"[, "max_view_angle_deg"]}.
+// The simulated oblique views: --tilts as given ("none": the reference views only), or the tilts
+// a view angle needs (locate::tilts_for_view_angle), given (--max-view-angle) or the steepest
+// view the cell's left camera has of a part lying on the base's XY plane (--calibration with
+// --handeye, locate::max_view_angle_deg). Default: ModelSpec's (35, 55, 70 deg).
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -20,9 +27,12 @@
 #include <memory>
 #include <sstream>
 
+#include "calib/hand_eye_file.hpp"
+#include "calib/stereo_calibration.hpp"
 #include "command.hpp"
 #include "length_arg.hpp"
 #include "locate/face_rectify.hpp"
+#include "locate/model_views.hpp"
 #include "locate/workpiece_model.hpp"
 #include "sim/workpiece_reference.hpp"
 
@@ -33,6 +43,8 @@ struct ModelArgs {
   std::string out, mask, crop, corners, width, height, thickness = "0m", detector = "surf",
                                                        descriptor = "freak", texture = "baboon";
   std::string grasp_xyz = "0,0,0", grasp_rpy = "0,0,0";
+  std::string tilts, scales, calibration, handeye;
+  double max_view_angle = -1;  // deg; < 0: not given
   bool sim_part = false, json = false;
 };
 
@@ -54,6 +66,71 @@ std::vector<double> numbers(const std::string& s, size_t n, const char* what) {
   return v;
 }
 
+std::string num(double x) {
+  std::ostringstream o;
+  o << x;
+  return o.str();
+}
+
+// A comma-separated list of numbers, each in [lo, hi].
+std::vector<double> number_list(const std::string& s, double lo, double hi, const char* what) {
+  std::vector<double> v;
+  std::stringstream ss(s);
+  for (std::string t; std::getline(ss, t, ',');) {
+    size_t used = 0;
+    double x = 0;
+    try {
+      x = std::stod(t, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != t.size() || !(x >= lo && x <= hi))
+      throw sg::cli::Failure(std::string("--") + what + " '" + s + "': '" + t +
+                                 "' is not a number in [" + num(lo) + ", " + num(hi) + "]",
+                             2);
+    v.push_back(x);
+  }
+  if (v.empty())
+    throw sg::cli::Failure(std::string("--") + what + " '" + s + "': no number given", 2);
+  return v;
+}
+
+// The simulated views: --tilts, --max-view-angle or the cell's geometry, and --scales.
+// Returns the view angle the tilts were chosen for (< 0: not from a view angle).
+double choose_views(const ModelArgs& a, sg::locate::ModelSpec& spec) {
+  const int ways =
+      !a.tilts.empty() + (a.max_view_angle >= 0) + (!a.calibration.empty() || !a.handeye.empty());
+  if (ways > 1)
+    throw sg::cli::Failure("give one of --tilts, --max-view-angle or --calibration with --handeye",
+                           2);
+  if (a.calibration.empty() != a.handeye.empty())
+    throw sg::cli::Failure(
+        "--calibration and --handeye go together (the camera's view of the "
+        "base's XY plane needs both)",
+        2);
+  if (!a.scales.empty()) spec.scales = number_list(a.scales, 0.05, 1.0, "scales");
+  if (a.tilts == "none") {
+    spec.tilts_deg.clear();
+  } else if (!a.tilts.empty()) {
+    spec.tilts_deg = number_list(a.tilts, 1.0, 85.0, "tilts");
+  }
+  double view = a.max_view_angle;
+  if (!a.calibration.empty()) {
+    try {
+      const auto rig = sg::calib::load_stereo_calibration(a.calibration);
+      const auto he = sg::calib::load_hand_eye(a.handeye);
+      view = sg::locate::max_view_angle_deg(rig, he.T_base_cam.rotation());
+    } catch (const std::exception& e) {
+      throw sg::cli::Failure(e.what(), 2);
+    }
+  }
+  if (view >= 0) {
+    if (view > 90) throw sg::cli::Failure("--max-view-angle: must be in [0, 90] deg", 2);
+    spec.tilts_deg = sg::locate::tilts_for_view_angle(view);
+  }
+  return view;
+}
+
 void run(const ModelArgs& a) {
   if (a.out.empty()) throw sg::cli::Failure("--out FILE is required", 2);
   const auto det = sg::features::parse_detector(a.detector);
@@ -69,6 +146,8 @@ void run(const ModelArgs& a) {
   cv::Rodrigues(cv::Vec3d(0, 0, rpy[2] * d2r), Rz);
   const cv::Affine3d grasp(Rz * Ry * Rx, cv::Vec3d(xyz[0], xyz[1], xyz[2]));
   sg::locate::WorkpieceModel model;
+  sg::locate::ModelSpec sim_views;  // the simulated views, copied into the spec below
+  const double view_angle = choose_views(a, sim_views);
   try {
     if (a.sim_part) {
       auto tex = std::make_shared<const sg::sim::TextureSet>();
@@ -78,6 +157,8 @@ void run(const ModelArgs& a) {
       sg::locate::ModelSpec spec = sg::sim::sim_model_spec(part, grasp);
       spec.detector = *det;
       spec.descriptor = *des;
+      spec.tilts_deg = sim_views.tilts_deg;
+      spec.scales = sim_views.scales;
       model = sg::sim::build_sim_model(tex, part, spec);
     } else {
       if (a.images.empty())
@@ -91,6 +172,8 @@ void run(const ModelArgs& a) {
       spec.detector = *det;
       spec.descriptor = *des;
       spec.T_obj_grasp = grasp;
+      spec.tilts_deg = sim_views.tilts_deg;
+      spec.scales = sim_views.scales;
       if (!a.corners.empty() && (!a.crop.empty() || !a.mask.empty()))
         throw sg::cli::Failure("--corners rectifies the face: give it without --crop or --mask", 2);
       std::array<cv::Point2f, 4> quad;
@@ -140,12 +223,22 @@ void run(const ModelArgs& a) {
                      {"descriptor", sg::features::to_string(model.descriptor)},
                      {"face_width", model.face_width},
                      {"face_height", model.face_height},
-                     {"thickness", model.thickness}};
+                     {"thickness", model.thickness},
+                     {"tilts_deg", sim_views.tilts_deg},
+                     {"scales", sim_views.scales}};
+    if (view_angle >= 0) j["max_view_angle_deg"] = view_angle;
     std::cout << j.dump(2) << "\n";
   } else {
     std::cout << "model " << a.out << ": " << model.size() << " keypoints ("
               << sg::features::to_string(model.detector) << "+"
-              << sg::features::to_string(model.descriptor) << ")\n";
+              << sg::features::to_string(model.descriptor) << "), views at tilts";
+    for (double t : sim_views.tilts_deg) std::cout << " " << num(t);
+    if (sim_views.tilts_deg.empty()) std::cout << " none";
+    std::cout << " deg";
+    if (view_angle >= 0) std::cout << " (steepest view " << num(view_angle) << " deg)";
+    std::cout << ", scales";
+    for (double x : sim_views.scales) std::cout << " " << num(x);
+    std::cout << "\n";
   }
 }
 
@@ -175,6 +268,18 @@ void add_model(CLI::App& app) {
   c->add_option("--descriptor", args->descriptor, "freak, surf, sift, orb, brisk, akaze");
   c->add_option("--grasp-xyz", args->grasp_xyz, "grasp origin in the object frame (m)");
   c->add_option("--grasp-rpy", args->grasp_rpy, "grasp roll,pitch,yaw in the object frame (deg)");
+  c->add_option("--tilts", args->tilts,
+                "simulated view tilts, deg off the face normal, comma-separated, or none "
+                "(default 35,55,70)");
+  c->add_option("--max-view-angle", args->max_view_angle,
+                "the steepest view of the face the cell has (deg): the tilts it needs");
+  c->add_option("--calibration", args->calibration,
+                "stereo calibration: with --handeye, the tilts for the steepest view the left "
+                "camera has of a part lying on the robot base's XY plane");
+  c->add_option("--handeye", args->handeye, "hand-eye file (T_base_cam), with --calibration");
+  c->add_option("--scales", args->scales,
+                "every view also resampled by these, in (0, 1], comma-separated (default "
+                "1,0.6,0.36)");
   c->add_flag("--sim-part", args->sim_part, "the simulator's default workpiece (no image needed)");
   c->add_option("--texture", args->texture, "texture of the simulated part");
   c->add_flag("--json", args->json, "JSON output");

@@ -3,6 +3,7 @@
 # centre, ECC alignment, 6-D pose, grasp pose in the robot base frame.
 sg_host_library(sg_locate
   workpiece_model.cpp
+  model_views.cpp
   face_rectify.cpp
   face_geometry.cpp
   reason.cpp

@@ -52,12 +52,15 @@ struct ModelSpec {
   // Simulated views (affine view synthesis): each reference view is also warped as seen from
   // every tilt (deg, away from the face normal) in `tilts_deg`, in directions_at_tilt() directions
   // over 180 deg, so the model holds the face's keypoints as an oblique camera sees them.
-  // A table tilted 30-70 deg seen across a 60 deg field shows faces up to about 75 deg; adding 68
-  // found 27 instead of 26 of 57 parts on tuning seeds 7200-7247 (within the noise) and turned
-  // the demo's seed 2 from 0.20 to 0.53 deg, so it is not a default (BENCHMARKS.md).
-  std::vector<double> tilts_deg{35.0, 55.0};
+  // A table tilted 30-70 deg seen across a 60 deg field shows faces up to about 75 deg: the
+  // 70 deg views hold what a steep camera sees (before, 35/55 only: faces at 60-67 deg gave 1-5
+  // correct nearest neighbours of 90-140 keypoints). `scales` adds each view resampled smaller:
+  // a far, blurred face keeps only the coarse keypoints, which a sharp reference view lacks.
+  // Tuning seeds 7200-7247 and 7400-7495: 54/171 parts with {35, 55} x {1}, 62 with 70 deg
+  // added, 66 with the scales as well (BENCHMARKS.md, "Model views").
+  std::vector<double> tilts_deg{35.0, 55.0, 70.0};
   int tilt_directions = 4;
-  std::vector<double> scales{1.0};  // each view (and its tilted copies) resampled by these
+  std::vector<double> scales{1.0, 0.6, 0.36};  // each view and its tilted copies, resampled
 };
 
 struct WorkpieceModel {

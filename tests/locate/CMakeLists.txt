@@ -4,7 +4,7 @@
 sg_add_gtest(test_locate
   SOURCES model_test.cpp locate_scenes_test.cpp reasons_test.cpp calibration_sigma_test.cpp
           face_photo_test.cpp dense_pose_sigma_test.cpp guided_matching_test.cpp
-          alignment_covariance_test.cpp
+          alignment_covariance_test.cpp model_views_test.cpp
   LIBS sg_sim_locate
   LABELS unit)
 

@@ -214,6 +214,55 @@ TEST_F(LocateCli, BadFilesGiveOneClearLine) {
   EXPECT_NE(bad.out.find("width"), std::string::npos) << bad.out;
 }
 
+// The model's simulated views: from the cell's calibration and hand-eye (the suite's camera looks
+// straight down, so its steepest view of the table is at the image corners, below 55 deg: tilts
+// 35 and 55), given as tilts, or from a view angle; conflicting or bad values are one clear line.
+TEST_F(LocateCli, ModelCreateChoosesTheViewsFromTheCell) {
+  const auto cell =
+      run("model create --sim-part -o " + path("cell_model.yaml") + " --calibration " +
+              path("calib.yaml") + " --handeye " + path("handeye.yaml") + " --json",
+          false);
+  ASSERT_EQ(cell.status, 0) << cell.out;
+  const auto j = nlohmann::json::parse(cell.out);
+  const double view = j["max_view_angle_deg"].get<double>();
+  EXPECT_GT(view, 30);  // the rig's corners: about 38 deg off the axis
+  EXPECT_LT(view, 50);
+  EXPECT_EQ(j["tilts_deg"].get<std::vector<double>>(), (std::vector<double>{35, 55}));
+  const auto given = run("model create --sim-part -o " + path("tilt_model.yaml") +
+                             " --tilts 20,40 --scales 1,0.5 --json",
+                         false);
+  ASSERT_EQ(given.status, 0) << given.out;
+  const auto g = nlohmann::json::parse(given.out);
+  EXPECT_EQ(g["tilts_deg"].get<std::vector<double>>(), (std::vector<double>{20, 40}));
+  EXPECT_EQ(g["scales"].get<std::vector<double>>(), (std::vector<double>{1, 0.5}));
+  EXPECT_FALSE(g.contains("max_view_angle_deg"));
+  // Fewer views, fewer keypoints: the options reach the model.
+  EXPECT_LT(g["keypoints"].get<int>(), j["keypoints"].get<int>());
+  const auto steep =
+      run("model create --sim-part -o " + path("steep_model.yaml") + " --max-view-angle 75 --json",
+          false);
+  ASSERT_EQ(steep.status, 0) << steep.out;
+  EXPECT_EQ(nlohmann::json::parse(steep.out)["tilts_deg"].get<std::vector<double>>(),
+            (std::vector<double>{35, 55, 70, 78}));
+  const struct {
+    std::string args, expect;
+  } bad[] = {
+      {"--tilts 35 --max-view-angle 60", "one of --tilts"},
+      {"--calibration " + path("calib.yaml"), "--handeye go together"},
+      {"--tilts 35,abc", "'abc' is not a number"},
+      {"--tilts 35,95", "'95' is not a number in [1, 85]"},
+      {"--scales 1,0", "'0' is not a number"},
+      {"--max-view-angle 120", "[0, 90]"},
+  };
+  for (const auto& c : bad) {
+    const auto r = run("model create --sim-part -o " + path("bad_model.yaml") + " " + c.args);
+    EXPECT_EQ(r.status, 2) << c.args;
+    EXPECT_NE(r.out.find(c.expect), std::string::npos) << c.args << ": " << r.out;
+    EXPECT_LT(std::count(r.out.begin(), r.out.end(), '\n'), 3) << r.out;
+  }
+  EXPECT_FALSE(std::filesystem::exists(path("bad_model.yaml")));
+}
+
 // A photo of the face taken at an angle, its corners given: the model `model create --corners`
 // writes is the one locate::rectified_view + build_model make in process; bad corners are one
 // clear line and a non-zero exit.

@@ -47,7 +47,8 @@ TEST(CoarseToFine, SecondPassFindsSmallFarParts) {
   const auto rig = sg::sim::default_rig();
   const sg::sim::StereoRenderer renderer(rig, tex);
   int only_second = 0, tried = 0;
-  for (const uint64_t seed : {7200ull, 7227ull, 7230ull, 7241ull}) {
+  for (const uint64_t seed :
+       {7200ull, 7207ull, 7210ull, 7221ull, 7227ull, 7230ull, 7241ull, 7243ull}) {
     sg::tools::seed_set("tuning", seed, 1);
     const sg::tools::PoolScene ps =
         sg::tools::draw_scene(sg::tools::Pool::varied, seed, false, 0.4, 1.2, tex->names());
@@ -60,6 +61,7 @@ TEST(CoarseToFine, SecondPassFindsSmallFarParts) {
     sg::locate::Locator first(model, rig, cv::Affine3d::Identity(), one);
     const auto r1 = first.locate(pair.left, pair.right);
     if (r1.found) continue;  // the first pass found it here: nothing to show
+    std::printf("seed %llu: first pass missed it\n", static_cast<unsigned long long>(seed));
     ++tried;
     sg::locate::LocateOptions two;
     ASSERT_GT(two.retry_upsample, two.upsample);  // on by default
@@ -72,6 +74,7 @@ TEST(CoarseToFine, SecondPassFindsSmallFarParts) {
     ASSERT_EQ(sc.detected, 1) << seed;
     EXPECT_LT(sc.errors[0].position_m, 0.004) << seed;
     EXPECT_DOUBLE_EQ(r2.instances[0].upsample, two.retry_upsample) << seed;
+    std::printf("seed %llu: found by the finer pass\n", static_cast<unsigned long long>(seed));
     ++only_second;
   }
   std::printf("found only by the finer pass: %d of %d missed by the first\n", only_second, tried);

@@ -79,6 +79,12 @@ GrafScene graf_scene() {
   sg::locate::ModelSpec spec;
   spec.face_width = 0.12;
   spec.face_height = 0.08;
+  // Views at 35 and 55 deg at the taught scale only: the scene's face (0.45 of it, 50 deg off)
+  // lies between the model's views, where the ratio test finds few correct matches and guided
+  // matching has to find the rest. (With the default views, which add the face at 0.6 and 0.36,
+  // the ratio test alone finds 48 correct of 105 here, guided matching 64 and the refit 74.)
+  spec.tilts_deg = {35, 55};
+  spec.scales = {1};
   g.model = sg::locate::build_model({{img1, crop, {}}}, spec);
   // The scene: image 4 at 0.45 (the face about 110 px wide, seen some 50 deg off its normal).
   const double k = g.k;
