@@ -15,6 +15,7 @@
 #include "sim/locate_score.hpp"
 #include "sim/renderer.hpp"
 #include "sim/scene_generator.hpp"
+#include "sim/workpiece_photo.hpp"
 #include "sim/workpiece_reference.hpp"
 
 namespace {
@@ -40,6 +41,53 @@ TEST(ModelViews, SteepTiltAddsKeypoints) {
   const auto three = sg::sim::build_sim_model(tex, part, spec);
   // Six more warped views: clearly more keypoints, on the same face.
   EXPECT_GT(three.size(), two.size() * 5 / 4);
+}
+
+// Faces seen steeply or far and blurred: the default model views (35/55/70 deg, each view also
+// at 0.6 and 0.36) find parts that views at 35/55 deg at one scale miss, within the bounds.
+// Photo models, the true rig; tuning scenes (on 7250-7297 the default views found 22 parts and
+// 35/55 x 1 20, none that the default missed; 7205 and 7284 are such differences, 7222 one both
+// find), so this shows the mechanism, not a held-out rate.
+TEST(ModelViews, SteepAndSmallerViewsFindMoreParts) {
+  const auto tex = std::make_shared<const sg::sim::TextureSet>();
+  const auto rig = sg::sim::default_rig();
+  const sg::sim::StereoRenderer renderer(rig, tex);
+  int found_default = 0, found_before = 0, tried = 0;
+  for (const uint64_t seed : {7205ull, 7222ull, 7284ull}) {
+    sg::tools::seed_set("tuning", seed, 1);
+    const sg::tools::PoolScene ps =
+        sg::tools::draw_scene(sg::tools::Pool::varied, seed, false, 0.4, 1.2, tex->names());
+    const sg::sim::SimScene scene = sg::sim::generate_scene(rig, *tex, ps.options, seed);
+    const auto pair = renderer.render(scene, 0, 2);
+    sg::locate::ModelSpec before = sg::sim::sim_model_spec(ps.part);
+    before.tilts_deg = {35, 55};
+    before.scales = {1};
+    const sg::locate::ModelSpec now = sg::sim::sim_model_spec(ps.part);
+    ASSERT_GT(now.tilts_deg.size(), before.tilts_deg.size());
+    int found[2] = {0, 0}, sc_parts = 0;
+    for (int k = 0; k < 2; ++k) {
+      const auto model = sg::sim::build_photo_model(tex, ps.part, scene, k ? now : before, seed);
+      sg::locate::Locator loc(model, rig);
+      const auto r = loc.locate(pair.left, pair.right);
+      const auto sc = sg::sim::score_scene(r, scene);
+      EXPECT_EQ(sc.false_detections, 0) << seed << (k ? " default views" : " 35/55 x 1");
+      for (const auto& e : sc.errors) {
+        EXPECT_LT(e.position_m, 0.004) << seed;
+        EXPECT_LT(e.rotation_rad * 180 / CV_PI, 2.0) << seed;
+      }
+      found[k] = sc.detected;
+      sc_parts = sc.workpieces;
+    }
+    std::printf("seed %llu (%s, %s): 35/55 x 1 found %d, default views %d of %d\n",
+                static_cast<unsigned long long>(seed), ps.group.c_str(), ps.part.texture.c_str(),
+                found[0], found[1], sc_parts);
+    found_before += found[0];
+    found_default += found[1];
+    ++tried;
+  }
+  std::printf("found: 35/55 x 1 %d, default views %d, over %d scenes\n", found_before,
+              found_default, tried);
+  EXPECT_GE(found_default, found_before + 2);
 }
 
 TEST(CoarseToFine, SecondPassFindsSmallFarParts) {
