@@ -36,7 +36,7 @@ std::vector<double> tilts_for_view_angle(double max_view_deg) {
   if (!(max_view_deg >= 0 && max_view_deg <= 90))
     throw std::invalid_argument("view angle " + std::to_string(max_view_deg) +
                                 " deg: must be in [0, 90]");
-  static constexpr double kLadder[] = {35.0, 55.0, 70.0, 78.0, 83.0};
+  static constexpr double kLadder[] = {35.0, 55.0, 70.0, 78.0};
   std::vector<double> tilts;
   for (double t : kLadder) {
     tilts.push_back(t);

@@ -24,9 +24,10 @@ namespace sg::locate {
 double max_view_angle_deg(const calib::StereoCalibration& rig, const cv::Matx33d& R_base_cam);
 
 // The simulated view tilts (deg) for faces seen up to `max_view_deg` off their normal: from the
-// ladder 35, 55, 70, 78, 83 (compressions 1.22, 1.74, 2.92, 4.8, 8.2; neighbours within 1.7x)
-// every tilt until one at or beyond `max_view_deg` (60 -> 35 55 70; 50 -> 35 55; 75 -> up to
-// 78). Throws std::invalid_argument outside [0, 90].
+// ladder 35, 55, 70, 78 (compressions 1.22, 1.74, 2.92, 4.8; neighbours within 1.7x) every tilt
+// until one at or beyond `max_view_deg` (60 -> 35 55 70; 50 -> 35 55; above 70 -> all four).
+// Nothing steeper: a face compressed more than ~5x leaves too few keypoints to find it by (and
+// its view would need 17 directions). Throws std::invalid_argument outside [0, 90].
 std::vector<double> tilts_for_view_angle(double max_view_deg);
 
 }  // namespace sg::locate

@@ -32,7 +32,7 @@ TEST(ModelViews, TiltsCoverTheViewAngle) {
   EXPECT_EQ(tilts_for_view_angle(50), (std::vector<double>{35, 55}));
   EXPECT_EQ(tilts_for_view_angle(60), (std::vector<double>{35, 55, 70}));
   EXPECT_EQ(tilts_for_view_angle(75), (std::vector<double>{35, 55, 70, 78}));
-  EXPECT_EQ(tilts_for_view_angle(90), (std::vector<double>{35, 55, 70, 78, 83}));
+  EXPECT_EQ(tilts_for_view_angle(90), (std::vector<double>{35, 55, 70, 78}));
   EXPECT_THROW(tilts_for_view_angle(-1), std::invalid_argument);
   EXPECT_THROW(tilts_for_view_angle(91), std::invalid_argument);
   EXPECT_THROW(tilts_for_view_angle(std::nan("")), std::invalid_argument);
