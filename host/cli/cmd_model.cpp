@@ -4,7 +4,8 @@
 //       [--crop x,y,w,h | --mask MASK.png | --corners x,y,x,y,x,y,x,y]
 //       [--detector surf --descriptor freak]
 //       [--grasp-xyz 0,0,0 (m)] [--grasp-rpy 180,0,0 (deg)]
-//       [--tilts 35,55,70 | --max-view-angle DEG | --calibration C.yaml --handeye H.yaml]
+//       [--tilts 35,55,70 | --max-view-angle DEG |
+//        --calibration C.yaml --handeye H.yaml [--max-depth 1.2m]]
 //       [--scales 1,0.6,0.36] REF.png [REF2.png ...] [--json]
 //   stereograsp model create --sim-part [--texture baboon] --out part.yaml   (simulator's part)
 //
@@ -14,8 +15,9 @@
 // "face_width", "face_height", "thickness", "tilts_deg", "scales"[, "max_view_angle_deg"]}.
 // The simulated oblique views: --tilts as given ("none": the reference views only), or the tilts
 // a view angle needs (locate::tilts_for_view_angle), given (--max-view-angle) or the steepest
-// view the cell's left camera has of a part lying on the base's XY plane (--calibration with
-// --handeye, locate::max_view_angle_deg). Default: ModelSpec's (35, 55, 70 deg).
+// view the cell's left camera has of a part lying on the base's XY plane no deeper than
+// --max-depth (--calibration with --handeye, locate::max_view_angle_deg). Default: ModelSpec's
+// (35, 55, 70 deg).
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -32,6 +34,7 @@
 #include "command.hpp"
 #include "length_arg.hpp"
 #include "locate/face_rectify.hpp"
+#include "locate/locator.hpp"
 #include "locate/model_views.hpp"
 #include "locate/workpiece_model.hpp"
 #include "sim/workpiece_reference.hpp"
@@ -43,7 +46,7 @@ struct ModelArgs {
   std::string out, mask, crop, corners, width, height, thickness = "0m", detector = "surf",
                                                        descriptor = "freak", texture = "baboon";
   std::string grasp_xyz = "0,0,0", grasp_rpy = "0,0,0";
-  std::string tilts, scales, calibration, handeye;
+  std::string tilts, scales, calibration, handeye, max_depth;
   double max_view_angle = -1;  // deg; < 0: not given
   bool sim_part = false, json = false;
 };
@@ -108,6 +111,8 @@ double choose_views(const ModelArgs& a, sg::locate::ModelSpec& spec) {
         "--calibration and --handeye go together (the camera's view of the "
         "base's XY plane needs both)",
         2);
+  if (!a.max_depth.empty() && a.calibration.empty())
+    throw sg::cli::Failure("--max-depth goes with --calibration and --handeye", 2);
   if (!a.scales.empty()) spec.scales = number_list(a.scales, 0.05, 1.0, "scales");
   if (a.tilts == "none") {
     spec.tilts_deg.clear();
@@ -119,7 +124,9 @@ double choose_views(const ModelArgs& a, sg::locate::ModelSpec& spec) {
     try {
       const auto rig = sg::calib::load_stereo_calibration(a.calibration);
       const auto he = sg::calib::load_hand_eye(a.handeye);
-      view = sg::locate::max_view_angle_deg(rig, he.T_base_cam.rotation());
+      const double depth = a.max_depth.empty() ? sg::locate::LocateOptions{}.z_max
+                                               : sg::cli::length_arg(a.max_depth, "max-depth");
+      view = sg::locate::max_view_angle_deg(rig, he.T_base_cam, depth);
     } catch (const std::exception& e) {
       throw sg::cli::Failure(e.what(), 2);
     }
@@ -277,6 +284,9 @@ void add_model(CLI::App& app) {
                 "stereo calibration: with --handeye, the tilts for the steepest view the left "
                 "camera has of a part lying on the robot base's XY plane");
   c->add_option("--handeye", args->handeye, "hand-eye file (T_base_cam), with --calibration");
+  c->add_option("--max-depth", args->max_depth,
+                "with --calibration: the farthest depth located, with its unit (default the "
+                "locate depth range's, 1.2m); the table beyond it does not count");
   c->add_option("--scales", args->scales,
                 "every view also resampled by these, in (0, 1], comma-separated (default "
                 "1,0.6,0.36)");

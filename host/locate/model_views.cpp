@@ -8,9 +8,16 @@
 
 namespace sg::locate {
 
-double max_view_angle_deg(const calib::StereoCalibration& rig, const cv::Matx33d& R_base_cam) {
+double max_view_angle_deg(const calib::StereoCalibration& rig, const cv::Affine3d& T_base_cam,
+                          double max_depth_m) {
   if (rig.K1.empty() || rig.image_size.area() == 0)
     throw std::invalid_argument("view angle: the calibration has no left camera");
+  if (!(max_depth_m > 0)) throw std::invalid_argument("view angle: the depth range must be > 0 m");
+  const double height = T_base_cam.translation()[2];
+  if (!(height > 0))
+    throw std::invalid_argument(
+        "view angle: the camera is not above the base's XY plane (T_base_cam z " +
+        std::to_string(height) + " m)");
   constexpr int kSteps = 16;
   std::vector<cv::Point2f> px;
   for (int i = 0; i <= kSteps; ++i)
@@ -19,16 +26,19 @@ double max_view_angle_deg(const calib::StereoCalibration& rig, const cv::Matx33d
                       static_cast<float>(rig.image_size.height * j) / kSteps);
   std::vector<cv::Point2f> norm;  // normalised image coordinates, distortion removed
   cv::undistortPoints(px, norm, rig.K1, rig.D1);
+  const cv::Matx33d R = T_base_cam.rotation();
   double worst = -1;
   for (const cv::Point2f& p : norm) {
-    const cv::Vec3d d = R_base_cam * cv::normalize(cv::Vec3d(p.x, p.y, 1.0));
-    if (!(d[2] < -1e-3)) continue;  // looks up or along the table: no part is seen there
-    worst = std::max(worst, std::acos(std::min(1.0, -d[2])) * 180.0 / CV_PI);
+    // The ray at unit depth; it meets the plane z = 0 at depth height / -d[2].
+    const cv::Vec3d d = R * cv::Vec3d(p.x, p.y, 1.0);
+    if (!(d[2] < 0) || height > -d[2] * max_depth_m) continue;  // never, or beyond the range
+    worst = std::max(worst, std::acos(std::min(1.0, -d[2] / cv::norm(d))) * 180.0 / CV_PI);
   }
   if (worst < 0)
     throw std::invalid_argument(
-        "view angle: no line of sight of the left camera meets the base's XY plane (is the "
-        "hand-eye T_base_cam, the camera above the table?)");
+        "view angle: no line of sight of the left camera meets the base's XY plane within " +
+        std::to_string(max_depth_m) + " m depth (camera " + std::to_string(height) +
+        " m above it)");
   return worst;
 }
 

@@ -3,11 +3,13 @@
 // A model holds the face as seen straight on and as warped to a few view tilts (ModelSpec::
 // tilts_deg). Descriptors tolerate a compression of about 1.7x between the view they were made
 // on and the view they are matched in, so the tilts a model needs follow from the steepest view
-// the cell's camera has of the face: a camera looking down at 30 deg from the vertical sees a
-// part lying on the table at most ~60 deg off its normal across a 60 deg field, one at 70 deg
-// up to ~100 (the far edge, beyond the horizon, where no part is).
+// the cell's camera has of the face within the working range: a camera looking down at 30 deg
+// from the vertical sees a part lying on the table at most ~60 deg off its normal across a 60 deg
+// field; one at 70 deg would see the table up to the horizon, but only as far as the depth
+// range reaches (0.5 m above the table and 1.2 m deep: about 70 deg).
 #pragma once
 #include <opencv2/core.hpp>
+#include <opencv2/core/affine.hpp>
 
 #include <vector>
 
@@ -18,10 +20,12 @@ namespace sg::locate {
 // The largest angle (deg, 0-90) between the left camera's line of sight and the normal of a face
 // parallel to the robot base's XY plane (the top of a part lying on the table the arm stands
 // on), over the left image (border and interior sampled every 1/16 of the image, distortion
-// removed). `R_base_cam` is the camera's orientation in the base frame (the hand-eye's
-// T_base_cam.rotation()). Lines of sight above the base's horizon, which meet no table, are
-// left out; throws std::invalid_argument when no line of sight meets the table.
-double max_view_angle_deg(const calib::StereoCalibration& rig, const cv::Matx33d& R_base_cam);
+// removed), where the line of sight meets that plane at a depth (camera z) of at most
+// `max_depth_m` (LocateOptions::z_max: nothing farther is located). `T_base_cam` is the left
+// camera's pose in the base frame (the hand-eye file's). Throws std::invalid_argument when the
+// camera is not above the plane or no line of sight meets it within the depth.
+double max_view_angle_deg(const calib::StereoCalibration& rig, const cv::Affine3d& T_base_cam,
+                          double max_depth_m);
 
 // The simulated view tilts (deg) for faces seen up to `max_view_deg` off their normal: from the
 // ladder 35, 55, 70, 78 (compressions 1.22, 1.74, 2.92, 4.8; neighbours within 1.7x) every tilt

@@ -253,6 +253,10 @@ TEST_F(LocateCli, ModelCreateChoosesTheViewsFromTheCell) {
       {"--tilts 35,95", "'95' is not a number in [1, 85]"},
       {"--scales 1,0", "'0' is not a number"},
       {"--max-view-angle 120", "[0, 90]"},
+      {"--max-depth 1m", "--max-depth goes with --calibration"},
+      {"--calibration " + path("calib.yaml") + " --handeye " + path("handeye.yaml") +
+           " --max-depth 0.5m",
+       "within 0.5"},
   };
   for (const auto& c : bad) {
     const auto r = run("model create --sim-part -o " + path("bad_model.yaml") + " " + c.args);

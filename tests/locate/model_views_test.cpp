@@ -42,25 +42,39 @@ TEST(ModelViews, SteepestViewOfTheTable) {
   const cv::Size size(640, 480);
   const double f = 600;
   const auto rig = pinhole(f, size);
-  // Looking straight down (camera z along the base's -z): the steepest view is at the corners.
-  const cv::Matx33d down = cv::Affine3d(cv::Vec3d(CV_PI, 0, 0)).rotation();
-  EXPECT_NEAR(sg::locate::max_view_angle_deg(rig, down), deg(std::atan(std::hypot(320, 240) / f)),
-              1e-3);
-  // Tilted 40 deg about the camera's x axis towards the horizon: the image's top edge (-y) looks
-  // farther. Its middle sees 40 + atan(240 / f); its corners more, but less than 40 + the
-  // corner's angle.
-  const cv::Matx33d tilted = down * cv::Affine3d(cv::Vec3d(-40.0 * CV_PI / 180.0, 0, 0)).rotation();
-  const double v = sg::locate::max_view_angle_deg(rig, tilted);
-  EXPECT_GT(v, 40 + deg(std::atan(240 / f)) - 1e-3);
-  EXPECT_LT(v, 40 + deg(std::atan(std::hypot(320, 240) / f)));
+  const double corner = deg(std::atan(std::hypot(320, 240) / f));  // off the axis
+  // Looking straight down from 0.8 m (camera z along the base's -z): every table point is 0.8 m
+  // deep, the steepest view is at the corners; a depth range short of the table meets nothing.
+  const cv::Affine3d down(cv::Vec3d(CV_PI, 0, 0), cv::Vec3d(0.3, 0, 0.8));
+  EXPECT_NEAR(sg::locate::max_view_angle_deg(rig, down, 1.2), corner, 1e-3);
+  EXPECT_THROW(sg::locate::max_view_angle_deg(rig, down, 0.7), std::invalid_argument);
+  // Tilted 60 deg about the camera's x axis towards the horizon, 0.5 m up: the image's top edge
+  // (-y) looks at or beyond the horizon. With an unbounded depth the steepest view is near 90 deg
+  // (the middle of the top edge alone is 60 + atan(240 / f) = 81.8); with 1.2 m it is where a ray
+  // meets the table 1.2 m deep, at most 1.2 / cos(corner) along the ray: cos(view) >=
+  // 0.5 cos(corner) / 1.2.
+  const cv::Affine3d tilted =
+      down * cv::Affine3d(cv::Vec3d(-60.0 * CV_PI / 180.0, 0, 0), cv::Vec3d(0, 0, 0));
+  const cv::Affine3d up_half(tilted.rotation(), cv::Vec3d(0.3, 0, 0.5));
+  const double far = sg::locate::max_view_angle_deg(rig, up_half, 1000);
+  const double near = sg::locate::max_view_angle_deg(rig, up_half, 1.2);
+  EXPECT_GT(far, 60 + deg(std::atan(240 / f)));
+  EXPECT_LT(near, far - 5);
+  EXPECT_LE(near, deg(std::acos(0.5 * std::cos(corner * CV_PI / 180) / 1.2)) + 1e-6);
+  EXPECT_GT(near, 55);  // the lower rows see the table at 60 deg - half the field and more
   // The ladder up to the first tilt at or beyond that view: the last one covers it, the one
   // before does not.
-  const auto tilts = sg::locate::tilts_for_view_angle(v);
+  const auto tilts = sg::locate::tilts_for_view_angle(near);
   ASSERT_GE(tilts.size(), 3u);
-  EXPECT_GE(tilts.back(), v);
-  EXPECT_LT(tilts[tilts.size() - 2], v);
-  // Looking up: no line of sight meets the table.
-  EXPECT_THROW(sg::locate::max_view_angle_deg(rig, cv::Matx33d::eye()), std::invalid_argument);
+  EXPECT_GE(tilts.back(), near);
+  EXPECT_LT(tilts[tilts.size() - 2], near);
+  // Looking up, or from below the table: no line of sight meets it.
+  EXPECT_THROW(
+      sg::locate::max_view_angle_deg(rig, cv::Affine3d(cv::Vec3d(), cv::Vec3d(0, 0, 0.8)), 1.2),
+      std::invalid_argument);
+  EXPECT_THROW(
+      sg::locate::max_view_angle_deg(rig, cv::Affine3d(cv::Vec3d(CV_PI, 0, 0), cv::Vec3d()), 1.2),
+      std::invalid_argument);
 }
 
 }  // namespace
