@@ -1,6 +1,7 @@
 #include "features/binary_index.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -130,17 +131,23 @@ void BinaryIndex::search(const std::uint8_t* q, int k, std::vector<std::uint32_t
       }
     }
   }
-  out.clear();
-  out.reserve(candidates.size());
-  for (const int r : candidates)
-    out.emplace_back(
-        0, r, static_cast<float>(hamming_distance(q, train_.ptr<std::uint8_t>(r), train_.cols)));
+  // The k closest candidates (by distance, then row), kept sorted while the candidates are read:
+  // a candidate farther than the current k-th is dropped after part of its bytes.
   auto closer = [](const cv::DMatch& a, const cv::DMatch& b) {
     return a.distance < b.distance || (a.distance == b.distance && a.trainIdx < b.trainIdx);
   };
-  const size_t n = std::min(out.size(), static_cast<size_t>(k));
-  std::partial_sort(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(n), out.end(), closer);
-  out.resize(n);
+  out.clear();
+  out.reserve(static_cast<size_t>(k) + 1);
+  int bound = std::numeric_limits<int>::max() - 1;  // the k-th distance once there are k
+  for (const int r : candidates) {
+    const int d = hamming_distance_bounded(q, train_.ptr<std::uint8_t>(r), train_.cols, bound);
+    if (d > bound) continue;
+    const cv::DMatch m(0, r, static_cast<float>(d));
+    if (static_cast<int>(out.size()) == k && !closer(m, out.back())) continue;
+    out.insert(std::upper_bound(out.begin(), out.end(), m, closer), m);
+    if (static_cast<int>(out.size()) > k) out.pop_back();
+    if (static_cast<int>(out.size()) == k) bound = static_cast<int>(out.back().distance);
+  }
 }
 
 void BinaryIndex::knn(const cv::Mat& query, int k,

@@ -75,7 +75,30 @@ __attribute__((target_clones("popcnt", "default"))) int hamming_distance(const s
   for (; i < bytes; ++i) d += __builtin_popcount(static_cast<unsigned>(a[i] ^ b[i]));
   return d;
 }
+__attribute__((target_clones("popcnt", "default"))) int hamming_distance_bounded(
+    const std::uint8_t* a, const std::uint8_t* b, int bytes, int bound) {
+  int d = 0, i = 0;
+  for (; i + 16 <= bytes; i += 16) {
+    std::uint64_t x[2], y[2];
+    std::memcpy(x, a + i, 16);
+    std::memcpy(y, b + i, 16);
+    d += __builtin_popcountll(x[0] ^ y[0]) + __builtin_popcountll(x[1] ^ y[1]);
+    if (d > bound) return d;
+  }
+  for (; i < bytes; ++i) d += __builtin_popcount(static_cast<unsigned>(a[i] ^ b[i]));
+  return d;
+}
 #else
+int hamming_distance_bounded(const std::uint8_t* a, const std::uint8_t* b, int bytes, int bound) {
+  int d = 0, i = 0;
+  for (; i + 16 <= bytes; i += 16) {
+    d += hamming_blocks(a, b, i, i + 16);
+    if (d > bound) return d;
+  }
+  for (; i < bytes; ++i) d += __builtin_popcount(static_cast<unsigned>(a[i] ^ b[i]));
+  return d;
+}
+
 int hamming_distance(const std::uint8_t* a, const std::uint8_t* b, int bytes) {
   int d = 0, i = 0;
   for (; i + 16 <= bytes; i += 256)

@@ -35,6 +35,12 @@ using Knn2 = std::array<cv::DMatch, 2>;
 // Hamming distance of two byte strings (SIMD popcount).
 int hamming_distance(const std::uint8_t* a, const std::uint8_t* b, int bytes);
 
+// The Hamming distance when it is at most `bound`; otherwise some value above `bound` (the
+// distance of the bytes read when it passed, checked every 16 bytes). A k-nearest search that
+// only keeps distances up to its current k-th reads half of a far FREAK row (a random row's 512
+// bits differ in ~256; its k-th is ~100) and gets exactly the same neighbours.
+int hamming_distance_bounded(const std::uint8_t* a, const std::uint8_t* b, int bytes, int bound);
+
 // Exact two nearest neighbours under Hamming distance for every query row (CV_8U, same width).
 // For rows of >= 32 bytes the first 16 bytes (FREAK's coarse 128 bits) are compared first and a
 // candidate is dropped as soon as that partial distance cannot beat the current second best.

@@ -23,7 +23,8 @@ std::vector<cv::DMatch> exact_knn(const cv::Mat& train, const std::uint8_t* q, i
   best.reserve(static_cast<size_t>(k) + 1);
   int bound = std::numeric_limits<int>::max();  // the k-th distance once there are k
   for (int j = 0; j < train.rows; ++j) {
-    const int d = features::hamming_distance(q, train.ptr<std::uint8_t>(j), train.cols);
+    const int d =
+        features::hamming_distance_bounded(q, train.ptr<std::uint8_t>(j), train.cols, bound - 1);
     if (d >= bound) continue;
     const auto at = std::upper_bound(best.begin(), best.end(), d, [](int v, const cv::DMatch& m) {
       return static_cast<float>(v) < m.distance;

@@ -43,6 +43,28 @@ TEST(Hamming, DistanceEqualsBitCount) {
     }
 }
 
+// The bounded distance is the distance wherever that is within the bound, and above the bound
+// everywhere else (it may stop early, so only "above" is promised); rows of every length.
+TEST(Hamming, BoundedDistanceIsExactUpToTheBound) {
+  const cv::Mat a = random_bits(50, 64, 3), b = random_bits(50, 64, 4);
+  int stopped_early = 0;
+  for (int bytes : {8, 16, 30, 32, 61, 64})
+    for (int i = 0; i < 50; ++i) {
+      const int d = sf::hamming_distance(a.ptr(i), b.ptr(i), bytes);
+      for (int bound : {0, d / 4, d / 2, d - 1, d, d + 1, 1000}) {
+        const int got = sf::hamming_distance_bounded(a.ptr(i), b.ptr(i), bytes, bound);
+        if (d <= bound) {
+          ASSERT_EQ(got, d) << bytes << " bytes, bound " << bound;
+        } else {
+          ASSERT_GT(got, bound) << bytes << " bytes, bound " << bound;
+          ASSERT_LE(got, d);
+          stopped_early += got < d;
+        }
+      }
+    }
+  EXPECT_GT(stopped_early, 100);  // it does stop early, or it would save nothing
+}
+
 TEST(Hamming, Knn2EqualsOpenCvBruteForce) {
   const cv::Mat train = random_bits(700, 64, 3);
   const cv::Mat query = noisy_copy(train.rowRange(0, 300), 60, 4);
