@@ -51,18 +51,30 @@ struct ModelArgs {
   bool sim_part = false, json = false;
 };
 
-std::vector<double> numbers(const std::string& s, size_t n, const char* what) {
-  std::vector<double> v;
+// The comma-separated numbers of `s` (each item wholly a number); false with the first item that
+// is not one in `bad`.
+bool parse_numbers(const std::string& s, std::vector<double>& v, std::string& bad) {
+  v.clear();
   std::stringstream ss(s);
   for (std::string t; std::getline(ss, t, ',');) {
+    size_t used = 0;
     try {
-      v.push_back(std::stod(t));
+      v.push_back(std::stod(t, &used));
     } catch (const std::exception&) {
-      v.clear();
-      break;
+      used = 0;
+    }
+    if (used == 0 || used != t.size()) {
+      bad = t;
+      return false;
     }
   }
-  if (v.size() != n)
+  return true;
+}
+
+std::vector<double> numbers(const std::string& s, size_t n, const char* what) {
+  std::vector<double> v;
+  std::string bad;
+  if (!parse_numbers(s, v, bad) || v.size() != n)
     throw sg::cli::Failure(std::string("--") + what + " '" + s + "': need " + std::to_string(n) +
                                " comma-separated numbers",
                            2);
@@ -78,21 +90,17 @@ std::string num(double x) {
 // A comma-separated list of numbers, each in [lo, hi].
 std::vector<double> number_list(const std::string& s, double lo, double hi, const char* what) {
   std::vector<double> v;
-  std::stringstream ss(s);
-  for (std::string t; std::getline(ss, t, ',');) {
-    size_t used = 0;
-    double x = 0;
-    try {
-      x = std::stod(t, &used);
-    } catch (const std::exception&) {
-      used = 0;
+  std::string bad;
+  bool ok = parse_numbers(s, v, bad);
+  for (size_t i = 0; ok && i < v.size(); ++i)
+    if (!(v[i] >= lo && v[i] <= hi)) {
+      ok = false;
+      bad = num(v[i]);
     }
-    if (used == 0 || used != t.size() || !(x >= lo && x <= hi))
-      throw sg::cli::Failure(std::string("--") + what + " '" + s + "': '" + t +
-                                 "' is not a number in [" + num(lo) + ", " + num(hi) + "]",
-                             2);
-    v.push_back(x);
-  }
+  if (!ok)
+    throw sg::cli::Failure(std::string("--") + what + " '" + s + "': '" + bad +
+                               "' is not a number in [" + num(lo) + ", " + num(hi) + "]",
+                           2);
   if (v.empty())
     throw sg::cli::Failure(std::string("--") + what + " '" + s + "': no number given", 2);
   return v;
