@@ -254,6 +254,7 @@ TEST_F(LocateCli, ModelCreateChoosesTheViewsFromTheCell) {
       {"--scales 1,0", "'0' is not a number"},
       {"--max-view-angle 120", "[0, 90]"},
       {"--max-depth 1m", "--max-depth goes with --calibration"},
+      {"--grasp-xyz 0,0,2abc", "need 3 comma-separated numbers"},
       {"--calibration " + path("calib.yaml") + " --handeye " + path("handeye.yaml") +
            " --max-depth 0.5m",
        "within 0.5"},
