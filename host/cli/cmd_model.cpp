@@ -248,8 +248,7 @@ void run(const ModelArgs& a) {
               << sg::features::to_string(model.detector) << "+"
               << sg::features::to_string(model.descriptor) << "), views at tilts";
     for (double t : sim_views.tilts_deg) std::cout << " " << num(t);
-    if (sim_views.tilts_deg.empty()) std::cout << " none";
-    std::cout << " deg";
+    std::cout << (sim_views.tilts_deg.empty() ? " none" : " deg");
     if (view_angle >= 0) std::cout << " (steepest view " << num(view_angle) << " deg)";
     std::cout << ", scales";
     for (double x : sim_views.scales) std::cout << " " << num(x);

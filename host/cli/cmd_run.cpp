@@ -108,6 +108,7 @@ void run(const RunArgs& a) {
   } catch (const std::exception& e) {
     throw sg::cli::Failure(e.what(), 2);
   }
+  for (const std::string& w : deps.setup_warnings) log->warn("setup", {{"message", w}});
   // The plant bridge (host/plant): an observer of the daemon, commanded from the broker.
   std::shared_ptr<sg::plant::PlantBridge> bridge;
   if (!cfg.mqtt.broker.empty()) {

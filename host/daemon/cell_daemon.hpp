@@ -57,6 +57,9 @@ struct CellDeps {
   // Loads the locator of another model for the `model NAME` command (throws with a message);
   // unset: the command is refused.
   std::function<std::unique_ptr<locate::Locator>(const std::string& name)> load_locator;
+  // What load_cell found worth saying but not fatal, one line each (the program logs them as
+  // warn "setup"): a model whose views do not reach the camera's steepest view of the table.
+  std::vector<std::string> setup_warnings;
 };
 
 struct PhaseTime {

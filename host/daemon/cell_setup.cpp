@@ -1,14 +1,42 @@
 #include "daemon/cell_setup.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include "arm/arm_yaml.hpp"
 #include "calib/stereo_calibration.hpp"
 #include "camera/make_source.hpp"
 
 #include "calib/hand_eye_file.hpp"
+#include "locate/model_views.hpp"
 #include "locate/workpiece_model.hpp"
 
 namespace sg::daemon {
+namespace {
+
+// A model taught with views that stop short of what this camera sees finds the steep parts
+// badly (BENCHMARKS.md "Model views"): say so once, with the command that fixes it.
+void check_model_views(const locate::WorkpieceModel& model, const calib::StereoCalibration& calib,
+                       const cv::Affine3d& T_base_cam, const CellConfig& cfg, CellDeps& d) {
+  if (!model.views_known) return;  // an older model file: its views are not recorded
+  double view = 0;
+  try {
+    view = locate::max_view_angle_deg(calib, T_base_cam, cfg.locate.z_max);
+  } catch (const std::invalid_argument&) {
+    return;  // the camera does not look down at the base's XY plane: no table to reason about
+  }
+  if (locate::views_cover(model.view_tilts_deg, view)) return;
+  double have = 0;
+  for (double t : model.view_tilts_deg) have = std::max(have, t);
+  char line[400];
+  std::snprintf(line, sizeof line,
+                "model %s: its views reach %.0f deg, the camera sees the table up to %.1f deg "
+                "off the normal: teach it again with `stereograsp model create ... "
+                "--calibration %s --handeye %s`",
+                cfg.model.c_str(), have, view, cfg.calibration.c_str(), cfg.handeye.c_str());
+  d.setup_warnings.emplace_back(line);
+}
+
+}  // namespace
 
 CellDeps load_cell(const CellConfig& cfg, const std::string& link_port,
                    const BackendFactory& extra_backends) {
@@ -16,6 +44,7 @@ CellDeps load_cell(const CellConfig& cfg, const std::string& link_port,
   const calib::StereoCalibration calib = calib::load_stereo_calibration(cfg.calibration);
   const calib::HandEyeFile he = calib::load_hand_eye(cfg.handeye);
   locate::WorkpieceModel model = locate::load_model(cfg.model);
+  check_model_views(model, calib, he.T_base_cam, cfg, d);
   d.arm = arm::load_arm_yaml(cfg.arm_file);
   d.T_base_cam = he.T_base_cam;
   d.K1 = calib.K1;

@@ -2,6 +2,7 @@
 
 #include <opencv2/calib3d.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -53,6 +54,12 @@ std::vector<double> tilts_for_view_angle(double max_view_deg) {
     if (t >= max_view_deg) break;
   }
   return tilts;
+}
+
+bool views_cover(const std::vector<double>& tilts_deg, double max_view_deg) {
+  double have = 0;
+  for (double t : tilts_deg) have = std::max(have, t);
+  return !tilts_deg.empty() && have >= tilts_for_view_angle(max_view_deg).back() - 5.0;
 }
 
 }  // namespace sg::locate

@@ -34,4 +34,9 @@ double max_view_angle_deg(const calib::StereoCalibration& rig, const cv::Affine3
 // its view would need 17 directions). Throws std::invalid_argument outside [0, 90].
 std::vector<double> tilts_for_view_angle(double max_view_deg);
 
+// Whether a model's simulated view tilts reach a cell's steepest view of the face: its largest
+// tilt is at least the last one tilts_for_view_angle(max_view_deg) picks, less 5 deg (a model
+// taught with tilts of its own choice). A model with no tilts covers nothing.
+bool views_cover(const std::vector<double>& tilts_deg, double max_view_deg);
+
 }  // namespace sg::locate

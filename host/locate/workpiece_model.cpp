@@ -191,6 +191,9 @@ WorkpieceModel build_model(const std::vector<ReferenceView>& views, const ModelS
         " keypoints on the face (need >= 8; more texture or a larger view)");
   cv::vconcat(rows, m.descriptors);
   m.views = static_cast<int>(views.size());
+  m.views_known = true;
+  m.view_tilts_deg = spec.tilts_deg;
+  m.view_scales = spec.scales;
   m.face_image = face_image_of(views.front());
   return m;
 }
@@ -220,6 +223,7 @@ void save_model(const std::string& path, const WorkpieceModel& m) {
   fs << "keypoints" << kp << "descriptors" << m.descriptors;
   fs << "object_points" << cv::Mat(m.object_points, true).reshape(1);
   fs << "views" << m.views;
+  if (m.views_known) fs << "view_tilts_deg" << m.view_tilts_deg << "view_scales" << m.view_scales;
   cv::Mat frames(m.size(), 3, CV_32F);
   for (int i = 0; i < m.size() && m.centre_offsets.size() == m.keypoints.size(); ++i) {
     frames.at<float>(i, 0) = m.centre_offsets[static_cast<size_t>(i)].x;
@@ -284,6 +288,13 @@ WorkpieceModel load_model(const std::string& path) {
       m.object_points.emplace_back(op.at<float>(i, 0), op.at<float>(i, 1), op.at<float>(i, 2));
     }
     m.views = fs["views"].empty() ? 1 : static_cast<int>(fs["views"]);
+    if (!fs["view_scales"].isNone()) {
+      fs["view_tilts_deg"] >> m.view_tilts_deg;
+      fs["view_scales"] >> m.view_scales;
+      if (m.view_scales.empty())
+        bad_file(path, "'view_scales' is empty (at least the 1 of the taught view)");
+      m.views_known = true;
+    }
     cv::Mat frames;
     if (!fs["keypoint_frames"].empty()) fs["keypoint_frames"] >> frames;
     if (frames.empty()) {

@@ -79,6 +79,10 @@ struct WorkpieceModel {
   std::vector<float> size_mm;
   cv::Mat face_image;  // CV_8UC1, the face fronto-parallel (columns along x, rows along -y)
   int views = 0;
+  // The simulated views the model was built with (ModelSpec::tilts_deg and scales); an older
+  // file does not say (views_known false).
+  bool views_known = false;
+  std::vector<double> view_tilts_deg, view_scales;
 
   // The face's four corners in the object frame (x-, y+), (x+, y+), (x+, y-), (x-, y-): the
   // top-left, top-right, bottom-right and bottom-left of the reference view.

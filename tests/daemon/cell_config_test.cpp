@@ -10,6 +10,7 @@
 #include "../link/emu_fixture.hpp"
 #include "daemon/cell_config.hpp"
 #include "daemon/cell_setup.hpp"
+#include "locate/workpiece_model.hpp"
 #include "test_data.hpp"
 
 namespace fs = std::filesystem;
@@ -74,6 +75,36 @@ TEST(CellConfig, ShippedSimCellLoadsWithRepoFilesOnly) {
   // The daemon alone knows no `sim` camera: the program that offers it passes it in.
   EXPECT_THROW(d.open_camera(), std::runtime_error);
   EXPECT_GT(d.locator->model().size(), 50);
+}
+
+// A model whose simulated views stop short of the camera's steepest view of the table is one
+// warning naming the model and the fix; one that reaches it, or an older file that does not
+// record its views (the shipped cell's), none.
+TEST(CellConfig, WarnsOfAModelWhoseViewsStopShortOfTheCamera) {
+  const auto shipped = load_cell_config(sg::test::source_path("tools/cell-sim/cell.yaml"));
+  EXPECT_TRUE(sg::daemon::load_cell(shipped, "/dev/null").setup_warnings.empty());
+  TempDir t;
+  auto model = sg::locate::load_model(shipped.model);
+  ASSERT_FALSE(model.views_known);
+  model.views_known = true;
+  model.view_scales = {1};
+  model.view_tilts_deg = {};  // the taught view alone; the cell sees the table up to 50.5 deg
+  const std::string flat = (t.path / "flat.yaml").string();
+  sg::locate::save_model(flat, model);
+  const auto warned = sg::daemon::load_cell(
+      load_cell_config(t.write("flat_cell.yaml", cell_yaml(kSimCamera, "", flat))), "/dev/null");
+  ASSERT_EQ(warned.setup_warnings.size(), 1u);
+  const std::string& w = warned.setup_warnings[0];
+  EXPECT_NE(w.find("flat.yaml"), std::string::npos) << w;
+  EXPECT_NE(w.find("50.5 deg"), std::string::npos) << w;
+  EXPECT_NE(w.find("--calibration"), std::string::npos) << w;
+  model.view_tilts_deg = {35, 55};
+  const std::string steep = (t.path / "steep.yaml").string();
+  sg::locate::save_model(steep, model);
+  EXPECT_TRUE(sg::daemon::load_cell(
+                  load_cell_config(t.write("steep_cell.yaml", cell_yaml(kSimCamera, "", steep))),
+                  "/dev/null")
+                  .setup_warnings.empty());
 }
 
 TEST(CellConfig, BadValuesNameTheFileAndTheKey) {

@@ -74,6 +74,16 @@ TEST(WorkpieceModel, YamlRoundTrip) {
     EXPECT_FLOAT_EQ(r.object_points[i].y, m.object_points[i].y);
   }
   EXPECT_LT(cv::norm(cv::Mat(r.T_obj_grasp.matrix), cv::Mat(m.T_obj_grasp.matrix)), 1e-12);
+  // The simulated views it was built with come back; a file without them leaves them unknown.
+  ASSERT_TRUE(m.views_known);
+  EXPECT_TRUE(r.views_known);
+  EXPECT_EQ(r.view_tilts_deg, m.view_tilts_deg);
+  EXPECT_EQ(r.view_scales, m.view_scales);
+  EXPECT_EQ(r.view_tilts_deg, sg::locate::ModelSpec{}.tilts_deg);
+  auto old = m;
+  old.views_known = false;
+  sg::locate::save_model(path, old);
+  EXPECT_FALSE(sg::locate::load_model(path).views_known);
 }
 
 TEST(WorkpieceModel, BadFilesNameFileAndKey) {

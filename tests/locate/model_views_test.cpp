@@ -38,6 +38,16 @@ TEST(ModelViews, TiltsCoverTheViewAngle) {
   EXPECT_THROW(tilts_for_view_angle(std::nan("")), std::invalid_argument);
 }
 
+TEST(ModelViews, CoverTheCellsSteepestView) {
+  using sg::locate::views_cover;
+  EXPECT_TRUE(views_cover({35, 55, 70}, 60));   // the default model, a camera at 30 deg
+  EXPECT_TRUE(views_cover({35, 55}, 50));       // the simulated cell (50.5 deg)
+  EXPECT_FALSE(views_cover({35, 55}, 60));      // 60 deg needs the 70 deg views
+  EXPECT_FALSE(views_cover({35, 55, 70}, 72));  // beyond 70: the 78 deg views
+  EXPECT_TRUE(views_cover({40, 66}, 60));       // tilts of its own, within 5 deg of 70
+  EXPECT_FALSE(views_cover({}, 10));            // no simulated views at all
+}
+
 TEST(ModelViews, SteepestViewOfTheTable) {
   const cv::Size size(640, 480);
   const double f = 600;
