@@ -6,7 +6,7 @@
 // the cell's camera has of the face within the working range: a camera looking down at 30 deg
 // from the vertical sees a part lying on the table at most ~60 deg off its normal across a 60 deg
 // field; one at 70 deg would see the table up to the horizon, but only as far as the depth
-// range reaches (0.5 m above the table and 1.2 m deep: about 70 deg).
+// range reaches (0.5 m above the table and 1.2 m deep, a 600 px lens on 640 x 480: 67 deg).
 #pragma once
 #include <opencv2/core.hpp>
 #include <opencv2/core/affine.hpp>
