@@ -77,7 +77,8 @@ struct DaemonSettings {
   double camera_timeout_s = 2.0;  // no frame this long: the camera has stopped; reopen it
   double status_period_s = 1.0;   // status line on stdout
   std::string log;                // structured log file; empty = stderr
-  bool track = true;              // search the next pair around the last part found only
+  bool track =
+      true;  // the next pair from the last part found (Locator::track), not the whole image
 };
 
 struct CellConfig {

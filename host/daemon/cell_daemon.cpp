@@ -6,6 +6,7 @@
 #include <deque>
 #include <iostream>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -271,7 +272,8 @@ struct CellDaemon::Impl {
       stability.reset();
       lost = 0;
       first_seen = Clock::now();
-      go(CellState::locate, {{"inliers", r.instances[0].inliers}});
+      go(CellState::locate,
+         {{"inliers", r.instances[0].inliers}, {"found_by", r.instances[0].found_by}});
     }
     if (state == CellState::locate) {
       if (!r.found) {
@@ -568,7 +570,8 @@ RunReport CellDaemon::run(const std::atomic<bool>& stop) {
   }
   cap.start();
   m.link.get();
-  cv::Rect track;  // search region of the next pair (raw left pixels); empty: the whole image
+  // The instance the next pair is tracked from (Locator::track); none: the whole image.
+  std::optional<locate::Instance> last;
   while (!stop) {
     if (cap.fatal()) {
       m.report.fatal = cap.fatal_error();
@@ -594,7 +597,8 @@ RunReport CellDaemon::run(const std::atomic<bool>& stop) {
     locate::LocateResult r;
     const auto tl = Clock::now();
     try {
-      r = m.deps.locator->locate(f->left, f->right, track);
+      r = last ? m.deps.locator->track(f->left, f->right, *last)
+               : m.deps.locator->locate(f->left, f->right);
     } catch (const std::exception& e) {
       m.log.error("locate_error", {{"frame", f->index}, {"error", e.what()}});
       continue;
@@ -607,11 +611,11 @@ RunReport CellDaemon::run(const std::atomic<bool>& stop) {
                         std::pair{"pose", st.pose}, std::pair{"align", st.align}})
       m.metrics.add(std::string("locate.") + k, v);
     ++m.report.frames_processed;
-    // Tracking: the next pair is searched around this one's best instance only (a lost part
-    // brings back the whole image on the pair after).
-    track = cv::Rect();
-    if (m.cfg.daemon.track && r.found)
-      track = locate::tracking_region(r.instances.front(), f->left.size());
+    // Tracking: the next pair starts from this one's best instance, its face aligned where
+    // this pose puts it, then the features around it only (a lost part brings back the whole
+    // image on the pair after).
+    last.reset();
+    if (m.cfg.daemon.track && r.found) last = r.instances.front();
     m.on_result(*f, r);
   }
   {

@@ -63,7 +63,9 @@ nlohmann::json PoseEvent::to_json() const {
           {"stereo_points", in.stereo_points},
           {"reprojection_px", r6(in.reprojection_px)},
           {"pose_source", in.pose_source},
-          {"found_by", in.found_by}};
+          {"found_by", in.found_by},
+          {"correlation", r6(in.correlation)},
+          {"lr_disagreement_px", r6(in.lr_disagreement_px)}};
 }
 
 nlohmann::json CellStatus::to_json() const {

@@ -72,7 +72,17 @@ CandidateCheck check_candidate(const CandidateContext& c, const features::Featur
   std::vector<StereoObservation> st = stereo_in_region(c.matcher, f, d, &counts, c.cam.baseline());
   if (dense) {
     // The aligned face also gives points between the keypoints to match along the rows.
-    const std::vector<StereoObservation> g = stereo_on_face_grid(c.matcher, c.model, d, st);
+    // Guided by the keypoints' disparity plane; a last-pose candidate (no keypoints) by the left
+    // face's own pose, as a search over the whole depth range costs 10x its align stage. When that
+    // guide leaves too few, the whole range. (Outline candidates keep the whole range: guided,
+    // tuning set B found 43 of 115 parts, not 44.)
+    std::vector<StereoObservation> g;
+    if (det.guide_from_left_face && st.size() < 3) {
+      g = stereo_on_face_grid(c.matcher, c.model, d,
+                              left_face_disparity_guide(c.model, d.H, c.cam));
+      if (static_cast<int>(g.size()) < o.min_stereo_points) g.clear();
+    }
+    if (g.empty()) g = stereo_on_face_grid(c.matcher, c.model, d, st);
     st.insert(st.end(), g.begin(), g.end());
   }
   tm.stereo += ms_since(t0);

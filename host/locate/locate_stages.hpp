@@ -131,6 +131,9 @@ struct Detection {
   std::vector<cv::Point2f> outline;    // the face corners in the image (WorkpieceModel order)
   cv::Rect region;                     // bounding box of the outline, clipped to the image
   double transfer_rms_px = 0;          // homography transfer error over the inliers
+  // Stereo on the face grid guided by the aligned left face's own pose when the keypoints give
+  // no guide (left_face_disparity_guide): set for Locator::track's candidate.
+  bool guide_from_left_face = false;
 };
 
 // Generalised Hough transform (Lowe 2004, sec. 7.3): every match votes for the two nearest bins
@@ -228,6 +231,14 @@ std::vector<StereoObservation> stereo_on_face_grid(const stereo::RegionMatcher& 
                                                    const Detection& detection,
                                                    const std::vector<StereoObservation>& guide);
 
+// A guide for stereo_on_face_grid when the keypoints give none (Detection::guide_from_left_face):
+// the face's corners at the disparities of the pose its left homography alone
+// implies (IPPE on the corners; the face's size gives the depth, to about 1 % at a 100 px face,
+// i.e. well within the guide's 1.5 px). Empty when that pose is degenerate or behind the camera.
+std::vector<StereoObservation> left_face_disparity_guide(const WorkpieceModel& model,
+                                                         const cv::Matx33d& H_left,
+                                                         const stereo::RectifiedRig& cam);
+
 // "Workpiece Recognition and Grasping System Based on Binocular Stereo Vision", sec. 3.3: Canny on
 // the contrast-stretched region, an opening and a closing, then the mean of the edge points inside
 // the outline. nullopt when fewer than 20 edge points remain.
@@ -317,6 +328,10 @@ PoseEstimate refine_pose_dense(const WorkpieceModel& model, const cv::Matx33d& H
 // when the disparity plane's seed did not align or disagreed.
 cv::Matx33d right_homography_from_pose(const WorkpieceModel& model, const cv::Affine3d& T_rect_obj,
                                        const stereo::RectifiedRig& cam);
+// The same in the left rectified image: the seed of the face's alignment where the previous
+// pair's pose puts it (Locator::track).
+cv::Matx33d left_homography_from_pose(const WorkpieceModel& model, const cv::Affine3d& T_rect_obj,
+                                      const stereo::RectifiedRig& cam);
 
 // The fallback when the right image's face alignment cannot be used: one joint refinement of the
 // pose from the left aligned homography (a grid over the face, left pixels) and the keypoint and

@@ -75,6 +75,10 @@ struct Locator::Impl {
   cv::Mat upsampled_storage;             // ... this (features::reuse), kept between calls
   cv::Ptr<cv::DescriptorMatcher> index;  // LocateOptions::lsh_index, multi_index_min_rows
 
+  // locate() and track(): `last`, when given, is tried first (LocateOptions::track_last_pose).
+  LocateResult run(const cv::Mat& left, const cv::Mat& right, const cv::Rect& region,
+                   const Instance* last);
+
   Impl(WorkpieceModel m, const calib::StereoCalibration& c, const cv::Affine3d& T, LocateOptions o)
       : model(std::move(m)),
         calib(c),
@@ -149,7 +153,18 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right) {
 }
 
 LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv::Rect& region) {
-  Impl& s = *impl_;
+  return impl_->run(left, right, region, nullptr);
+}
+
+LocateResult Locator::track(const cv::Mat& left, const cv::Mat& right, const Instance& last) {
+  const cv::Rect region =
+      last.outline_px.empty() ? cv::Rect() : tracking_region(last, impl_->calib.image_size);
+  return impl_->run(left, right, region, impl_->opt.track_last_pose ? &last : nullptr);
+}
+
+LocateResult Locator::Impl::run(const cv::Mat& left, const cv::Mat& right, const cv::Rect& region,
+                                const Instance* last) {
+  Impl& s = *this;
   const LocateOptions& o = s.opt;
   if (left.empty() || right.empty() || left.depth() != CV_8U || right.depth() != CV_8U)
     throw std::invalid_argument("locate: empty or non 8-bit image");
@@ -290,7 +305,18 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv
 
     verify(dets, f, k, pass_name(k), "keypoints");
   };
-  run_pass(o.upsample);
+  // Tracking: the face aligned where the previous pair's pose puts it, verified as any
+  // candidate; no features are extracted when it holds.
+  if (last) {
+    const cv::Affine3d T_rect_obj = cv::Affine3d(s.cam.R1(), cv::Vec3d(0, 0, 0)) * last->T_cam_obj;
+    Detection det;
+    det.H = left_homography_from_pose(s.model, T_rect_obj, s.cam);
+    det.outline = face_outline(s.model, det.H);
+    det.region = cv::boundingRect(det.outline) & cv::Rect(0, 0, left_rect.cols, left_rect.rows);
+    det.guide_from_left_face = true;
+    if (!det.region.empty()) verify({det}, features::Features{}, 1.0, "last pose", "last_pose");
+  }
+  if (res.instances.empty()) run_pass(o.upsample);
   // Coarse to fine: a small or far face shows SURF too few of its fine features at the first
   // pass's resampling; when that pass found nothing, the image is searched again finer.
   if (res.instances.empty() && o.retry_upsample > o.upsample) run_pass(o.retry_upsample);

@@ -88,6 +88,9 @@ struct LocateOptions {
   // (simulated models) the hash lost one of the two parts the finer pass finds.
   int multi_index_min_rows = 1000;
   int multi_index_radius = 1;
+  // Locator::track: the face aligned from the last pose before any features (a part that stayed
+  // or moved little costs no feature extraction or matching); false: features in the region.
+  bool track_last_pose = true;
 };
 
 struct Instance {
@@ -112,8 +115,8 @@ struct Instance {
   // right alignment failed or disagreed) or "stereo_points" (model without a face image).
   std::string pose_source;
   double upsample = 0;  // the resampling of the pass that found it (LocateOptions)
-  // What proposed it: "keypoints" (a pass's matches) or "outline" (LocateOptions::outline; then
-  // inliers is 0).
+  // What proposed it: "keypoints" (a pass's matches), "outline" (LocateOptions::outline) or
+  // "last_pose" (Locator::track); inliers is 0 for the last two.
   std::string found_by = "keypoints";
 };
 
@@ -157,6 +160,12 @@ class Locator {
   // instance's outline_px bounding box grown by a margin); every other stage as above. An empty
   // region, or one too small for the detector, is the whole image.
   LocateResult locate(const cv::Mat& left, const cv::Mat& right, const cv::Rect& region);
+  // Tracking from the previous pair's instance: first the face aligned where `last`'s pose puts
+  // it, left and right, and verified as any candidate (found_by "last_pose", no features, so
+  // inliers 0); when that fails (the part moved beyond the alignment's reach, or is gone), the
+  // features of tracking_region(last) as locate(left, right, region) does. Without
+  // LocateOptions::track_last_pose, only the latter.
+  LocateResult track(const cv::Mat& left, const cv::Mat& right, const Instance& last);
 
   const WorkpieceModel& model() const;
   const LocateOptions& options() const;

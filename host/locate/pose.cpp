@@ -357,21 +357,66 @@ PoseEstimate refine_pose_dense(const WorkpieceModel& model, const cv::Matx33d& H
   return pe;
 }
 
-cv::Matx33d right_homography_from_pose(const WorkpieceModel& model, const cv::Affine3d& T_rect_obj,
-                                       const stereo::RectifiedRig& cam) {
+namespace {
+
+// The face's corners under T_rect_obj in the left (disparity 0) or right rectified image.
+cv::Matx33d homography_from_pose(const WorkpieceModel& model, const cv::Affine3d& T_rect_obj,
+                                 const stereo::RectifiedRig& cam, bool right) {
   const double hw = 500.0 * model.face_width, hh = 500.0 * model.face_height;  // mm
-  std::vector<cv::Point2f> face, right;
+  std::vector<cv::Point2f> face, image;
   for (const cv::Point2d q :
        {cv::Point2d(-hw, -hh), cv::Point2d(hw, -hh), cv::Point2d(hw, hh), cv::Point2d(-hw, hh)}) {
     const cv::Vec3d X = T_rect_obj * cv::Vec3d(q.x / 1000.0, q.y / 1000.0, model.thickness / 2);
     if (!(X[2] > 0)) return cv::Matx33d::eye();
     const cv::Point2d p = cam.project(X);
     face.emplace_back(static_cast<float>(q.x), static_cast<float>(q.y));
-    right.emplace_back(static_cast<float>(p.x - cam.disparity(X[2])), static_cast<float>(p.y));
+    image.emplace_back(static_cast<float>(right ? p.x - cam.disparity(X[2]) : p.x),
+                       static_cast<float>(p.y));
   }
   cv::Matx33d H;
-  cv::getPerspectiveTransform(face, right).convertTo(cv::Mat(3, 3, CV_64F, H.val), CV_64F);
+  cv::getPerspectiveTransform(face, image).convertTo(cv::Mat(3, 3, CV_64F, H.val), CV_64F);
   return H;
+}
+
+}  // namespace
+
+cv::Matx33d right_homography_from_pose(const WorkpieceModel& model, const cv::Affine3d& T_rect_obj,
+                                       const stereo::RectifiedRig& cam) {
+  return homography_from_pose(model, T_rect_obj, cam, true);
+}
+
+cv::Matx33d left_homography_from_pose(const WorkpieceModel& model, const cv::Affine3d& T_rect_obj,
+                                      const stereo::RectifiedRig& cam) {
+  return homography_from_pose(model, T_rect_obj, cam, false);
+}
+
+std::vector<StereoObservation> left_face_disparity_guide(const WorkpieceModel& model,
+                                                         const cv::Matx33d& H_left,
+                                                         const stereo::RectifiedRig& cam) {
+  const double hw = 500.0 * model.face_width, hh = 500.0 * model.face_height;  // mm
+  std::vector<cv::Point3d> obj;
+  std::vector<cv::Point2d> img;
+  for (const cv::Point2d q :
+       {cv::Point2d(-hw, -hh), cv::Point2d(hw, -hh), cv::Point2d(hw, hh), cv::Point2d(-hw, hh)}) {
+    const cv::Vec3d h = H_left * cv::Vec3d(q.x, q.y, 1);
+    if (!(std::abs(h[2]) > 1e-12)) return {};
+    obj.emplace_back(q.x / 1000.0, q.y / 1000.0, 0.0);
+    img.emplace_back(h[0] / h[2], h[1] / h[2]);
+  }
+  const cv::Matx33d K(cam.focal(), 0, cam.cx(), 0, cam.focal(), cam.cy(), 0, 0, 1);
+  cv::Vec3d rvec, tvec;
+  if (!cv::solvePnP(obj, img, K, cv::noArray(), rvec, tvec, false, cv::SOLVEPNP_IPPE)) return {};
+  cv::Matx33d R;
+  cv::Rodrigues(rvec, R);
+  std::vector<StereoObservation> guide;
+  for (size_t i = 0; i < obj.size(); ++i) {
+    const cv::Vec3d X = R * cv::Vec3d(obj[i].x, obj[i].y, obj[i].z) + tvec;
+    if (!(X[2] > 0)) return {};
+    const cv::Point2d p = cam.project(X);
+    guide.push_back({-1, cv::Point2f(static_cast<float>(p.x), static_cast<float>(p.y)),
+                     p.x - cam.disparity(X[2]), 0});
+  }
+  return guide;
 }
 
 PoseEstimate refine_pose_left_stereo(const WorkpieceModel& model, const cv::Matx33d& H_left,

@@ -99,7 +99,15 @@ TEST(DaemonCommands, StoppedCellLocatesButNeverGraspsUntilStartAndEstopNeedsRese
   const auto p = o.poses().back();
   EXPECT_EQ(p["camera"]["position"].size(), 3u);
   EXPECT_EQ(p["base"]["quaternion"].size(), 4u);
-  EXPECT_GT(p["inliers"].get<int>(), 10);
+  // A pose from the keypoints has their inliers; one tracked from the last pose (found_by
+  // last_pose, no features) the aligned face's correlation and stereo points.
+  if (p["found_by"] == "last_pose") {
+    EXPECT_GT(p["correlation"].get<double>(), 0.7);
+    EXPECT_GE(p["stereo_points"].get<int>(), 10);
+  } else {
+    EXPECT_EQ(p["found_by"], "keypoints");
+    EXPECT_GT(p["inliers"].get<int>(), 10);
+  }
   EXPECT_LT(p["sigma_position_m"][2].get<double>(), 0.01);
 
   const CommandReply bad = ask(*r.daemon, "jump");

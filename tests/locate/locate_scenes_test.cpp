@@ -186,3 +186,81 @@ TEST(LocateScenes, SearchRegionTracksThePart) {
 }
 
 }  // namespace
+
+// The part moved by `shift` (m, left camera frame) and turned by `turn_deg` about its face's
+// normal between two pairs.
+sg::sim::SimScene moved(sg::sim::SimScene scene, const cv::Vec3d& shift, double turn_deg) {
+  for (sg::sim::SimObject& o : scene.objects) {
+    if (!o.workpiece) continue;
+    const cv::Affine3d turn(cv::Vec3d(0, 0, turn_deg * CV_PI / 180), cv::Vec3d(0, 0, 0));
+    o.T_cam_obj = cv::Affine3d(cv::Matx33d::eye(), shift) * o.T_cam_obj * turn;
+  }
+  return scene;
+}
+
+// Tracking from the last pose (Locator::track): a part that stayed or moved as it does between
+// two pairs at camera rate (5 mm, 3 deg) is found by aligning its face from the last pose alone,
+// without features, as accurately as over the whole image; one that moved farther (30 mm, 20
+// deg) by the features around the last pose; one taken away is not found (no pose sticks).
+TEST(LocateScenes, TrackFollowsThePartFromItsLastPose) {
+  const Fixture& fx = fixture();
+  const auto rig = sg::sim::default_rig();
+  const sg::sim::StereoRenderer renderer(rig, fx.tex);
+  sg::locate::Locator loc(fx.model, rig);
+  sg::sim::SceneOptions so;
+  so.min_distance = 0.45;
+  so.max_distance = 0.75;
+  int tracked = 0;
+  for (const uint64_t seed : {7002u, 7005u, 7009u}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const sg::sim::SimScene scene = sg::sim::generate_scene(rig, *fx.tex, so, seed);
+    const auto first = renderer.render(scene, 0, 2);
+    const auto whole = loc.locate(first.left, first.right);
+    if (!whole.found) continue;  // what the whole image misses is not this test's
+    const sg::locate::Instance& last = whole.instances[0];
+    const auto e_whole = sg::sim::score_scene(whole, scene);
+    ASSERT_EQ(e_whole.detected, 1);
+    ++tracked;
+
+    // Still, and moved a little: the face aligned from the last pose, no features.
+    for (const auto& [shift, turn] :
+         {std::pair{cv::Vec3d(0, 0, 0), 0.0}, std::pair{cv::Vec3d(0.004, -0.002, 0.003), 3.0}}) {
+      const sg::sim::SimScene now = moved(scene, shift, turn);
+      const auto pair = renderer.render(now, 1, 2);
+      const auto r = loc.track(pair.left, pair.right, last);
+      ASSERT_TRUE(r.found) << sg::locate::to_string(r.reason);
+      EXPECT_EQ(r.instances[0].found_by, "last_pose");
+      EXPECT_EQ(r.features, 0);
+      const auto e = sg::sim::score_scene(r, now);
+      ASSERT_EQ(e.detected, 1);
+      EXPECT_EQ(e.false_detections, 0);
+      EXPECT_LT(e.errors[0].position_m, std::max(0.0015, 2 * e_whole.errors[0].position_m));
+      EXPECT_LT(e.errors[0].rotation_rad * 180 / CV_PI, 1.0);
+    }
+    // Farther than the alignment reaches from the last pose: the features around it.
+    {
+      const sg::sim::SimScene now = moved(scene, cv::Vec3d(0.03, 0.01, 0), 20.0);
+      const auto pair = renderer.render(now, 1, 2);
+      const auto r = loc.track(pair.left, pair.right, last);
+      ASSERT_TRUE(r.found) << sg::locate::to_string(r.reason);
+      EXPECT_GT(r.features, 0);  // the fallback ran
+      const auto e = sg::sim::score_scene(r, now);
+      ASSERT_EQ(e.detected, 1);
+      EXPECT_LT(e.errors[0].position_m, 0.002);
+      EXPECT_LT(e.errors[0].rotation_rad * 180 / CV_PI, 1.0);
+    }
+    // Taken away: nothing, and the attempt from the last pose is named among the rejected.
+    {
+      sg::sim::SimScene gone = scene;
+      gone.objects.erase(std::remove_if(gone.objects.begin(), gone.objects.end(),
+                                        [](const sg::sim::SimObject& o) { return o.workpiece; }),
+                         gone.objects.end());
+      const auto pair = renderer.render(gone, 1, 2);
+      const auto r = loc.track(pair.left, pair.right, last);
+      EXPECT_FALSE(r.found);
+      ASSERT_FALSE(r.rejected.empty());
+      EXPECT_NE(r.rejected[0].find("(last pose)"), std::string::npos) << r.rejected[0];
+    }
+  }
+  EXPECT_GE(tracked, 2);
+}

@@ -1,21 +1,23 @@
 // bench_locate: Locator::locate on one generated stereo pair (640x480, workpiece at ~0.5 m),
 // per method (surf_freak, orb_orb, sift_sift), thread count (1, 2) and mode (0: the whole image,
-// 1: tracking, features only around the instance a first full locate found, as the daemon does).
+// 1: tracking by region, features only around the instance a first full locate found; 2:
+// Locator::track from that instance, as the daemon does: the face aligned from its pose first).
 // Counters: mean ms per stage (rectify, features, match, homography, stereo, centre, pose, align)
 // and found (0/1).
 //
 // BM_Real_*: issue 15's realistic case (realistic_scene.hpp): a model taught by build_model from a
 // 360 x 240 px photo-like face (thousands of keypoints), a scene on a finely textured table; one
-// thread; arguments (mode, matcher, scene keypoint budget): matcher 0 brute force, 1 LSH, 2-4 the
-// multi-index hash (LocateOptions::multi_index_*) with probe radius 0-2. Extra counters: model_kp
-// (model rows), scene_kp (keypoints of the searched, resampled left image) and matches (ratio-test
-// matches).
+// thread; arguments (mode as above, matcher, scene keypoint budget): matcher 0 brute force, 1 LSH,
+// 2-4 the multi-index hash (LocateOptions::multi_index_*) with probe radius 0-2. Extra counters:
+// model_kp (model rows), scene_kp (keypoints of the searched, resampled left image) and matches
+// (ratio-test matches).
 #include <benchmark/benchmark.h>
 
 #include <opencv2/core.hpp>
 
 #include <map>
 #include <memory>
+#include <optional>
 
 #include "locate/locator.hpp"
 #include "realistic_scene.hpp"
@@ -72,15 +74,18 @@ void locate(benchmark::State& state, sg::features::Detector det, sg::features::D
   sg::locate::Locator loc(sg::sim::build_sim_model(s.tex, s.part, spec), s.rig,
                           cv::Affine3d::Identity(), opt);
   cv::Rect region;
-  if (state.range(1) == 1) {
+  std::optional<sg::locate::Instance> last;
+  if (state.range(1) >= 1) {
     const auto first = loc.locate(s.pair.left, s.pair.right);
-    if (first.found)
+    if (first.found && state.range(1) == 1)
       region = sg::locate::tracking_region(first.instances.front(), s.pair.left.size());
+    if (first.found && state.range(1) == 2) last = first.instances.front();
   }
   sg::locate::StageTimings sum;
   int found = 0;
   for (auto _ : state) {
-    const auto r = loc.locate(s.pair.left, s.pair.right, region);
+    const auto r = last ? loc.track(s.pair.left, s.pair.right, *last)
+                        : loc.locate(s.pair.left, s.pair.right, region);
     benchmark::DoNotOptimize(r.found);
     add_timings(sum, r.timings_ms);
     found = r.found ? 1 : 0;
@@ -120,7 +125,7 @@ void BM_Locate_Sift(benchmark::State& s) {
 
 // Threads 1 and 2, each over the whole image and tracking.
 void modes(benchmark::internal::Benchmark* b) {
-  for (int track : {0, 1})
+  for (int track : {0, 1, 2})
     for (int threads : {1, 2}) b->Args({threads, track});
   b->Unit(benchmark::kMillisecond)->UseRealTime();
 }
@@ -146,16 +151,20 @@ void real(benchmark::State& state, sg::features::Detector det, sg::features::Des
   const int model_kp = model.size();
   sg::locate::Locator loc(std::move(model), c.rig, cv::Affine3d::Identity(), opt);
   cv::Rect region;
+  std::optional<sg::locate::Instance> last;
   const auto first = loc.locate(c.pair.left, c.pair.right);
   if (state.range(0) == 1 && first.found)
     region = sg::locate::tracking_region(first.instances.front(), c.pair.left.size());
+  if (state.range(0) == 2 && first.found) last = first.instances.front();
   sg::locate::StageTimings sum;
-  int found = 0, scene_kp = 0, matches = 0;
+  int found = 0, scene_kp = 0, matches = 0, from_last_pose = 0;
   for (auto _ : state) {
-    const auto r = loc.locate(c.pair.left, c.pair.right, region);
+    const auto r = last ? loc.track(c.pair.left, c.pair.right, *last)
+                        : loc.locate(c.pair.left, c.pair.right, region);
     benchmark::DoNotOptimize(r.found);
     add_timings(sum, r.timings_ms);
     found = r.found ? 1 : 0;
+    from_last_pose = r.found && r.instances[0].found_by == "last_pose" ? 1 : 0;
     scene_kp = r.features;
     matches = r.matches;
   }
@@ -170,6 +179,7 @@ void real(benchmark::State& state, sg::features::Detector det, sg::features::Des
   state.counters["model_kp"] = model_kp;
   state.counters["scene_kp"] = scene_kp;
   state.counters["matches"] = matches;
+  state.counters["from_last_pose"] = from_last_pose;
 }
 
 void BM_Real_SurfFreak(benchmark::State& s) {
@@ -188,10 +198,11 @@ void real_binary(benchmark::internal::Benchmark* b) {
     for (int matcher : {0, 1, 2, 3, 4}) b->Args({track, matcher, 0});
     for (int matcher : {0, 3}) b->Args({track, matcher, 2000});
   }
+  b->Args({2, 3, 0});  // Locator::track, the default matcher for its fallback
   b->Unit(benchmark::kMillisecond)->UseRealTime();
 }
 void real_float(benchmark::internal::Benchmark* b) {
-  for (int track : {0, 1}) b->Args({track, 0, 0});
+  for (int track : {0, 1, 2}) b->Args({track, 0, 0});
   b->Unit(benchmark::kMillisecond)->UseRealTime();
 }
 

@@ -8,7 +8,8 @@
 // `run` loads the files (no feature extraction before the Locator exists, as in the daemon),
 // builds the Locator, then calls locate three times: the first (what a daemon's first pair pays)
 // and a second one in sg_locate_warm(), then in sg_locate_pair() the pair counted (whole image,
-// or with --track the tracking region of the instance the first call found). callgrind:
+// or with --track Locator::track from the instance the first call found: the face aligned from
+// its pose, and with --option track_last_pose=0 the features of its tracking region). callgrind:
 //   --collect-atstart=no --toggle-collect=sg_locate_pair
 // Each call's per-stage times (ms) are printed.
 #include <opencv2/core.hpp>
@@ -17,6 +18,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <optional>
 #include <string>
 
 #include "calib/stereo_calibration.hpp"
@@ -27,15 +29,17 @@
 // The first two calls (not counted) and the counted one: two functions, so that callgrind's
 // --toggle-collect=sg_locate_pair selects only the last (noipa: not folded into one).
 extern "C" __attribute__((noipa)) int sg_locate_warm(sg::locate::Locator& loc, const cv::Mat& l,
-                                                     const cv::Mat& r, const cv::Rect* region,
+                                                     const cv::Mat& r,
+                                                     const sg::locate::Instance* last,
                                                      sg::locate::LocateResult* out) {
-  *out = loc.locate(l, r, *region);
+  *out = last ? loc.track(l, r, *last) : loc.locate(l, r);
   return out->found ? 1 : 0;
 }
 extern "C" __attribute__((noipa)) int sg_locate_pair(sg::locate::Locator& loc, const cv::Mat& l,
-                                                     const cv::Mat& r, const cv::Rect* region,
+                                                     const cv::Mat& r,
+                                                     const sg::locate::Instance* last,
                                                      sg::locate::LocateResult* out) {
-  *out = loc.locate(l, r, *region);
+  *out = last ? loc.track(l, r, *last) : loc.locate(l, r);
   return out->found ? 1 : 0;
 }
 
@@ -44,10 +48,11 @@ namespace {
 void print(const char* what, const sg::locate::LocateResult& r) {
   const auto& t = r.timings_ms;
   std::printf(
-      "%s: found %d, %d keypoints, %d matches; total %.1f ms: rectify %.1f features %.1f match "
+      "%s: found %d (%s), %d keypoints, %d matches; total %.1f ms: rectify %.1f features %.1f "
+      "match "
       "%.1f homography %.1f stereo %.1f align %.1f centre+pose %.1f\n",
-      what, r.found ? 1 : 0, r.features, r.matches, t.total, t.rectify, t.features, t.match,
-      t.homography, t.stereo, t.align, t.centre + t.pose);
+      what, r.found ? 1 : 0, r.found ? r.instances[0].found_by.c_str() : "-", r.features, r.matches,
+      t.total, t.rectify, t.features, t.match, t.homography, t.stereo, t.align, t.centre + t.pose);
 }
 
 int write_case(const std::string& dir) {
@@ -95,15 +100,14 @@ int run(int argc, char** argv) {
                           sg::calib::load_stereo_calibration(dir + "/calib.yaml"),
                           cv::Affine3d::Identity(), opt);
   std::printf("model %s: %d keypoints\n", model_file.c_str(), loc.model().size());
-  const cv::Rect whole;
   sg::locate::LocateResult res;
-  sg_locate_warm(loc, l, r, &whole, &res);
+  sg_locate_warm(loc, l, r, nullptr, &res);
   print("first call", res);
-  cv::Rect region;
-  if (track && res.found) region = sg::locate::tracking_region(res.instances.front(), l.size());
-  sg_locate_warm(loc, l, r, &region, &res);
+  std::optional<sg::locate::Instance> last;
+  if (track && res.found) last = res.instances.front();
+  sg_locate_warm(loc, l, r, last ? &*last : nullptr, &res);
   print("second call", res);
-  sg_locate_pair(loc, l, r, &region, &res);
+  sg_locate_pair(loc, l, r, last ? &*last : nullptr, &res);
   print(track ? "counted call (tracking)" : "counted call (whole image)", res);
   return 0;
 }

@@ -42,5 +42,7 @@ daemon:
   camera_timeout_s: 2.0
   status_period_s: 1.0
   log: ""
-  # 1: search the next pair only around the part last found (the whole image when lost)
+  # 1: the next pair from the part last found: its face aligned where that pose puts it (no
+  # features), then the features around it, the whole image when lost (locate option
+  # track_last_pose: 0 skips the first step)
   track: 1

@@ -45,6 +45,30 @@ struct Tally {
   std::vector<double> pos_ratio, rot_ratio;  // |error| / |sigma| of each detection
 };
 
+// --track: the pair after each detection, with the part moved, located by Locator::track from
+// the detection's first instance.
+struct TrackTally {
+  int attempts = 0, tracked = 0, from_last_pose = 0, false_poses = 0;
+  double pos_sq = 0, rot_sq = 0, pos_max = 0, rot_max = 0, ms = 0, ms_last_pose = 0;
+};
+
+// Every workpiece of `scene` moved rigidly by up to shift_m (a random direction, left camera
+// frame) and turned by up to turn_deg about its face's normal (uniform in +-turn_deg), drawn
+// from `seed`: what a part does between two pairs at camera rate.
+sg::sim::SimScene moved_scene(sg::sim::SimScene scene, uint64_t seed, double shift_m,
+                              double turn_deg) {
+  cv::RNG rng(seed ^ 0x7ac4u);
+  for (sg::sim::SimObject& o : scene.objects) {
+    if (!o.workpiece) continue;
+    cv::Vec3d d(rng.gaussian(1), rng.gaussian(1), rng.gaussian(1));
+    d *= shift_m * rng.uniform(0.0, 1.0) / std::max(1e-9, cv::norm(d));
+    const double turn = rng.uniform(-turn_deg, turn_deg) * CV_PI / 180;
+    o.T_cam_obj = cv::Affine3d(cv::Matx33d::eye(), d) * o.T_cam_obj *
+                  cv::Affine3d(cv::Vec3d(0, 0, turn), cv::Vec3d(0, 0, 0));
+  }
+  return scene;
+}
+
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
   std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
@@ -203,6 +227,14 @@ int main(int argc, char** argv) {
                  "KEY=VALUE, any locate option by its cell.yaml key (SI, lengths in metres)");
   app.add_flag("--plain-light", plain_light,
                "varied pool without shadows and highlight (to see what they cost)");
+  bool track = false;
+  double track_shift_mm = 5, track_turn_deg = 3;
+  app.add_flag("--track", track,
+               "also the pair after each detection, the part moved, by Locator::track from it "
+               "(the daemon's tracking): a 'track' row per method");
+  app.add_option("--track-shift-mm", track_shift_mm, "--track: the part moves up to this far");
+  app.add_option("--track-turn-deg", track_turn_deg,
+                 "--track: and turns up to this about its face's normal");
   app.add_flag("--json", json, "JSON output");
   app.add_flag("--verbose", verbose, "one line per scene on stderr");
   CLI11_PARSE(app, argc, argv);
@@ -314,6 +346,7 @@ int main(int argc, char** argv) {
   };
   const std::vector<std::string> groups{"all", "near", "far_small", "no_model"};
   std::vector<std::map<std::string, Tally>> tally(ms.size());
+  std::vector<TrackTally> tracks(ms.size());
   int skipped = 0;
   for (int i = 0; i < scenes + empty; ++i) {
     const bool is_empty = i >= scenes;
@@ -384,6 +417,41 @@ int main(int argc, char** argv) {
           t.rot_ratio.push_back(e.rotation_rad / std::max(1e-12, cv::norm(in.sigma_rotation)));
         }
         if (is_empty) break;  // an empty scene counts once, in "all"
+      }
+      if (track && !is_empty && r.found && sc.false_detections == 0 && sc.detected > 0) {
+        // The next pair: the part moved; tracked from the first instance.
+        const sg::sim::SimScene next = moved_scene(scene, s, track_shift_mm * 1e-3, track_turn_deg);
+        const sg::sim::RenderedPair p1 = renderer.render(next, 1, supersample);
+        TrackTally& tt = tracks[k];
+        ++tt.attempts;
+        try {
+          const sg::locate::LocateResult rt = loc->track(p1.left, p1.right, r.instances[0]);
+          const sg::sim::SceneScore st = sg::sim::score_scene(rt, next);
+          tt.ms += rt.timings_ms.total;
+          tt.false_poses += st.false_detections;
+          if (rt.found && st.detected > 0) {
+            ++tt.tracked;
+            const bool lp = rt.instances[0].found_by == "last_pose";
+            if (lp) {
+              ++tt.from_last_pose;
+              tt.ms_last_pose += rt.timings_ms.total;
+            }
+            const sg::sim::PoseError& e = st.errors[0];
+            tt.pos_sq += e.position_m * e.position_m;
+            tt.rot_sq += e.rotation_rad * e.rotation_rad;
+            tt.pos_max = std::max(tt.pos_max, e.position_m);
+            tt.rot_max = std::max(tt.rot_max, e.rotation_rad);
+          }
+          if (verbose)
+            std::fprintf(
+                stderr, "scene %llu %-10s track: found %d (%s) false %d %.1f ms\n",
+                static_cast<unsigned long long>(s), ms[k].name.c_str(), st.detected,
+                rt.found ? rt.instances[0].found_by.c_str() : sg::locate::to_string(rt.reason),
+                st.false_detections, rt.timings_ms.total);
+        } catch (const std::exception& e) {
+          std::fprintf(stderr, "scene %llu %s: track threw: %s\n",
+                       static_cast<unsigned long long>(s), ms[k].name.c_str(), e.what());
+        }
       }
       if (verbose) {
         std::fprintf(stderr,
@@ -477,6 +545,44 @@ int main(int argc, char** argv) {
             median(t.rot_ratio), why.c_str());
       }
     }
+  if (track) {
+    if (!json)
+      std::printf(
+          "\ntracking (--track): the pair after each detection, the part moved up to %g mm "
+          "and turned up to %g deg\n%-12s %9s %9s %11s %12s %11s %11s %8s %9s %14s\n",
+          track_shift_mm, track_turn_deg, "method", "tracked", "rate", "pos RMS mm", "rot RMS deg",
+          "pos max mm", "rot max deg", "false", "ms/pair", "last_pose (ms)");
+    for (size_t k = 0; k < ms.size(); ++k) {
+      const TrackTally& t = tracks[k];
+      const double n = std::max(1, t.tracked);
+      const double pos = std::sqrt(t.pos_sq / n) * 1e3, rot = std::sqrt(t.rot_sq / n) * 180 / CV_PI;
+      const double per = t.ms / std::max(1, t.attempts);
+      const double per_lp = t.ms_last_pose / std::max(1, t.from_last_pose);
+      if (json) {
+        out.push_back({{"method", ms[k].name},
+                       {"group", "track"},
+                       {"set", set},
+                       {"first_seed", seed},
+                       {"track_shift_m", track_shift_mm * 1e-3},
+                       {"track_turn_deg", track_turn_deg},
+                       {"attempts", t.attempts},
+                       {"tracked", t.tracked},
+                       {"from_last_pose", t.from_last_pose},
+                       {"false_poses", t.false_poses},
+                       {"position_rms_m", pos / 1e3},
+                       {"position_max_m", t.pos_max},
+                       {"orientation_rms_deg", rot},
+                       {"orientation_max_deg", t.rot_max * 180 / CV_PI},
+                       {"mean_locate_ms", per},
+                       {"mean_last_pose_ms", per_lp}});
+      } else {
+        std::printf("%-12s %4d/%-4d %8.1f%% %11.3f %12.3f %11.3f %11.3f %8d %9.1f %5d (%.1f)\n",
+                    ms[k].name.c_str(), t.tracked, t.attempts,
+                    t.attempts ? 100.0 * t.tracked / t.attempts : 0.0, pos, rot, t.pos_max * 1e3,
+                    t.rot_max * 180 / CV_PI, t.false_poses, per, t.from_last_pose, per_lp);
+      }
+    }
+  }
   if (json) std::cout << out.dump(2) << "\n";
   return 0;
 }
