@@ -196,14 +196,22 @@ LocateResult Locator::Impl::run(const cv::Mat& left, const cv::Mat& right, const
     if (area.width < min_side || area.height < min_side) area = full;
   }
   // Rectified rows are the same in both images: only the area's rows (+ the ECC and region
-  // matching margins) are rectified, in both.
-  const cv::Range rows(std::max(0, area.y - 24), std::min(full.height, area.br().y + 24));
+  // matching margins) are rectified, in both; in the left image the area's columns, in the
+  // right ones the same shifted by the disparity range.
+  const int margin = 24;
+  const cv::Range rows(std::max(0, area.y - margin), std::min(full.height, area.br().y + margin));
+  const cv::Rect left_area(area.x - margin, rows.start, area.width + 2 * margin, rows.size());
+  const int d_min = static_cast<int>(std::floor(s.region.min_disparity)),
+            d_max = static_cast<int>(std::ceil(s.region.max_disparity));
+  const cv::Rect right_area(left_area.x - d_max - s.region.half_window, rows.start,
+                            left_area.width + d_max - d_min + 2 * s.region.half_window,
+                            rows.size());
 
   // Right image: rectified and prepared for region matching, on a second thread if allowed.
   double right_ms = 0;
   auto prepare_right = [&]() {
     const auto t0 = Clock::now();
-    cv::Mat r = s.rectifier.rectify_grey(stereo::Rectifier::Camera::right, right, rows);
+    cv::Mat r = s.rectifier.rectify_grey(stereo::Rectifier::Camera::right, right, right_area);
     right_ms = ms_since(t0);
     return r;
   };
@@ -212,7 +220,8 @@ LocateResult Locator::Impl::run(const cv::Mat& left, const cv::Mat& right, const
   if (o.threads >= 2) right_future = std::async(std::launch::async, prepare_right);
 
   auto t0 = Clock::now();
-  const cv::Mat left_rect = s.rectifier.rectify_grey(stereo::Rectifier::Camera::left, left, rows);
+  const cv::Mat left_rect =
+      s.rectifier.rectify_grey(stereo::Rectifier::Camera::left, left, left_area);
   tm.rectify = ms_since(t0);
   res.searched = area;
   std::optional<stereo::RegionMatcher> matcher;  // made when the first candidate needs it

@@ -32,20 +32,24 @@ cv::Mat Rectifier::rectify_grey(Camera camera, const cv::Mat& image) const {
 }
 
 cv::Mat Rectifier::rectify_grey(Camera camera, const cv::Mat& image, const cv::Range& rows) const {
+  return rectify_grey(camera, image, cv::Rect(0, rows.start, map1l_.cols, rows.end - rows.start));
+}
+
+cv::Mat Rectifier::rectify_grey(Camera camera, const cv::Mat& image, const cv::Rect& area) const {
   const cv::Mat& map1 = camera == Camera::left ? map1l_ : map1r_;
   const cv::Mat& map2 = camera == Camera::left ? map2l_ : map2r_;
   cv::Mat g = image;
   if (image.channels() == 3) cv::cvtColor(image, g, cv::COLOR_BGR2GRAY);
-  const cv::Range r(std::clamp(rows.start, 0, map1.rows), std::clamp(rows.end, 0, map1.rows));
+  const cv::Rect a = area & cv::Rect(0, 0, map1.cols, map1.rows);
   cv::Mat out;
-  if (r.start == 0 && r.end == map1.rows) {
+  if (a.size() == map1.size()) {
     cv::remap(g, out, map1, map2, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
     return out;
   }
   out = cv::Mat::zeros(map1.size(), CV_8UC1);
-  if (r.end > r.start) {
-    cv::Mat band = out.rowRange(r);  // remap writes into the band (same size and type)
-    cv::remap(g, band, map1.rowRange(r), map2.rowRange(r), cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+  if (!a.empty()) {
+    cv::Mat part = out(a);  // remap writes into the part (same size and type)
+    cv::remap(g, part, map1(a), map2(a), cv::INTER_LINEAR, cv::BORDER_CONSTANT);
   }
   return out;
 }

@@ -52,6 +52,31 @@ TEST(Triangulate, RectifiedAndGeneralPathsRecoverTheProjectedPoint) {
   }
 }
 
+// Rectifying a rectangle only (tracking) gives there what the whole image gives, and 0 elsewhere;
+// a BGR image is rectified as its grey.
+TEST(Rectifier, AreaIsTheWholeImagesPart) {
+  const calib::StereoCalibration c = rig();
+  const Rectifier rect(c);
+  cv::Mat bgr(480, 640, CV_8UC3);
+  cv::randu(bgr, 0, 255);
+  for (const auto cam : {Rectifier::Camera::left, Rectifier::Camera::right}) {
+    const cv::Mat whole = rect.rectify_grey(cam, bgr);
+    ASSERT_EQ(whole.type(), CV_8UC1);
+    for (const cv::Rect a : {cv::Rect(100, 50, 200, 120), cv::Rect(-30, 400, 120, 200)}) {
+      const cv::Mat part = rect.rectify_grey(cam, bgr, a);
+      ASSERT_EQ(part.size(), whole.size());
+      const cv::Rect in = a & cv::Rect(0, 0, 640, 480);
+      EXPECT_EQ(cv::norm(part(in), whole(in), cv::NORM_INF), 0.0);
+      cv::Mat outside = part.clone();
+      outside(in).setTo(0);
+      EXPECT_EQ(cv::countNonZero(outside), 0);
+    }
+    const cv::Mat rows = rect.rectify_grey(cam, bgr, cv::Range(200, 260));
+    EXPECT_EQ(cv::norm(rows.rowRange(200, 260), whole.rowRange(200, 260), cv::NORM_INF), 0.0);
+    EXPECT_EQ(cv::countNonZero(rows.rowRange(0, 200)), 0);
+  }
+}
+
 TEST(Triangulate, RejectsNonPositiveDisparity) {
   const RectifiedRig rr(600, 320, 240, 0.06);
   EXPECT_FALSE(rr.triangulate(100, 100, 0.0, 0.2).valid);
