@@ -11,7 +11,7 @@
 // or with --track Locator::track from the instance the first call found: the face aligned from
 // its pose, and with --option track_last_pose=0 the features of its tracking region). callgrind:
 //   --collect-atstart=no --toggle-collect=sg_locate_pair
-// Each call's per-stage times (ms) are printed.
+// Each call's per-stage times (ms) are printed, and the candidates it turned down.
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -53,6 +53,7 @@ void print(const char* what, const sg::locate::LocateResult& r) {
       "%.1f homography %.1f stereo %.1f align %.1f centre+pose %.1f\n",
       what, r.found ? 1 : 0, r.found ? r.instances[0].found_by.c_str() : "-", r.features, r.matches,
       t.total, t.rectify, t.features, t.match, t.homography, t.stereo, t.align, t.centre + t.pose);
+  for (const std::string& why : r.rejected) std::printf("  rejected %s\n", why.c_str());
 }
 
 int write_case(const std::string& dir) {
