@@ -96,6 +96,11 @@ TEST(DaemonCommands, StoppedCellLocatesButNeverGraspsUntilStartAndEstopNeedsRese
       << "no poses while stopped";
   EXPECT_EQ(o.last_state(), "stopped");
   EXPECT_FALSE(o.has_event("grasp_started"));
+  // Tracking (daemon.track 1): the part stands still, so after the first pose the next pairs
+  // come from the last pose, without features.
+  int from_last_pose = 0;
+  for (const auto& q : o.poses()) from_last_pose += q["found_by"] == "last_pose" ? 1 : 0;
+  EXPECT_GE(from_last_pose, 3);
   const auto p = o.poses().back();
   EXPECT_EQ(p["camera"]["position"].size(), 3u);
   EXPECT_EQ(p["base"]["quaternion"].size(), 4u);
