@@ -18,6 +18,7 @@ sg_host_library(sg_locate
   align.cpp
   align_covariance.cpp
   face_template.cpp
+  track_search.cpp
   candidate_check.cpp
   locator.cpp
   locate_option_table.cpp)

@@ -231,6 +231,14 @@ std::vector<StereoObservation> stereo_on_face_grid(const stereo::RegionMatcher& 
                                                    const Detection& detection,
                                                    const std::vector<StereoObservation>& guide);
 
+// Tracking's second seed: the model's face image as H (face mm -> rectified px) shows it, the box
+// of its inner 45 %, searched over `area` of `grey` by normalised correlation (half resolution for
+// faces of 48 px and more); H moved by the best translation, or nullopt when the best score is
+// below min_score. Locator::track uses it when the alignment from the last pose fails.
+std::optional<cv::Matx33d> search_face_translation(const WorkpieceModel& model, const cv::Mat& grey,
+                                                   const cv::Matx33d& H, const cv::Rect& area,
+                                                   double min_score = 0.5);
+
 // A guide for stereo_on_face_grid when the keypoints give none (Detection::guide_from_left_face):
 // the face's corners at the disparities of the pose its left homography alone
 // implies (IPPE on the corners; the face's size gives the depth, to about 1 % at a 100 px face,

@@ -324,6 +324,20 @@ LocateResult Locator::Impl::run(const cv::Mat& left, const cv::Mat& right, const
     det.region = cv::boundingRect(det.outline) & cv::Rect(0, 0, left_rect.cols, left_rect.rows);
     det.guide_from_left_face = true;
     if (!det.region.empty()) verify({det}, features::Features{}, 1.0, "last pose", "last_pose");
+    // Moved beyond the alignment's reach: the face searched for over the area, then aligned.
+    if (res.instances.empty() && o.track_search) {
+      t0 = Clock::now();
+      const std::optional<cv::Matx33d> H =
+          search_face_translation(s.model, left_rect, det.H, area, o.track_search_min_score);
+      tm.homography += ms_since(t0);
+      if (H) {
+        det.H = *H;
+        det.outline = face_outline(s.model, det.H);
+        det.region = cv::boundingRect(det.outline) & cv::Rect(0, 0, left_rect.cols, left_rect.rows);
+        if (!det.region.empty())
+          verify({det}, features::Features{}, 1.0, "last pose, searched", "last_pose");
+      }
+    }
   }
   if (res.instances.empty()) run_pass(o.upsample);
   // Coarse to fine: a small or far face shows SURF too few of its fine features at the first

@@ -91,6 +91,11 @@ struct LocateOptions {
   // Locator::track: the face aligned from the last pose before any features (a part that stayed
   // or moved little costs no feature extraction or matching); false: features in the region.
   bool track_last_pose = true;
+  // When that alignment fails: the face's predicted appearance searched for over the tracking
+  // region (normalised correlation, search_face_translation) and aligned from there, before the
+  // features; the best score must reach track_search_min_score.
+  bool track_search = true;
+  double track_search_min_score = 0.5;
 };
 
 struct Instance {

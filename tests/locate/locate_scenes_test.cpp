@@ -200,8 +200,9 @@ sg::sim::SimScene moved(sg::sim::SimScene scene, const cv::Vec3d& shift, double 
 
 // Tracking from the last pose (Locator::track): a part that stayed or moved as it does between
 // two pairs at camera rate (5 mm, 3 deg) is found by aligning its face from the last pose alone,
-// without features, as accurately as over the whole image; one that moved farther (30 mm, 20
-// deg) by the features around the last pose; one taken away is not found (no pose sticks).
+// without features, as accurately as over the whole image; one moved 35 mm by searching its face
+// over the region first; one that also turned (30 mm, 20 deg) by the features around the last
+// pose; one taken away is not found (no pose sticks).
 TEST(LocateScenes, TrackFollowsThePartFromItsLastPose) {
   const Fixture& fx = fixture();
   const auto rig = sg::sim::default_rig();
@@ -237,7 +238,23 @@ TEST(LocateScenes, TrackFollowsThePartFromItsLastPose) {
       EXPECT_LT(e.errors[0].position_m, std::max(0.0015, 2 * e_whole.errors[0].position_m));
       EXPECT_LT(e.errors[0].rotation_rad * 180 / CV_PI, 1.0);
     }
-    // Farther than the alignment reaches from the last pose: the features around it.
+    // Farther than the alignment reaches from the last pose (35 mm): the face searched for over
+    // the region by correlation, then aligned; still no features.
+    {
+      const sg::sim::SimScene now = moved(scene, cv::Vec3d(-0.035, 0.0, 0.005), 3.0);
+      const auto pair = renderer.render(now, 1, 2);
+      const auto r = loc.track(pair.left, pair.right, last);
+      ASSERT_TRUE(r.found) << sg::locate::to_string(r.reason);
+      EXPECT_EQ(r.instances[0].found_by, "last_pose");
+      EXPECT_EQ(r.features, 0);
+      ASSERT_FALSE(r.rejected.empty());  // the alignment from the last pose itself
+      EXPECT_NE(r.rejected[0].find("(last pose)"), std::string::npos) << r.rejected[0];
+      const auto e = sg::sim::score_scene(r, now);
+      ASSERT_EQ(e.detected, 1);
+      EXPECT_LT(e.errors[0].position_m, std::max(0.0015, 2 * e_whole.errors[0].position_m));
+      EXPECT_LT(e.errors[0].rotation_rad * 180 / CV_PI, 1.0);
+    }
+    // Turned as well (30 mm, 20 deg): the features around the last pose.
     {
       const sg::sim::SimScene now = moved(scene, cv::Vec3d(0.03, 0.01, 0), 20.0);
       const auto pair = renderer.render(now, 1, 2);
