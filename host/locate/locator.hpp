@@ -167,9 +167,10 @@ class Locator {
   LocateResult locate(const cv::Mat& left, const cv::Mat& right, const cv::Rect& region);
   // Tracking from the previous pair's instance: first the face aligned where `last`'s pose puts
   // it, left and right, and verified as any candidate (found_by "last_pose", no features, so
-  // inliers 0); when that fails (the part moved beyond the alignment's reach, or is gone), the
-  // features of tracking_region(last) as locate(left, right, region) does. Without
-  // LocateOptions::track_last_pose, only the latter.
+  // inliers 0); when that fails, the face searched for over tracking_region(last) by correlation
+  // and aligned from there (LocateOptions::track_search); when that fails too (the part turned
+  // or moved farther, or is gone), the features of tracking_region(last) as locate(left, right,
+  // region) does. Without LocateOptions::track_last_pose, only the latter.
   LocateResult track(const cv::Mat& left, const cv::Mat& right, const Instance& last);
 
   const WorkpieceModel& model() const;

@@ -42,7 +42,7 @@ daemon:
   camera_timeout_s: 2.0
   status_period_s: 1.0
   log: ""
-  # 1: the next pair from the part last found: its face aligned where that pose puts it (no
-  # features), then the features around it, the whole image when lost (locate option
-  # track_last_pose: 0 skips the first step)
+  # 1: the next pair from the part last found: its face aligned where that pose puts it, or
+  # searched for around it (no features), then the features around it, the whole image when
+  # lost (locate options track_last_pose, track_search)
   track: 1
