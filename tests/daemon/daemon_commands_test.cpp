@@ -9,6 +9,7 @@
 
 #include "daemon/cell_daemon.hpp"
 #include "daemon/emulator_process.hpp"
+#include "pose_json_check.hpp"
 #include "recording_observer.hpp"
 #include "sim_cell_fixture.hpp"
 #include "test_data.hpp"
@@ -104,15 +105,7 @@ TEST(DaemonCommands, StoppedCellLocatesButNeverGraspsUntilStartAndEstopNeedsRese
   const auto p = o.poses().back();
   EXPECT_EQ(p["camera"]["position"].size(), 3u);
   EXPECT_EQ(p["base"]["quaternion"].size(), 4u);
-  // A pose from the keypoints has their inliers; one tracked from the last pose (found_by
-  // last_pose, no features) the aligned face's correlation and stereo points.
-  if (p["found_by"] == "last_pose") {
-    EXPECT_GT(p["correlation"].get<double>(), 0.7);
-    EXPECT_GE(p["stereo_points"].get<int>(), 10);
-  } else {
-    EXPECT_EQ(p["found_by"], "keypoints");
-    EXPECT_GT(p["inliers"].get<int>(), 10);
-  }
+  sg::test::expect_pose_evidence(p, 10);
   EXPECT_LT(p["sigma_position_m"][2].get<double>(), 0.01);
 
   const CommandReply bad = ask(*r.daemon, "jump");

@@ -13,6 +13,7 @@
 #include "daemon/emulator_process.hpp"
 #include "mqtt_test_client.hpp"
 #include "plant/plant_bridge.hpp"
+#include "pose_json_check.hpp"
 #include "sim_cell_fixture.hpp"
 #include "test_data.hpp"
 
@@ -95,15 +96,7 @@ TEST(PlantDaemon, PublishesRetainedStatePosesGraspEventsAndObeysCommandsFromTheB
   const nlohmann::json p = poses.back().json();
   EXPECT_EQ(p["base"]["position"].size(), 3u);
   EXPECT_EQ(p["camera"]["quaternion"].size(), 4u);
-  // A pose from the keypoints has their inliers; one tracked from the last pose (found_by
-  // last_pose, no features) the aligned face's correlation and stereo points.
-  if (p["found_by"] == "last_pose") {
-    EXPECT_GT(p["correlation"].get<double>(), 0.7);
-    EXPECT_GE(p["stereo_points"].get<int>(), 10);
-  } else {
-    EXPECT_EQ(p["found_by"], "keypoints");
-    EXPECT_GT(p["inliers"].get<int>(), 10);
-  }
+  sg::test::expect_pose_evidence(p, 10);
   const auto m = sub.wait_json(
       "stereograsp/t1/metrics",
       [](const auto& j) { return j.contains("stages") && j["stages"].contains("locate"); }, 5s);

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../link/emu_fixture.hpp"
+#include "pose_json_check.hpp"
 #include "prometheus_check.hpp"
 #include "web_cell.hpp"
 
@@ -26,15 +27,7 @@ void expect_pose_schema(const json& p) {
   EXPECT_EQ(p["sigma_rotation_deg"].size(), 3u);
   EXPECT_TRUE(p["frame"].is_number_unsigned());
   EXPECT_TRUE(p["t"].is_number());
-  // A pose from the keypoints has their inliers; one tracked from the last pose (found_by
-  // last_pose, no features) the aligned face's correlation and stereo points.
-  if (p["found_by"] == "last_pose") {
-    EXPECT_GT(p["correlation"].get<double>(), 0.7);
-    EXPECT_GE(p["stereo_points"].get<int>(), 10);
-  } else {
-    EXPECT_EQ(p["found_by"], "keypoints");
-    EXPECT_GT(p["inliers"].get<int>(), 0);
-  }
+  sg::test::expect_pose_evidence(p, 0);
   // The sim part lies 0.4-1.2 m in front of the camera, with sub-mm sigma.
   const double z = p["camera"]["position"][2];
   EXPECT_GT(z, 0.3);
