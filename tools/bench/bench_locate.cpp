@@ -7,10 +7,11 @@
 //
 // BM_Real_*: issue 15's realistic case (realistic_scene.hpp): a model taught by build_model from a
 // 360 x 240 px photo-like face (thousands of keypoints), a scene on a finely textured table; one
-// thread; arguments (mode as above, matcher, scene keypoint budget): matcher 0 brute force, 1 LSH,
-// 2-4 the multi-index hash (LocateOptions::multi_index_*) with probe radius 0-2. Extra counters:
-// model_kp (model rows), scene_kp (keypoints of the searched, resampled left image) and matches
-// (ratio-test matches).
+// thread; arguments (mode as above, or 3: mode 2 on the next pair, the part moved 30 mm; matcher;
+// scene keypoint budget): matcher 0 brute force, 1 LSH, 2-4 the multi-index hash
+// (LocateOptions::multi_index_*) with probe radius 0-2. Extra counters: model_kp (model rows),
+// scene_kp (keypoints of the searched, resampled left image), matches (ratio-test matches) and
+// from_last_pose.
 #include <benchmark/benchmark.h>
 
 #include <opencv2/core.hpp>
@@ -155,12 +156,13 @@ void real(benchmark::State& state, sg::features::Detector det, sg::features::Des
   const auto first = loc.locate(c.pair.left, c.pair.right);
   if (state.range(0) == 1 && first.found)
     region = sg::locate::tracking_region(first.instances.front(), c.pair.left.size());
-  if (state.range(0) == 2 && first.found) last = first.instances.front();
+  if (state.range(0) >= 2 && first.found) last = first.instances.front();
+  // Mode 3: the next pair, the part moved 30 mm (realistic_scene.hpp), tracked from the first.
+  const sg::sim::RenderedPair& p = state.range(0) == 3 ? c.moved : c.pair;
   sg::locate::StageTimings sum;
   int found = 0, scene_kp = 0, matches = 0, from_last_pose = 0;
   for (auto _ : state) {
-    const auto r = last ? loc.track(c.pair.left, c.pair.right, *last)
-                        : loc.locate(c.pair.left, c.pair.right, region);
+    const auto r = last ? loc.track(p.left, p.right, *last) : loc.locate(p.left, p.right, region);
     benchmark::DoNotOptimize(r.found);
     add_timings(sum, r.timings_ms);
     found = r.found ? 1 : 0;
@@ -199,10 +201,11 @@ void real_binary(benchmark::internal::Benchmark* b) {
     for (int matcher : {0, 3}) b->Args({track, matcher, 2000});
   }
   b->Args({2, 3, 0});  // Locator::track, the default matcher for its fallback
+  b->Args({3, 3, 0});  // the same on the pair with the part moved 30 mm
   b->Unit(benchmark::kMillisecond)->UseRealTime();
 }
 void real_float(benchmark::internal::Benchmark* b) {
-  for (int track : {0, 1, 2}) b->Args({track, 0, 0});
+  for (int track : {0, 1, 2, 3}) b->Args({track, 0, 0});
   b->Unit(benchmark::kMillisecond)->UseRealTime();
 }
 

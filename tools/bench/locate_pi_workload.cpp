@@ -3,13 +3,15 @@
 //
 //   sg-locate-pi-workload write DIR          the case as files: model.yaml (SURF_FREAK), orb.yaml,
 //                                            sift.yaml, calib.yaml, left.png, right.png
-//   sg-locate-pi-workload run DIR MODEL [--track] [--option KEY=VALUE ...]
+//   sg-locate-pi-workload run DIR MODEL [--track] [--moved] [--option KEY=VALUE ...]
 //
 // `run` loads the files (no feature extraction before the Locator exists, as in the daemon),
 // builds the Locator, then calls locate three times: the first (what a daemon's first pair pays)
 // and a second one in sg_locate_warm(), then in sg_locate_pair() the pair counted (whole image,
 // or with --track Locator::track from the instance the first call found: the face aligned from
-// its pose, and with --option track_last_pose=0 the features of its tracking region). callgrind:
+// its pose, and with --option track_last_pose=0 the features of its tracking region); with
+// --moved the counted pair is the next one, the part moved 30 mm and turned 2 deg
+// (realistic_scene.hpp: beyond the alignment's reach, within the tracking search's). callgrind:
 //   --collect-atstart=no --toggle-collect=sg_locate_pair
 // Each call's per-stage times (ms) are printed, and the candidates it turned down.
 #include <opencv2/core.hpp>
@@ -66,20 +68,25 @@ int write_case(const std::string& dir) {
   sg::calib::save_stereo_calibration(dir + "/calib.yaml", c.rig);
   cv::imwrite(dir + "/left.png", c.pair.left);
   cv::imwrite(dir + "/right.png", c.pair.right);
+  cv::imwrite(dir + "/moved_left.png", c.moved.left);
+  cv::imwrite(dir + "/moved_right.png", c.moved.right);
   cv::imwrite(dir + "/photo.png", c.photo.image);
-  std::printf("wrote %s/{model,orb,sift,calib}.yaml, left.png, right.png, photo.png\n",
-              dir.c_str());
+  std::printf(
+      "wrote %s/{model,orb,sift,calib}.yaml, {,moved_}left.png, {,moved_}right.png, photo.png\n",
+      dir.c_str());
   return 0;
 }
 
 int run(int argc, char** argv) {
   const std::string dir = argv[2], model_file = argv[3];
-  bool track = false;
+  bool track = false, moved = false;
   sg::locate::LocateOptions opt;
   for (int i = 4; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--track") {
       track = true;
+    } else if (a == "--moved") {
+      moved = true;
     } else if (a == "--option" && i + 1 < argc) {
       const std::string kv = argv[++i];
       const auto eq = kv.find('=');
@@ -108,6 +115,15 @@ int run(int argc, char** argv) {
   if (track && res.found) last = res.instances.front();
   sg_locate_warm(loc, l, r, last ? &*last : nullptr, &res);
   print("second call", res);
+  if (moved) {
+    const cv::Mat ml = cv::imread(dir + "/moved_left.png", cv::IMREAD_COLOR);
+    const cv::Mat mr = cv::imread(dir + "/moved_right.png", cv::IMREAD_COLOR);
+    if (ml.empty() || mr.empty()) throw std::runtime_error("no moved_left/right.png in " + dir);
+    sg_locate_pair(loc, ml, mr, last ? &*last : nullptr, &res);
+    print(track ? "counted call (moved part, tracking)" : "counted call (moved part, whole image)",
+          res);
+    return 0;
+  }
   sg_locate_pair(loc, l, r, last ? &*last : nullptr, &res);
   print(track ? "counted call (tracking)" : "counted call (whole image)", res);
   return 0;
@@ -120,7 +136,7 @@ int main(int argc, char** argv) {
     if (argc == 3 && std::string(argv[1]) == "write") return write_case(argv[2]);
     if (argc >= 4 && std::string(argv[1]) == "run") return run(argc, argv);
     std::fprintf(stderr,
-                 "usage: sg-locate-pi-workload write DIR | run DIR MODEL.yaml [--track] "
+                 "usage: sg-locate-pi-workload write DIR | run DIR MODEL.yaml [--track] [--moved] "
                  "[--option KEY=VALUE ...]\n");
     return 2;
   } catch (const std::exception& e) {

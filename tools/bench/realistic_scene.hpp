@@ -23,6 +23,9 @@ struct RealisticCase {
   sim::WorkpieceSpec part;
   locate::ReferenceView photo;  // 360 x 240 px
   sim::RenderedPair pair;
+  // The next pair with the part moved 30 mm to the side and turned 2 deg about its face normal:
+  // beyond the alignment's reach from the last pose, within the tracking search's.
+  sim::RenderedPair moved;
 
   RealisticCase() {
     photo = sim::render_reference_view(tex, part, 4000.0);
@@ -46,7 +49,13 @@ struct RealisticCase {
     // A finely textured table (about 4000 keypoints in the 1.5x resampled left image).
     scene.table_texture = "building";
     scene.table_texel_m = 0.0012;
-    pair = sim::StereoRenderer(rig, tex).render(scene, 0, 2);
+    const sim::StereoRenderer renderer(rig, tex);
+    pair = renderer.render(scene, 0, 2);
+    for (sim::SimObject& o : scene.objects)
+      if (o.workpiece)
+        o.T_cam_obj = cv::Affine3d(cv::Matx33d::eye(), cv::Vec3d(0.03, 0, 0)) * o.T_cam_obj *
+                      cv::Affine3d(cv::Vec3d(0, 0, 2 * CV_PI / 180), cv::Vec3d(0, 0, 0));
+    moved = renderer.render(scene, 1, 2);
   }
 
   locate::WorkpieceModel model(features::Detector det, features::Descriptor des) const {
