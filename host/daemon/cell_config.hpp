@@ -77,8 +77,7 @@ struct DaemonSettings {
   double camera_timeout_s = 2.0;  // no frame this long: the camera has stopped; reopen it
   double status_period_s = 1.0;   // status line on stdout
   std::string log;                // structured log file; empty = stderr
-  bool track =
-      true;  // the next pair from the last part found (Locator::track), not the whole image
+  bool track = true;              // the next pair from the last part found (Locator::track)
 };
 
 struct CellConfig {

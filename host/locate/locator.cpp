@@ -317,26 +317,25 @@ LocateResult Locator::Impl::run(const cv::Mat& left, const cv::Mat& right, const
   // Tracking: the face aligned where the previous pair's pose puts it, verified as any
   // candidate; no features are extracted when it holds.
   if (last) {
+    // A candidate of the face at H, without keypoints, verified as any other.
+    auto verify_at = [&](const cv::Matx33d& H, const char* pass) {
+      Detection det;
+      det.H = H;
+      det.outline = face_outline(s.model, H);
+      det.region = cv::boundingRect(det.outline) & cv::Rect(0, 0, left_rect.cols, left_rect.rows);
+      det.guide_from_left_face = true;
+      if (!det.region.empty()) verify({det}, features::Features{}, 1.0, pass, "last_pose");
+    };
     const cv::Affine3d T_rect_obj = cv::Affine3d(s.cam.R1(), cv::Vec3d(0, 0, 0)) * last->T_cam_obj;
-    Detection det;
-    det.H = left_homography_from_pose(s.model, T_rect_obj, s.cam);
-    det.outline = face_outline(s.model, det.H);
-    det.region = cv::boundingRect(det.outline) & cv::Rect(0, 0, left_rect.cols, left_rect.rows);
-    det.guide_from_left_face = true;
-    if (!det.region.empty()) verify({det}, features::Features{}, 1.0, "last pose", "last_pose");
+    const cv::Matx33d H_last = left_homography_from_pose(s.model, T_rect_obj, s.cam);
+    verify_at(H_last, "last pose");
     // Moved beyond the alignment's reach: the face searched for over the area, then aligned.
     if (res.instances.empty() && o.track_search) {
       t0 = Clock::now();
       const std::optional<cv::Matx33d> H =
-          search_face_translation(s.model, left_rect, det.H, area, o.track_search_min_score);
+          search_face_translation(s.model, left_rect, H_last, area, o.track_search_min_score);
       tm.homography += ms_since(t0);
-      if (H) {
-        det.H = *H;
-        det.outline = face_outline(s.model, det.H);
-        det.region = cv::boundingRect(det.outline) & cv::Rect(0, 0, left_rect.cols, left_rect.rows);
-        if (!det.region.empty())
-          verify({det}, features::Features{}, 1.0, "last pose, searched", "last_pose");
-      }
+      if (H) verify_at(*H, "last pose, searched");
     }
   }
   if (res.instances.empty()) run_pass(o.upsample);

@@ -393,16 +393,12 @@ cv::Matx33d left_homography_from_pose(const WorkpieceModel& model, const cv::Aff
 std::vector<StereoObservation> left_face_disparity_guide(const WorkpieceModel& model,
                                                          const cv::Matx33d& H_left,
                                                          const stereo::RectifiedRig& cam) {
-  const double hw = 500.0 * model.face_width, hh = 500.0 * model.face_height;  // mm
-  std::vector<cv::Point3d> obj;
-  std::vector<cv::Point2d> img;
-  for (const cv::Point2d q :
-       {cv::Point2d(-hw, -hh), cv::Point2d(hw, -hh), cv::Point2d(hw, hh), cv::Point2d(-hw, hh)}) {
-    const cv::Vec3d h = H_left * cv::Vec3d(q.x, q.y, 1);
-    if (!(std::abs(h[2]) > 1e-12)) return {};
-    obj.emplace_back(q.x / 1000.0, q.y / 1000.0, 0.0);
-    img.emplace_back(h[0] / h[2], h[1] / h[2]);
-  }
+  // The face's corners (its plane z = 0 here: only the disparities are used) and their pixels.
+  std::vector<cv::Point3f> obj = model.face_corners();
+  for (cv::Point3f& q : obj) q.z = 0;
+  const std::vector<cv::Point2f> img = face_outline(model, H_left);
+  for (const cv::Point2f& p : img)
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) return {};
   const cv::Matx33d K(cam.focal(), 0, cam.cx(), 0, cam.focal(), cam.cy(), 0, 0, 1);
   cv::Vec3d rvec, tvec;
   if (!cv::solvePnP(obj, img, K, cv::noArray(), rvec, tvec, false, cv::SOLVEPNP_IPPE)) return {};
@@ -410,7 +406,7 @@ std::vector<StereoObservation> left_face_disparity_guide(const WorkpieceModel& m
   cv::Rodrigues(rvec, R);
   std::vector<StereoObservation> guide;
   for (size_t i = 0; i < obj.size(); ++i) {
-    const cv::Vec3d X = R * cv::Vec3d(obj[i].x, obj[i].y, obj[i].z) + tvec;
+    const cv::Vec3d X = R * cv::Vec3d(obj[i].x, obj[i].y, 0) + tvec;
     if (!(X[2] > 0)) return {};
     const cv::Point2d p = cam.project(X);
     guide.push_back({-1, cv::Point2f(static_cast<float>(p.x), static_cast<float>(p.y)),

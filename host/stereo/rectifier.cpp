@@ -28,11 +28,7 @@ RectifiedPair Rectifier::rectify(const cv::Mat& left, const cv::Mat& right) cons
 }
 
 cv::Mat Rectifier::rectify_grey(Camera camera, const cv::Mat& image) const {
-  return rectify_grey(camera, image, cv::Range(0, map1l_.rows));
-}
-
-cv::Mat Rectifier::rectify_grey(Camera camera, const cv::Mat& image, const cv::Range& rows) const {
-  return rectify_grey(camera, image, cv::Rect(0, rows.start, map1l_.cols, rows.end - rows.start));
+  return rectify_grey(camera, image, cv::Rect(0, 0, map1l_.cols, map1l_.rows));
 }
 
 cv::Mat Rectifier::rectify_grey(Camera camera, const cv::Mat& image, const cv::Rect& area) const {

@@ -25,10 +25,9 @@ class Rectifier {
 
   enum class Camera { left, right };
   // One raw 8-bit BGR or grey image -> rectified CV_8UC1 (grey first: a third of the remap).
-  // With `rows`, only those output rows are filled (the rest 0): the rows a tracked part covers;
-  // with `area`, only that rectangle (clipped to the image).
+  // With `area`, only that rectangle is filled (clipped to the image; the rest 0): where a
+  // tracked part is.
   cv::Mat rectify_grey(Camera camera, const cv::Mat& image) const;
-  cv::Mat rectify_grey(Camera camera, const cv::Mat& image, const cv::Range& rows) const;
   cv::Mat rectify_grey(Camera camera, const cv::Mat& image, const cv::Rect& area) const;
 
   // Raw (distorted) pixel coordinates -> rectified pixel coordinates, and back.

@@ -71,7 +71,7 @@ TEST(Rectifier, AreaIsTheWholeImagesPart) {
       outside(in).setTo(0);
       EXPECT_EQ(cv::countNonZero(outside), 0);
     }
-    const cv::Mat rows = rect.rectify_grey(cam, bgr, cv::Range(200, 260));
+    const cv::Mat rows = rect.rectify_grey(cam, bgr, cv::Rect(0, 200, 640, 60));
     EXPECT_EQ(cv::norm(rows.rowRange(200, 260), whole.rowRange(200, 260), cv::NORM_INF), 0.0);
     EXPECT_EQ(cv::countNonZero(rows.rowRange(0, 200)), 0);
   }
