@@ -246,17 +246,18 @@ LocateResult Locator::Impl::run(const cv::Mat& left, const cv::Mat& right, const
     const CandidateContext ctx{s.model, s.calib,   s.cam,      s.rectifier, s.T_base_cam,
                                o,       left_rect, right_rect, *matcher};
     // A candidate turned down: a line for the user; the farthest one's reason is the result's.
-    auto reject = [&](Reason r, const std::string& what) {
+    auto reject = [&](const Detection& det, Reason r, const std::string& what) {
       if (first_reject || stage_of(r) > stage_of(why)) why = r;
       first_reject = false;
       res.rejected.push_back("candidate " + std::to_string(++res.candidates) + " (" + pass +
                              "): " + to_string(r) + ": " + what);
       res.rejected_reasons.push_back(r);
+      res.rejected_outlines.push_back(s.rectifier.unrectify_left_points(det.outline));
     };
     for (const Detection& det : dets) {
       CandidateCheck v = check_candidate(ctx, f, det, tm);
       if (!v.ok) {
-        reject(v.reason, v.why);
+        reject(det, v.reason, v.why);
         continue;
       }
       // One face found twice (outline candidates of one face, or a keypoint pass's): the first.

@@ -142,6 +142,9 @@ struct LocateResult {
   cv::Rect searched;                     // the rectified left image area the features came from
   std::vector<std::string> rejected;     // why each rejected candidate was rejected, in order
   std::vector<Reason> rejected_reasons;  // the same, as reasons
+  // The same candidates' face outlines where they were proposed, before any alignment (raw left
+  // image pixels, WorkpieceModel::face_corners order): where the pipeline looked.
+  std::vector<std::vector<cv::Point2f>> rejected_outlines;
 };
 
 // The search region for the pair after one where `instance` was found (raw left pixels): its

@@ -3,6 +3,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 #include <opencv2/calib3d.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -16,6 +18,7 @@
 #include "generated_hand_eye.hpp"
 #include "locate/locate_option_table.hpp"
 #include "locate/locator.hpp"
+#include "locate/outline_quads.hpp"
 #include "scene_pool.hpp"
 #include "seed_sets.hpp"
 #include "sim/calibration_error.hpp"
@@ -26,6 +29,8 @@
 #include "sim/scene_generator.hpp"
 #include "sim/workpiece_photo.hpp"
 #include "sim/workpiece_reference.hpp"
+#include "stereo/rectifier.hpp"
+#include "stereo/triangulate.hpp"
 
 namespace {
 
@@ -67,6 +72,91 @@ sg::sim::SimScene moved_scene(sg::sim::SimScene scene, uint64_t seed, double shi
                   cv::Affine3d(cv::Vec3d(0, 0, turn), cv::Vec3d(0, 0, 0));
   }
   return scene;
+}
+
+// The scene's parts' face outlines in the raw left image, through the true rig.
+std::vector<std::vector<cv::Point2f>> true_outlines(const sg::locate::WorkpieceModel& model,
+                                                    const sg::sim::SimScene& scene,
+                                                    const sg::calib::StereoCalibration& rig) {
+  std::vector<std::vector<cv::Point2f>> out;
+  const std::vector<cv::Point3f> corners = model.face_corners();
+  for (const auto& o : scene.objects) {
+    if (!o.workpiece) continue;
+    std::vector<cv::Point2f> px;
+    cv::Vec3d rvec;
+    cv::Rodrigues(o.T_cam_obj.rotation(), rvec);
+    cv::projectPoints(corners, rvec, o.T_cam_obj.translation(), rig.K1, rig.D1, px);
+    out.push_back(px);
+  }
+  return out;
+}
+
+// Where a candidate was proposed against the nearest part's true outline: its corners' largest
+// distance, as a fraction of the part's size in the image, for the corners in the model's order
+// (`direct`) and for the best of the three other cyclic orders (`turned`: the face proposed
+// turned by 90-270 deg).
+struct OutlineOff {
+  double direct = 1e9, turned = 1e9;
+  double best() const { return std::min(direct, turned); }
+};
+OutlineOff outline_off(const std::vector<cv::Point2f>& proposed,
+                       const std::vector<std::vector<cv::Point2f>>& truths) {
+  OutlineOff off;
+  if (proposed.size() != 4) return off;
+  for (const auto& t : truths) {
+    const double size = std::sqrt(std::max(1.0, std::abs(cv::contourArea(t))));
+    for (size_t shift = 0; shift < 4; ++shift) {
+      double d = 0;
+      for (size_t i = 0; i < 4; ++i)
+        d = std::max(d, static_cast<double>(cv::norm(proposed[(i + shift) % 4] - t[i])));
+      double& slot = shift == 0 ? off.direct : off.turned;
+      slot = std::min(slot, d / size);
+    }
+  }
+  return off;
+}
+std::string outline_vs_truth(const std::vector<cv::Point2f>& proposed,
+                             const std::vector<std::vector<cv::Point2f>>& truths) {
+  if (proposed.size() != 4 || truths.empty()) return "no outline";
+  const OutlineOff off = outline_off(proposed, truths);
+  char buf[80];
+  std::snprintf(buf, sizeof buf, "%.2f x size off the part, turned %.2f", off.direct, off.turned);
+  return buf;
+}
+
+// The outline stage on a missed scene: the raw quadrilaterals' nearest to the part (any corner
+// order), and the rank of the first ranked candidate near it when every candidate is kept.
+std::string outline_diagnosis(const sg::locate::Locator& loc,
+                              const sg::calib::StereoCalibration& rig, const cv::Mat& left_raw,
+                              const std::vector<std::vector<cv::Point2f>>& truths) {
+  const sg::stereo::Rectifier rect(rig);
+  const sg::stereo::RectifiedRig cam(rig);
+  const cv::Mat left = rect.rectify_grey(sg::stereo::Rectifier::Camera::left, left_raw);
+  std::vector<std::vector<cv::Point2f>> truths_rect;
+  for (const auto& t : truths) truths_rect.push_back(rect.rectify_left_points(t));
+  const sg::locate::LocateOptions& lo = loc.options();
+  sg::locate::OutlineOptions oo = lo.outline;
+  cv::Mat smooth;
+  cv::GaussianBlur(left, smooth, {0, 0}, oo.blur_sigma);
+  const cv::Matx33d K(cam.focal(), 0, cam.cx(), 0, cam.focal(), cam.cy(), 0, 0, 1);
+  const std::vector<sg::locate::Quad> quads = sg::locate::outline_quads(
+      smooth, K, loc.model().face_width, loc.model().face_height, lo.recognise.min_side_px, oo);
+  double best = 1e9;
+  for (const auto& q : quads) best = std::min(best, outline_off(q, truths_rect).best());
+  oo.max_candidates = 1000;
+  const double max_face = sg::locate::largest_face_px(loc.model(), cam.focal(), lo.z_min);
+  const std::vector<sg::locate::Detection> dets =
+      sg::locate::outline_candidates(loc.model(), left, cv::Rect(0, 0, left.cols, left.rows), cam,
+                                     lo.z_min, lo.z_max, lo.recognise.min_side_px, max_face, oo);
+  int rank = -1;
+  for (size_t i = 0; i < dets.size() && rank < 0; ++i)
+    if (outline_off(dets[i].outline, truths_rect).direct < 0.35) rank = static_cast<int>(i) + 1;
+  char buf[160];
+  std::snprintf(buf, sizeof buf,
+                "%zu raw quads, the nearest %.2f x size off; %zu candidates, the first near the "
+                "part ranked %d (kept: %d)",
+                quads.size(), best, dets.size(), rank, lo.outline.max_candidates);
+  return buf;
 }
 
 double median(std::vector<double> v) {
@@ -237,6 +327,14 @@ int main(int argc, char** argv) {
                  "--track: and turns up to this about its face's normal");
   app.add_flag("--json", json, "JSON output");
   app.add_flag("--verbose", verbose, "one line per scene on stderr");
+  bool diagnose_outlines = false;
+  app.add_flag("--diagnose-outlines", diagnose_outlines,
+               "--verbose, a scene where the part was missed: how near the truth the outline "
+               "stage's raw quadrilaterals and its ranked candidates (all of them) come");
+  std::string dump_dir;
+  app.add_option("--dump", dump_dir,
+                 "write each scene's raw pair (SEED_left.png, SEED_right.png) and, with photo "
+                 "models, the face's photo (SEED_face.png) into this existing directory");
   CLI11_PARSE(app, argc, argv);
   if (pool_name != "classic" && pool_name != "varied") {
     std::fprintf(stderr, "--pool: '%s' is neither classic nor varied\n", pool_name.c_str());
@@ -324,6 +422,11 @@ int main(int argc, char** argv) {
         if (photo_model) {
           if (!photos.count(scene.seed))
             photos[scene.seed] = sg::sim::photo_reference_view(tex, part, scene, scene.seed);
+          if (!dump_dir.empty()) {
+            const sg::locate::ReferenceView& v = photos.at(scene.seed);
+            cv::imwrite(dump_dir + "/" + std::to_string(scene.seed) + "_face.png",
+                        v.crop.empty() ? v.image : v.image(v.crop));
+          }
           model = sg::locate::build_model({photos.at(scene.seed)}, spec);
         } else {
           model = sg::sim::build_sim_model(tex, part, spec, px_per_m);
@@ -366,6 +469,14 @@ int main(int argc, char** argv) {
       continue;
     }
     const sg::sim::RenderedPair pair = renderer.render(scene, 0, supersample);
+    if (!dump_dir.empty()) {
+      const std::string base = dump_dir + "/" + std::to_string(s);
+      if (!cv::imwrite(base + "_left.png", pair.left) ||
+          !cv::imwrite(base + "_right.png", pair.right)) {
+        std::fprintf(stderr, "--dump: cannot write %s_left.png\n", base.c_str());
+        return 1;
+      }
+    }
     for (size_t k = 0; k < ms.size(); ++k) {
       sg::locate::Locator* loc = nullptr;
       try {
@@ -459,6 +570,18 @@ int main(int argc, char** argv) {
                      static_cast<unsigned long long>(s), ms[k].name.c_str(), ps.group.c_str(),
                      ps.part.texture.c_str(), ps.part.size[0] * 1e3, ps.part.size[1] * 1e3,
                      ps.distance, sc.workpieces, sc.detected, sc.false_detections);
+        // How the (first) part is seen: its face's tilt from the line of sight and its size in
+        // the image (square root of the outline's area).
+        for (const auto& o : scene.objects) {
+          if (!o.workpiece) continue;
+          const cv::Vec3d n = o.T_cam_obj.rotation() * cv::Vec3d(0, 0, 1);
+          const cv::Vec3d c = o.T_cam_obj * cv::Vec3d(0, 0, ps.part.size[2] / 2);
+          const double tilt = std::acos(std::abs(n.dot(c)) / cv::norm(c)) * 180 / CV_PI;
+          const auto outl = true_outlines(loc->model(), scene, truth);
+          std::fprintf(stderr, " view %.0f deg %.0f px", tilt,
+                       std::sqrt(std::abs(cv::contourArea(outl[0]))));
+          break;
+        }
         for (const auto& e : sc.errors) {
           const sg::sim::PoseError eb = base_error(e, r, scene);
           std::fprintf(stderr, "  [%.2f mm %.3f deg, base %.2f mm %.3f deg]", e.position_m * 1e3,
@@ -472,7 +595,17 @@ int main(int argc, char** argv) {
                        in.lr_disagreement_px, in.pose_source.c_str());
         std::fprintf(stderr, "  feat %d match %d total %.1f ms\n", r.features, r.matches,
                      r.timings_ms.total);
-        for (const auto& why : r.rejected) std::fprintf(stderr, "    rejected %s\n", why.c_str());
+        const auto truths = true_outlines(loc->model(), scene, truth);
+        if (!r.found && diagnose_outlines)
+          std::fprintf(stderr, "    outlines: %s\n",
+                       outline_diagnosis(*loc, rig, pair.left, truths).c_str());
+        for (size_t j = 0; j < r.rejected.size(); ++j) {
+          std::fprintf(stderr, "    rejected %s", r.rejected[j].c_str());
+          if (j < r.rejected_outlines.size())
+            std::fprintf(stderr, " [proposed %s]",
+                         outline_vs_truth(r.rejected_outlines[j], truths).c_str());
+          std::fprintf(stderr, "\n");
+        }
       }
     }
   }
