@@ -277,6 +277,11 @@ TEST(LocateScenes, TrackFollowsThePartFromItsLastPose) {
       EXPECT_FALSE(r.found);
       ASSERT_FALSE(r.rejected.empty());
       EXPECT_NE(r.rejected[0].find("(last pose)"), std::string::npos) << r.rejected[0];
+      // It was proposed where the last pose put the face.
+      ASSERT_EQ(r.rejected_outlines.size(), r.rejected.size());
+      ASSERT_EQ(r.rejected_outlines[0].size(), last.outline_px.size());
+      for (size_t i = 0; i < last.outline_px.size(); ++i)
+        EXPECT_LT(cv::norm(r.rejected_outlines[0][i] - last.outline_px[i]), 1.0) << "corner " << i;
     }
   }
   EXPECT_GE(tracked, 2);

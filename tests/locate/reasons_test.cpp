@@ -53,6 +53,7 @@ void expect_only(const sg::locate::LocateResult& r, Reason why) {
   EXPECT_EQ(r.reason, why) << "got " << to_string(r.reason);
   ASSERT_FALSE(r.rejected_reasons.empty());
   EXPECT_EQ(r.rejected_reasons.size(), r.rejected.size());
+  EXPECT_EQ(r.rejected_outlines.size(), r.rejected.size());
   bool seen = false;
   for (size_t i = 0; i < r.rejected.size(); ++i)
     if (r.rejected_reasons[i] == why) {
