@@ -589,13 +589,14 @@ int main(int argc, char** argv) {
                        eb.rotation_rad * 180 / CV_PI);
         }
         if (!r.found) std::fprintf(stderr, "  reason %s", why_not.c_str());
+        const auto truths = true_outlines(loc->model(), scene, truth);
         for (const auto& in : r.instances)
-          std::fprintf(stderr, "  sigma %.2f mm %.3f deg lr %.2f px %s",
+          std::fprintf(stderr, "  sigma %.2f mm %.3f deg lr %.2f px %s outline %.3f x size off",
                        cv::norm(in.sigma_position) * 1e3, cv::norm(in.sigma_rotation) * 180 / CV_PI,
-                       in.lr_disagreement_px, in.pose_source.c_str());
+                       in.lr_disagreement_px, in.pose_source.c_str(),
+                       outline_off(in.outline_px, truths).direct);
         std::fprintf(stderr, "  feat %d match %d total %.1f ms\n", r.features, r.matches,
                      r.timings_ms.total);
-        const auto truths = true_outlines(loc->model(), scene, truth);
         if (!r.found && diagnose_outlines)
           std::fprintf(stderr, "    outlines: %s\n",
                        outline_diagnosis(*loc, rig, pair.left, truths).c_str());
