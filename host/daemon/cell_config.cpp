@@ -123,6 +123,8 @@ CellConfig load_cell_config(const std::filesystem::path& file) {
   read_number(dn, "daemon", "track", track, where);
   check_range(track, 0, 1, "daemon.track", where);
   d.track = track != 0;
+  read_number(dn, "daemon", "redetect_every", d.redetect_every, where);
+  check_range(d.redetect_every, 0, 1000000, "daemon.redetect_every", where);
   d.log = resolve(dir, d.log);
   check_range(d.queue_depth, 1, 64, "daemon.queue_depth", where);
   check_range(d.camera_timeout_s, 0.05, 600.0, "daemon.camera_timeout_s", where);

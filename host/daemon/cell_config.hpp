@@ -77,7 +77,10 @@ struct DaemonSettings {
   double camera_timeout_s = 2.0;  // no frame this long: the camera has stopped; reopen it
   double status_period_s = 1.0;   // status line on stdout
   std::string log;                // structured log file; empty = stderr
-  bool track = true;              // the next pair from the last part found (Locator::track)
+  bool track = true;              // the next pair from the last parts found (Locator::track)
+  // While tracking, every this many pairs the whole image instead (a part that came into view
+  // is found; costs one whole-image locate); 0: only after a miss.
+  int redetect_every = 30;
 };
 
 struct CellConfig {

@@ -570,8 +570,10 @@ RunReport CellDaemon::run(const std::atomic<bool>& stop) {
   }
   cap.start();
   m.link.get();
-  // The instance the next pair is tracked from (Locator::track); none: the whole image.
-  std::optional<locate::Instance> last;
+  // The instances the next pair is tracked from (Locator::track); none: the whole image, as
+  // every daemon.redetect_every-th tracked pair (a part come into view).
+  std::vector<locate::Instance> last;
+  int tracked_pairs = 0;
   while (!stop) {
     if (cap.fatal()) {
       m.report.fatal = cap.fatal_error();
@@ -597,8 +599,15 @@ RunReport CellDaemon::run(const std::atomic<bool>& stop) {
     locate::LocateResult r;
     const auto tl = Clock::now();
     try {
-      r = last ? m.deps.locator->track(f->left, f->right, *last)
-               : m.deps.locator->locate(f->left, f->right);
+      const int every = m.cfg.daemon.redetect_every;
+      const bool redetect = every > 0 && tracked_pairs >= every;
+      if (last.empty() || redetect) {
+        tracked_pairs = 0;
+        r = m.deps.locator->locate(f->left, f->right);
+      } else {
+        ++tracked_pairs;
+        r = m.deps.locator->track(f->left, f->right, last);
+      }
     } catch (const std::exception& e) {
       m.log.error("locate_error", {{"frame", f->index}, {"error", e.what()}});
       continue;
@@ -611,11 +620,11 @@ RunReport CellDaemon::run(const std::atomic<bool>& stop) {
                         std::pair{"pose", st.pose}, std::pair{"align", st.align}})
       m.metrics.add(std::string("locate.") + k, v);
     ++m.report.frames_processed;
-    // Tracking: the next pair starts from this one's best instance, its face aligned where
-    // this pose puts it, then the features around it only (a lost part brings back the whole
+    // Tracking: the next pair starts from this one's instances, each face aligned where its
+    // pose puts it, then the features around them only (nothing found brings back the whole
     // image on the pair after).
-    last.reset();
-    if (m.cfg.daemon.track && r.found) last = r.instances.front();
+    last.clear();
+    if (m.cfg.daemon.track && r.found) last = r.instances;
     m.on_result(*f, r);
   }
   {

@@ -75,9 +75,10 @@ struct Locator::Impl {
   cv::Mat upsampled_storage;             // ... this (features::reuse), kept between calls
   cv::Ptr<cv::DescriptorMatcher> index;  // LocateOptions::lsh_index, multi_index_min_rows
 
-  // locate() and track(): `last`, when given, is tried first (LocateOptions::track_last_pose).
+  // locate() and track(): the instances of `last` (none: locate) are tried first, each from its
+  // pose (LocateOptions::track_last_pose).
   LocateResult run(const cv::Mat& left, const cv::Mat& right, const cv::Rect& region,
-                   const Instance* last);
+                   const std::vector<Instance>& last);
 
   Impl(WorkpieceModel m, const calib::StereoCalibration& c, const cv::Affine3d& T, LocateOptions o)
       : model(std::move(m)),
@@ -153,17 +154,31 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right) {
 }
 
 LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv::Rect& region) {
-  return impl_->run(left, right, region, nullptr);
+  return impl_->run(left, right, region, {});
 }
 
 LocateResult Locator::track(const cv::Mat& left, const cv::Mat& right, const Instance& last) {
-  const cv::Rect region =
-      last.outline_px.empty() ? cv::Rect() : tracking_region(last, impl_->calib.image_size);
-  return impl_->run(left, right, region, impl_->opt.track_last_pose ? &last : nullptr);
+  return track(left, right, std::vector<Instance>{last});
+}
+
+LocateResult Locator::track(const cv::Mat& left, const cv::Mat& right,
+                            const std::vector<Instance>& last) {
+  // The area around all of them: an instance without an outline makes it the whole image.
+  cv::Rect region;
+  for (const Instance& in : last) {
+    if (in.outline_px.empty()) {
+      region = cv::Rect();
+      break;
+    }
+    const cv::Rect r = tracking_region(in, impl_->calib.image_size);
+    region = region.empty() ? r : (region | r);
+  }
+  return impl_->run(left, right, region,
+                    impl_->opt.track_last_pose ? last : std::vector<Instance>{});
 }
 
 LocateResult Locator::Impl::run(const cv::Mat& left, const cv::Mat& right, const cv::Rect& region,
-                                const Instance* last) {
+                                const std::vector<Instance>& last) {
   Impl& s = *this;
   const LocateOptions& o = s.opt;
   if (left.empty() || right.empty() || left.depth() != CV_8U || right.depth() != CV_8U)
@@ -179,22 +194,25 @@ LocateResult Locator::Impl::run(const cv::Mat& left, const cv::Mat& right, const
 
   // The search area in rectified pixels: the rectified region's bounding box.
   const cv::Rect full(0, 0, s.calib.image_size.width, s.calib.image_size.height);
-  cv::Rect area = full;
-  if (!region.empty()) {
+  // A raw left region's rectified bounding box (the whole image when it is empty or too small
+  // for the detector).
+  auto rectified_area = [&](const cv::Rect& raw) {
+    if (raw.empty()) return full;
     std::vector<cv::Point2f> edge;
     for (int i = 0; i <= 4; ++i) {
       const float a = static_cast<float>(i) / 4.f;
-      const float x0 = static_cast<float>(region.x), y0 = static_cast<float>(region.y);
-      const float x1 = static_cast<float>(region.br().x), y1 = static_cast<float>(region.br().y);
+      const float x0 = static_cast<float>(raw.x), y0 = static_cast<float>(raw.y);
+      const float x1 = static_cast<float>(raw.br().x), y1 = static_cast<float>(raw.br().y);
       edge.insert(edge.end(), {{x0 + a * (x1 - x0), y0},
                                {x0 + a * (x1 - x0), y1},
                                {x0, y0 + a * (y1 - y0)},
                                {x1, y0 + a * (y1 - y0)}});
     }
-    area = cv::boundingRect(s.rectifier.rectify_left_points(edge)) & full;
+    const cv::Rect r = cv::boundingRect(s.rectifier.rectify_left_points(edge)) & full;
     const int min_side = static_cast<int>(std::ceil(40.0 / o.upsample));
-    if (area.width < min_side || area.height < min_side) area = full;
-  }
+    return r.width < min_side || r.height < min_side ? full : r;
+  };
+  const cv::Rect area = rectified_area(region);
   // Rectified rows are the same in both images: only the area's rows (+ the ECC and region
   // matching margins) are rectified, in both; in the left image the area's columns, in the
   // right ones the same shifted by the disparity range.
@@ -315,9 +333,9 @@ LocateResult Locator::Impl::run(const cv::Mat& left, const cv::Mat& right, const
 
     verify(dets, f, k, pass_name(k), "keypoints");
   };
-  // Tracking: the face aligned where the previous pair's pose puts it, verified as any
-  // candidate; no features are extracted when it holds.
-  if (last) {
+  // Tracking: each face aligned where the previous pair's pose puts it, verified as any
+  // candidate; no features are extracted when all of them hold.
+  for (const Instance& previous : last) {
     // A candidate of the face at H, without keypoints, verified as any other.
     auto verify_at = [&](const cv::Matx33d& H, const char* pass) {
       Detection det;
@@ -327,19 +345,27 @@ LocateResult Locator::Impl::run(const cv::Mat& left, const cv::Mat& right, const
       det.guide_from_left_face = true;
       if (!det.region.empty()) verify({det}, features::Features{}, 1.0, pass, "last_pose");
     };
-    const cv::Affine3d T_rect_obj = cv::Affine3d(s.cam.R1(), cv::Vec3d(0, 0, 0)) * last->T_cam_obj;
+    const cv::Affine3d T_rect_obj =
+        cv::Affine3d(s.cam.R1(), cv::Vec3d(0, 0, 0)) * previous.T_cam_obj;
     const cv::Matx33d H_last = left_homography_from_pose(s.model, T_rect_obj, s.cam);
+    const size_t before = res.instances.size();
     verify_at(H_last, "last pose");
     // Moved beyond the alignment's reach: the face searched for over the area, then aligned.
-    if (res.instances.empty() && o.track_search) {
+    if (res.instances.size() == before && o.track_search) {
       t0 = Clock::now();
-      const std::optional<cv::Matx33d> H =
-          search_face_translation(s.model, left_rect, H_last, area, o.track_search_min_score);
+      const std::optional<cv::Matx33d> H = search_face_translation(
+          s.model, left_rect, H_last,
+          previous.outline_px.empty()
+              ? area
+              : rectified_area(tracking_region(previous, full.size())) & area,
+          o.track_search_min_score);
       tm.homography += ms_since(t0);
       if (H) verify_at(*H, "last pose, searched");
     }
   }
-  if (res.instances.empty()) run_pass(o.upsample);
+  // One of the tracked parts not found from its last pose: the features (the instances found
+  // already are not added twice).
+  if (res.instances.size() < std::max<size_t>(1, last.size())) run_pass(o.upsample);
   // Coarse to fine: a small or far face shows SURF too few of its fine features at the first
   // pass's resampling; when that pass found nothing, the image is searched again finer.
   if (res.instances.empty() && o.retry_upsample > o.upsample) run_pass(o.retry_upsample);

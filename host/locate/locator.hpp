@@ -175,6 +175,10 @@ class Locator {
   // or moved farther, or is gone), the features of tracking_region(last) as locate(left, right,
   // region) does. Without LocateOptions::track_last_pose, only the latter.
   LocateResult track(const cv::Mat& left, const cv::Mat& right, const Instance& last);
+  // Several parts tracked at once (the previous pair's instances): each from its last pose, its
+  // face searched for over its own tracking region when that fails; the features of the regions
+  // around all of them when any of them was not found so (the ones found are not given twice).
+  LocateResult track(const cv::Mat& left, const cv::Mat& right, const std::vector<Instance>& last);
 
   const WorkpieceModel& model() const;
   const LocateOptions& options() const;

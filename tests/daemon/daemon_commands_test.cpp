@@ -43,10 +43,11 @@ struct Running {
   RunReport report;
   std::thread thread;
 
-  Running(uint64_t seed, bool autostart, int cycles)
+  Running(uint64_t seed, bool autostart, int cycles, int redetect_every = 30)
       : cell(seed),
         emu(sg::test::bin_path("armfw-emu").string()),
         log(temp_file("log.jsonl").string()) {
+    cfg.daemon.redetect_every = redetect_every;
     cfg.cell.autostart = autostart;
     cfg.cell.cycles = cycles;
     cfg.daemon.status_period_s = 0.2;
@@ -88,6 +89,21 @@ std::string arm_state(const RecordingObserver& o) {
 }
 
 }  // namespace
+
+// While tracking, every daemon.redetect_every-th pair is the whole image again (a part that came
+// into view would be found): with 3, the poses of a still part alternate between the whole
+// image's (keypoints or outline) and the last pose's.
+TEST(DaemonCommands, TrackingSearchesTheWholeImageEveryRedetectPairs) {
+  Running r(5, /*autostart=*/false, /*cycles=*/1, /*redetect_every=*/3);
+  RecordingObserver& o = *r.obs;
+  ASSERT_TRUE(o.wait([](const auto& x) { return x.poses().size() >= 12; }, 60s))
+      << "no poses while stopped";
+  int from_last_pose = 0, whole = 0;
+  for (const auto& q : o.poses()) (q["found_by"] == "last_pose" ? from_last_pose : whole) += 1;
+  EXPECT_GE(from_last_pose, 6);
+  EXPECT_GE(whole, 3);  // the first and at least two after 3 tracked pairs each
+  EXPECT_LE(whole, 6);
+}
 
 TEST(DaemonCommands, StoppedCellLocatesButNeverGraspsUntilStartAndEstopNeedsReset) {
   Running r(5, /*autostart=*/false, /*cycles=*/1);

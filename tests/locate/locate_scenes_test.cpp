@@ -286,3 +286,54 @@ TEST(LocateScenes, TrackFollowsThePartFromItsLastPose) {
   }
   EXPECT_GE(tracked, 2);
 }
+
+// Two look-alike parts tracked together (Locator::track with both of the last pair's instances):
+// each is found again from its own last pose, without features, both when they stayed and when
+// both moved a little; with one of them taken away, the other is still found and nothing is
+// reported where the removed one was.
+TEST(LocateScenes, TrackFollowsTwoPartsAtOnce) {
+  const Fixture& fx = fixture();
+  const auto rig = sg::sim::default_rig();
+  const sg::sim::StereoRenderer renderer(rig, fx.tex);
+  sg::locate::Locator loc(fx.model, rig);
+  sg::sim::SceneOptions so;
+  so.min_distance = 0.45;
+  so.max_distance = 0.75;
+  so.workpieces.push_back(so.workpieces.front());  // the same part twice
+  int pairs = 0;
+  for (const uint64_t seed : {7002u, 7005u, 7009u, 7013u}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    sg::sim::SimScene scene;
+    try {
+      scene = sg::sim::generate_scene(rig, *fx.tex, so, seed);
+    } catch (const std::runtime_error&) {
+      continue;  // no place for two
+    }
+    const auto first = renderer.render(scene, 0, 2);
+    const auto whole = loc.locate(first.left, first.right);
+    if (sg::sim::score_scene(whole, scene).detected < 2) continue;  // not this test's
+    ++pairs;
+    for (const double step : {0.0, 0.004}) {
+      const sg::sim::SimScene now = moved(scene, cv::Vec3d(step, -step, 0), step > 0 ? 2.0 : 0.0);
+      const auto pair = renderer.render(now, 1, 2);
+      const auto r = loc.track(pair.left, pair.right, whole.instances);
+      const auto e = sg::sim::score_scene(r, now);
+      EXPECT_EQ(e.detected, 2) << "step " << step;
+      EXPECT_EQ(e.false_detections, 0);
+      EXPECT_EQ(r.features, 0);  // both from their last poses
+      for (const auto& in : r.instances) EXPECT_EQ(in.found_by, "last_pose");
+      for (const auto& err : e.errors) EXPECT_LT(err.position_m, 0.003);
+    }
+    // One taken away: the other is found, and nothing where the first one was.
+    sg::sim::SimScene one = scene;
+    const auto gone = std::find_if(one.objects.begin(), one.objects.end(),
+                                   [](const sg::sim::SimObject& o) { return o.workpiece; });
+    one.objects.erase(gone);
+    const auto pair = renderer.render(one, 1, 2);
+    const auto r = loc.track(pair.left, pair.right, whole.instances);
+    const auto e = sg::sim::score_scene(r, one);
+    EXPECT_EQ(e.detected, 1);
+    EXPECT_EQ(e.false_detections, 0);
+  }
+  EXPECT_GE(pairs, 3);
+}

@@ -530,13 +530,13 @@ int main(int argc, char** argv) {
         if (is_empty) break;  // an empty scene counts once, in "all"
       }
       if (track && !is_empty && r.found && sc.false_detections == 0 && sc.detected > 0) {
-        // The next pair: the part moved; tracked from the first instance.
+        // The next pair: the part moved; tracked from all instances found, as the daemon does.
         const sg::sim::SimScene next = moved_scene(scene, s, track_shift_mm * 1e-3, track_turn_deg);
         const sg::sim::RenderedPair p1 = renderer.render(next, 1, supersample);
         TrackTally& tt = tracks[k];
         ++tt.attempts;
         try {
-          const sg::locate::LocateResult rt = loc->track(p1.left, p1.right, r.instances[0]);
+          const sg::locate::LocateResult rt = loc->track(p1.left, p1.right, r.instances);
           const sg::sim::SceneScore st = sg::sim::score_scene(rt, next);
           tt.ms += rt.timings_ms.total;
           tt.false_poses += st.false_detections;
