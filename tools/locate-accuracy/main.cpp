@@ -50,10 +50,12 @@ struct Tally {
   std::vector<double> pos_ratio, rot_ratio;  // |error| / |sigma| of each detection
 };
 
-// --track: the pair after each detection, with the part moved, located by Locator::track from
-// the detection's first instance.
+// --track: the pair after each detection, with the parts moved, located by Locator::track from
+// all the detection's instances.
 struct TrackTally {
   int attempts = 0, tracked = 0, from_last_pose = 0, false_poses = 0;
+  int parts = 0, parts_tracked = 0;  // the parts found in the first pair; of them in the next
+  int errors = 0;                    // poses in the RMS (every part tracked)
   double pos_sq = 0, rot_sq = 0, pos_max = 0, rot_max = 0, ms = 0, ms_last_pose = 0;
 };
 
@@ -540,6 +542,8 @@ int main(int argc, char** argv) {
           const sg::sim::SceneScore st = sg::sim::score_scene(rt, next);
           tt.ms += rt.timings_ms.total;
           tt.false_poses += st.false_detections;
+          tt.parts += sc.detected;
+          tt.parts_tracked += std::min(st.detected, sc.detected);
           if (rt.found && st.detected > 0) {
             ++tt.tracked;
             const bool lp = rt.instances[0].found_by == "last_pose";
@@ -547,11 +551,13 @@ int main(int argc, char** argv) {
               ++tt.from_last_pose;
               tt.ms_last_pose += rt.timings_ms.total;
             }
-            const sg::sim::PoseError& e = st.errors[0];
-            tt.pos_sq += e.position_m * e.position_m;
-            tt.rot_sq += e.rotation_rad * e.rotation_rad;
-            tt.pos_max = std::max(tt.pos_max, e.position_m);
-            tt.rot_max = std::max(tt.rot_max, e.rotation_rad);
+            for (const sg::sim::PoseError& e : st.errors) {
+              ++tt.errors;
+              tt.pos_sq += e.position_m * e.position_m;
+              tt.rot_sq += e.rotation_rad * e.rotation_rad;
+              tt.pos_max = std::max(tt.pos_max, e.position_m);
+              tt.rot_max = std::max(tt.rot_max, e.rotation_rad);
+            }
           }
           if (verbose)
             std::fprintf(
@@ -685,10 +691,10 @@ int main(int argc, char** argv) {
           "\ntracking (--track): the pair after each detection, the part moved up to %g mm "
           "and turned up to %g deg\n%-12s %9s %9s %11s %12s %11s %11s %8s %9s %14s\n",
           track_shift_mm, track_turn_deg, "method", "tracked", "rate", "pos RMS mm", "rot RMS deg",
-          "pos max mm", "rot max deg", "false", "ms/pair", "last_pose (ms)");
+          "pos max mm", "rot max deg", "false", "ms/pair", "last_pose (ms)  parts");
     for (size_t k = 0; k < ms.size(); ++k) {
       const TrackTally& t = tracks[k];
-      const double n = std::max(1, t.tracked);
+      const double n = std::max(1, t.errors);
       const double pos = std::sqrt(t.pos_sq / n) * 1e3, rot = std::sqrt(t.rot_sq / n) * 180 / CV_PI;
       const double per = t.ms / std::max(1, t.attempts);
       const double per_lp = t.ms_last_pose / std::max(1, t.from_last_pose);
@@ -702,6 +708,8 @@ int main(int argc, char** argv) {
                        {"attempts", t.attempts},
                        {"tracked", t.tracked},
                        {"from_last_pose", t.from_last_pose},
+                       {"parts", t.parts},
+                       {"parts_tracked", t.parts_tracked},
                        {"false_poses", t.false_poses},
                        {"position_rms_m", pos / 1e3},
                        {"position_max_m", t.pos_max},
@@ -710,10 +718,12 @@ int main(int argc, char** argv) {
                        {"mean_locate_ms", per},
                        {"mean_last_pose_ms", per_lp}});
       } else {
-        std::printf("%-12s %4d/%-4d %8.1f%% %11.3f %12.3f %11.3f %11.3f %8d %9.1f %5d (%.1f)\n",
-                    ms[k].name.c_str(), t.tracked, t.attempts,
-                    t.attempts ? 100.0 * t.tracked / t.attempts : 0.0, pos, rot, t.pos_max * 1e3,
-                    t.rot_max * 180 / CV_PI, t.false_poses, per, t.from_last_pose, per_lp);
+        std::printf(
+            "%-12s %4d/%-4d %8.1f%% %11.3f %12.3f %11.3f %11.3f %8d %9.1f %5d (%.1f)  %d/%d\n",
+            ms[k].name.c_str(), t.tracked, t.attempts,
+            t.attempts ? 100.0 * t.tracked / t.attempts : 0.0, pos, rot, t.pos_max * 1e3,
+            t.rot_max * 180 / CV_PI, t.false_poses, per, t.from_last_pose, per_lp, t.parts_tracked,
+            t.parts);
       }
     }
   }
