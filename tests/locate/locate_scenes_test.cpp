@@ -33,6 +33,21 @@ const Fixture& fixture() {
   return f;
 }
 
+// What the scene tests share: the default rig, its renderer and a locator of the fixture's
+// model, and scenes with the part at 0.45 m to max_distance.
+struct SceneBench {
+  const Fixture& fx = fixture();
+  const sg::calib::StereoCalibration rig = sg::sim::default_rig();
+  const sg::sim::StereoRenderer renderer{rig, fx.tex};
+  sg::locate::Locator loc{fx.model, rig};
+  sg::sim::SceneOptions options(double max_distance) const {
+    sg::sim::SceneOptions so;
+    so.min_distance = 0.45;
+    so.max_distance = max_distance;
+    return so;
+  }
+};
+
 // A degenerate homography (a candidate from a few bad matches) can claim a pitch of thousands of
 // pixels per millimetre: alignment refuses it instead of resizing the face to that (a report
 // scene once asked for a 26 GB template).
@@ -154,21 +169,16 @@ TEST(LocateScenes, GroundTruthOnGeneratedScenes) {
 // Tracking: a search region around the part (raw left pixels) finds it as the whole image does,
 // with features from that region only; a region away from it finds nothing.
 TEST(LocateScenes, SearchRegionTracksThePart) {
-  const Fixture& fx = fixture();
-  const auto rig = sg::sim::default_rig();
-  const sg::sim::StereoRenderer renderer(rig, fx.tex);
-  sg::locate::Locator loc(fx.model, rig);
-  sg::sim::SceneOptions so;
-  so.min_distance = 0.45;
-  so.max_distance = 0.6;
+  SceneBench bench;
+  sg::sim::SceneOptions so = bench.options(0.6);
   so.min_clutter = so.max_clutter = 0;
-  const sg::sim::SimScene scene = sg::sim::generate_scene(rig, *fx.tex, so, 7001);
-  const auto pair = renderer.render(scene, 0, 2);
-  const auto whole = loc.locate(pair.left, pair.right);
+  const sg::sim::SimScene scene = sg::sim::generate_scene(bench.rig, *bench.fx.tex, so, 7001);
+  const auto pair = bench.renderer.render(scene, 0, 2);
+  const auto whole = bench.loc.locate(pair.left, pair.right);
   ASSERT_TRUE(whole.found);
   const cv::Rect b = cv::boundingRect(whole.instances[0].outline_px);
   const cv::Rect around(b.x - 40, b.y - 40, b.width + 80, b.height + 80);
-  const auto tracked = loc.locate(pair.left, pair.right, around);
+  const auto tracked = bench.loc.locate(pair.left, pair.right, around);
   ASSERT_TRUE(tracked.found);
   EXPECT_LT(tracked.searched.area(), whole.searched.area() / 4);
   EXPECT_LT(tracked.features, whole.features);
@@ -180,7 +190,8 @@ TEST(LocateScenes, SearchRegionTracksThePart) {
   const cv::Point centre = (b.tl() + b.br()) / 2;
   const int x = centre.x < pair.left.cols / 2 ? pair.left.cols - around.width - 1 : 0;
   const int y = centre.y < pair.left.rows / 2 ? pair.left.rows - around.height - 1 : 0;
-  const auto away = loc.locate(pair.left, pair.right, cv::Rect(x, y, around.width, around.height));
+  const auto away =
+      bench.loc.locate(pair.left, pair.right, cv::Rect(x, y, around.width, around.height));
   EXPECT_FALSE(away.found);
   EXPECT_NE(away.reason, sg::locate::Reason::none);
 }
@@ -204,19 +215,14 @@ sg::sim::SimScene moved(sg::sim::SimScene scene, const cv::Vec3d& shift, double 
 // over the region first; one that also turned (30 mm, 20 deg) by the features around the last
 // pose; one taken away is not found (no pose sticks).
 TEST(LocateScenes, TrackFollowsThePartFromItsLastPose) {
-  const Fixture& fx = fixture();
-  const auto rig = sg::sim::default_rig();
-  const sg::sim::StereoRenderer renderer(rig, fx.tex);
-  sg::locate::Locator loc(fx.model, rig);
-  sg::sim::SceneOptions so;
-  so.min_distance = 0.45;
-  so.max_distance = 0.75;
+  SceneBench bench;
+  const sg::sim::SceneOptions so = bench.options(0.75);
   int tracked = 0;
   for (const uint64_t seed : {7002u, 7005u, 7009u}) {
     SCOPED_TRACE("seed " + std::to_string(seed));
-    const sg::sim::SimScene scene = sg::sim::generate_scene(rig, *fx.tex, so, seed);
-    const auto first = renderer.render(scene, 0, 2);
-    const auto whole = loc.locate(first.left, first.right);
+    const sg::sim::SimScene scene = sg::sim::generate_scene(bench.rig, *bench.fx.tex, so, seed);
+    const auto first = bench.renderer.render(scene, 0, 2);
+    const auto whole = bench.loc.locate(first.left, first.right);
     if (!whole.found) continue;  // what the whole image misses is not this test's
     const sg::locate::Instance& last = whole.instances[0];
     const auto e_whole = sg::sim::score_scene(whole, scene);
@@ -227,8 +233,8 @@ TEST(LocateScenes, TrackFollowsThePartFromItsLastPose) {
     for (const auto& [shift, turn] :
          {std::pair{cv::Vec3d(0, 0, 0), 0.0}, std::pair{cv::Vec3d(0.004, -0.002, 0.003), 3.0}}) {
       const sg::sim::SimScene now = moved(scene, shift, turn);
-      const auto pair = renderer.render(now, 1, 2);
-      const auto r = loc.track(pair.left, pair.right, last);
+      const auto pair = bench.renderer.render(now, 1, 2);
+      const auto r = bench.loc.track(pair.left, pair.right, last);
       ASSERT_TRUE(r.found) << sg::locate::to_string(r.reason);
       EXPECT_EQ(r.instances[0].found_by, "last_pose");
       EXPECT_EQ(r.features, 0);
@@ -242,8 +248,8 @@ TEST(LocateScenes, TrackFollowsThePartFromItsLastPose) {
     // the region by correlation, then aligned; still no features.
     {
       const sg::sim::SimScene now = moved(scene, cv::Vec3d(-0.035, 0.0, 0.005), 3.0);
-      const auto pair = renderer.render(now, 1, 2);
-      const auto r = loc.track(pair.left, pair.right, last);
+      const auto pair = bench.renderer.render(now, 1, 2);
+      const auto r = bench.loc.track(pair.left, pair.right, last);
       ASSERT_TRUE(r.found) << sg::locate::to_string(r.reason);
       EXPECT_EQ(r.instances[0].found_by, "last_pose");
       EXPECT_EQ(r.features, 0);
@@ -257,8 +263,8 @@ TEST(LocateScenes, TrackFollowsThePartFromItsLastPose) {
     // Turned as well (30 mm, 20 deg): the features around the last pose.
     {
       const sg::sim::SimScene now = moved(scene, cv::Vec3d(0.03, 0.01, 0), 20.0);
-      const auto pair = renderer.render(now, 1, 2);
-      const auto r = loc.track(pair.left, pair.right, last);
+      const auto pair = bench.renderer.render(now, 1, 2);
+      const auto r = bench.loc.track(pair.left, pair.right, last);
       ASSERT_TRUE(r.found) << sg::locate::to_string(r.reason);
       EXPECT_GT(r.features, 0);  // the fallback ran
       const auto e = sg::sim::score_scene(r, now);
@@ -272,8 +278,8 @@ TEST(LocateScenes, TrackFollowsThePartFromItsLastPose) {
       gone.objects.erase(std::remove_if(gone.objects.begin(), gone.objects.end(),
                                         [](const sg::sim::SimObject& o) { return o.workpiece; }),
                          gone.objects.end());
-      const auto pair = renderer.render(gone, 1, 2);
-      const auto r = loc.track(pair.left, pair.right, last);
+      const auto pair = bench.renderer.render(gone, 1, 2);
+      const auto r = bench.loc.track(pair.left, pair.right, last);
       EXPECT_FALSE(r.found);
       ASSERT_FALSE(r.rejected.empty());
       EXPECT_NE(r.rejected[0].find("(last pose)"), std::string::npos) << r.rejected[0];
@@ -292,31 +298,26 @@ TEST(LocateScenes, TrackFollowsThePartFromItsLastPose) {
 // both moved a little; with one of them taken away, the other is still found and nothing is
 // reported where the removed one was.
 TEST(LocateScenes, TrackFollowsTwoPartsAtOnce) {
-  const Fixture& fx = fixture();
-  const auto rig = sg::sim::default_rig();
-  const sg::sim::StereoRenderer renderer(rig, fx.tex);
-  sg::locate::Locator loc(fx.model, rig);
-  sg::sim::SceneOptions so;
-  so.min_distance = 0.45;
-  so.max_distance = 0.75;
+  SceneBench bench;
+  sg::sim::SceneOptions so = bench.options(0.75);
   so.workpieces.push_back(so.workpieces.front());  // the same part twice
   int pairs = 0;
   for (const uint64_t seed : {7002u, 7005u, 7009u, 7013u}) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     sg::sim::SimScene scene;
     try {
-      scene = sg::sim::generate_scene(rig, *fx.tex, so, seed);
+      scene = sg::sim::generate_scene(bench.rig, *bench.fx.tex, so, seed);
     } catch (const std::runtime_error&) {
       continue;  // no place for two
     }
-    const auto first = renderer.render(scene, 0, 2);
-    const auto whole = loc.locate(first.left, first.right);
+    const auto first = bench.renderer.render(scene, 0, 2);
+    const auto whole = bench.loc.locate(first.left, first.right);
     if (sg::sim::score_scene(whole, scene).detected < 2) continue;  // not this test's
     ++pairs;
     for (const double step : {0.0, 0.004}) {
       const sg::sim::SimScene now = moved(scene, cv::Vec3d(step, -step, 0), step > 0 ? 2.0 : 0.0);
-      const auto pair = renderer.render(now, 1, 2);
-      const auto r = loc.track(pair.left, pair.right, whole.instances);
+      const auto pair = bench.renderer.render(now, 1, 2);
+      const auto r = bench.loc.track(pair.left, pair.right, whole.instances);
       const auto e = sg::sim::score_scene(r, now);
       EXPECT_EQ(e.detected, 2) << "step " << step;
       EXPECT_EQ(e.false_detections, 0);
@@ -329,8 +330,8 @@ TEST(LocateScenes, TrackFollowsTwoPartsAtOnce) {
     const auto gone = std::find_if(one.objects.begin(), one.objects.end(),
                                    [](const sg::sim::SimObject& o) { return o.workpiece; });
     one.objects.erase(gone);
-    const auto pair = renderer.render(one, 1, 2);
-    const auto r = loc.track(pair.left, pair.right, whole.instances);
+    const auto pair = bench.renderer.render(one, 1, 2);
+    const auto r = bench.loc.track(pair.left, pair.right, whole.instances);
     const auto e = sg::sim::score_scene(r, one);
     EXPECT_EQ(e.detected, 1);
     EXPECT_EQ(e.false_detections, 0);
