@@ -78,9 +78,9 @@ struct DaemonSettings {
   double status_period_s = 1.0;   // status line on stdout
   std::string log;                // structured log file; empty = stderr
   bool track = true;              // the next pair from the last parts found (Locator::track)
-  // While tracking, every this many pairs the whole image instead (a part that came into view
-  // is found; costs one whole-image locate); 0: only after a miss.
-  int redetect_every = 30;
+  // While tracking, every this many pairs the whole image as well (a part that came into view is
+  // found; costs one whole-image locate, about 25 tracked pairs' worth); 0: only after a miss.
+  int redetect_every = 150;
 };
 
 struct CellConfig {

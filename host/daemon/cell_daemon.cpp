@@ -570,8 +570,8 @@ RunReport CellDaemon::run(const std::atomic<bool>& stop) {
   }
   cap.start();
   m.link.get();
-  // The instances the next pair is tracked from (Locator::track); none: the whole image, as
-  // every daemon.redetect_every-th tracked pair (a part come into view).
+  // The instances the next pair is tracked from (Locator::track); none: the whole image. Every
+  // daemon.redetect_every-th tracked pair, the whole image as well (Locator::redetect).
   std::vector<locate::Instance> last;
   int tracked_pairs = 0;
   while (!stop) {
@@ -601,9 +601,11 @@ RunReport CellDaemon::run(const std::atomic<bool>& stop) {
     try {
       const int every = m.cfg.daemon.redetect_every;
       const bool redetect = every > 0 && tracked_pairs >= every;
-      if (last.empty() || redetect) {
-        tracked_pairs = 0;
+      if (last.empty()) {
         r = m.deps.locator->locate(f->left, f->right);
+      } else if (redetect) {
+        tracked_pairs = 0;
+        r = m.deps.locator->redetect(f->left, f->right, last);
       } else {
         ++tracked_pairs;
         r = m.deps.locator->track(f->left, f->right, last);

@@ -177,6 +177,39 @@ LocateResult Locator::track(const cv::Mat& left, const cv::Mat& right,
                     impl_->opt.track_last_pose ? last : std::vector<Instance>{});
 }
 
+LocateResult Locator::redetect(const cv::Mat& left, const cv::Mat& right,
+                               const std::vector<Instance>& last) {
+  LocateResult r = locate(left, right);
+  if (last.empty()) return r;
+  const LocateResult t = track(left, right, last);
+  const double apart = 0.5 * std::min(impl_->model.face_width, impl_->model.face_height);
+  for (const Instance& in : t.instances) {
+    bool seen = false;
+    for (const Instance& w : r.instances)
+      seen = seen || cv::norm(w.T_cam_obj.translation() - in.T_cam_obj.translation()) < apart;
+    if (!seen) r.instances.push_back(in);
+  }
+  StageTimings& a = r.timings_ms;
+  const StageTimings& b = t.timings_ms;
+  for (auto [x, y] :
+       {std::pair{&a.rectify, b.rectify}, std::pair{&a.features, b.features},
+        std::pair{&a.match, b.match}, std::pair{&a.homography, b.homography},
+        std::pair{&a.stereo, b.stereo}, std::pair{&a.centre, b.centre}, std::pair{&a.pose, b.pose},
+        std::pair{&a.align, b.align}, std::pair{&a.total, b.total}})
+    *x += y;
+  r.features += t.features;
+  r.matches += t.matches;
+  r.candidates += t.candidates;
+  r.rejected.insert(r.rejected.end(), t.rejected.begin(), t.rejected.end());
+  r.rejected_reasons.insert(r.rejected_reasons.end(), t.rejected_reasons.begin(),
+                            t.rejected_reasons.end());
+  r.rejected_outlines.insert(r.rejected_outlines.end(), t.rejected_outlines.begin(),
+                             t.rejected_outlines.end());
+  r.found = !r.instances.empty();
+  if (r.found) r.reason = Reason::none;
+  return r;
+}
+
 LocateResult Locator::Impl::run(const cv::Mat& left, const cv::Mat& right, const cv::Rect& region,
                                 const std::vector<Instance>& last) {
   Impl& s = *this;

@@ -43,7 +43,7 @@ struct Running {
   RunReport report;
   std::thread thread;
 
-  Running(uint64_t seed, bool autostart, int cycles, int redetect_every = 30)
+  Running(uint64_t seed, bool autostart, int cycles, int redetect_every = 150)
       : cell(seed),
         emu(sg::test::bin_path("armfw-emu").string()),
         log(temp_file("log.jsonl").string()) {
@@ -90,9 +90,9 @@ std::string arm_state(const RecordingObserver& o) {
 
 }  // namespace
 
-// While tracking, every daemon.redetect_every-th pair is the whole image again (a part that came
-// into view would be found): with 3, the poses of a still part alternate between the whole
-// image's (keypoints or outline) and the last pose's.
+// While tracking, every daemon.redetect_every-th pair is the whole image as well (a part that
+// came into view would be found): with 3, the poses of a still part alternate between the whole
+// image's (keypoints or outline; the tracked one is the same part) and the last pose's.
 TEST(DaemonCommands, TrackingSearchesTheWholeImageEveryRedetectPairs) {
   Running r(5, /*autostart=*/false, /*cycles=*/1, /*redetect_every=*/3);
   RecordingObserver& o = *r.obs;

@@ -338,3 +338,40 @@ TEST(LocateScenes, TrackFollowsTwoPartsAtOnce) {
   }
   EXPECT_GE(pairs, 3);
 }
+
+// Locator::redetect (the daemon's look at the whole image while it tracks): a second part beside
+// the tracked one is added, each part given once; a tracked part that the whole image misses
+// (here a locator whose keypoint and outline passes find nothing) is kept from its last pose.
+TEST(LocateScenes, RedetectAddsNewPartsAndKeepsTrackedOnes) {
+  SceneBench bench;
+  sg::sim::SceneOptions so = bench.options(0.75);
+  so.workpieces.push_back(so.workpieces.front());
+  sg::locate::LocateOptions blind_options;
+  blind_options.recognise.min_matches = 1000000;
+  blind_options.outline.enabled = false;
+  sg::locate::Locator blind(bench.fx.model, bench.rig, cv::Affine3d::Identity(), blind_options);
+  int checked = 0;
+  for (const uint64_t seed : {7002u, 7005u, 7009u, 7013u}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    sg::sim::SimScene scene;
+    try {
+      scene = sg::sim::generate_scene(bench.rig, *bench.fx.tex, so, seed);
+    } catch (const std::runtime_error&) {
+      continue;
+    }
+    const auto pair = bench.renderer.render(scene, 0, 2);
+    const auto whole = bench.loc.locate(pair.left, pair.right);
+    if (sg::sim::score_scene(whole, scene).detected < 2) continue;
+    ++checked;
+    const auto more = bench.loc.redetect(pair.left, pair.right, {whole.instances[0]});
+    const auto e = sg::sim::score_scene(more, scene);
+    EXPECT_EQ(e.detected, 2);
+    EXPECT_EQ(e.false_detections, 0);
+    EXPECT_EQ(more.instances.size(), 2u);  // the tracked one not twice
+    EXPECT_FALSE(blind.locate(pair.left, pair.right).found);
+    const auto kept = blind.redetect(pair.left, pair.right, whole.instances);
+    EXPECT_EQ(sg::sim::score_scene(kept, scene).detected, 2);
+    for (const auto& in : kept.instances) EXPECT_EQ(in.found_by, "last_pose");
+  }
+  EXPECT_GE(checked, 3);
+}

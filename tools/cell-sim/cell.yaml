@@ -46,6 +46,6 @@ daemon:
   # searched for around it (no features), then the features around it, the whole image when
   # lost (locate options track_last_pose, track_search)
   track: 1
-  # while tracking, the whole image every this many pairs (a part come into view); 0: after a
-  # miss only
-  redetect_every: 30
+  # while tracking, the whole image as well every this many pairs (a part come into view; one
+  # whole-image locate costs about 25 tracked pairs); 0: after a miss only
+  redetect_every: 150
