@@ -70,6 +70,8 @@ TEST(CellConfig, ShippedSimCellLoadsWithRepoFilesOnly) {
   }
   EXPECT_EQ(c.cell.stable_frames, 3);
   EXPECT_EQ(c.link.port, "");
+  EXPECT_TRUE(c.daemon.track);
+  EXPECT_EQ(c.daemon.redetect_every, 150);
   // And everything it references is readable by its loader.
   const sg::daemon::CellDeps d = sg::daemon::load_cell(c, "/dev/null");
   // The daemon alone knows no `sim` camera: the program that offers it passes it in.
@@ -116,6 +118,10 @@ TEST(CellConfig, BadValuesNameTheFileAndTheKey) {
       t.write("q.yaml", cell_yaml(kSimCamera, "daemon:\n  queue_depth: \"x\"\n"));
   EXPECT_NE(error_of(depth).find("daemon.queue_depth must be a number"), std::string::npos)
       << error_of(depth);
+  const std::string redetect =
+      t.write("r.yaml", cell_yaml(kSimCamera, "daemon:\n  redetect_every: -1\n"));
+  EXPECT_NE(error_of(redetect).find("daemon.redetect_every"), std::string::npos)
+      << error_of(redetect);
   const std::string nomodel =
       t.write("nomodel.yaml", cell_yaml(kSimCamera, "", (t.path / "absent.yaml").string()));
   EXPECT_NE(error_of(nomodel).find("model: no such file"), std::string::npos) << error_of(nomodel);
