@@ -179,9 +179,11 @@ LocateResult Locator::track(const cv::Mat& left, const cv::Mat& right,
 
 LocateResult Locator::redetect(const cv::Mat& left, const cv::Mat& right,
                                const std::vector<Instance>& last) {
-  LocateResult r = locate(left, right);
-  if (last.empty()) return r;
-  const LocateResult t = track(left, right, last);
+  if (last.empty()) return locate(left, right);
+  // The tracked parts first, in their order (the daemon grasps the first: it stays the same
+  // part), then the whole image's new ones.
+  LocateResult r = track(left, right, last);
+  const LocateResult t = locate(left, right);
   const double apart = 0.5 * std::min(impl_->model.face_width, impl_->model.face_height);
   for (const Instance& in : t.instances) {
     bool seen = false;
@@ -412,8 +414,10 @@ LocateResult Locator::Impl::run(const cv::Mat& left, const cv::Mat& right, const
     verify(dets, features::Features{}, 1.0, "outline", "outline");
   }
   if (right_future.valid()) right_future.get();
-  std::sort(res.instances.begin(), res.instances.end(),
-            [](const Instance& a, const Instance& b) { return a.inliers > b.inliers; });
+  // Most inliers first; stable: the parts tracked from their last poses (0 inliers) keep the
+  // order they were tracked in, so the first stays the same part from pair to pair.
+  std::stable_sort(res.instances.begin(), res.instances.end(),
+                   [](const Instance& a, const Instance& b) { return a.inliers > b.inliers; });
   res.found = !res.instances.empty();
   res.reason = res.found ? Reason::none : (why == Reason::none ? Reason::no_match : why);
   tm.total = ms_since(t_start);

@@ -179,9 +179,10 @@ class Locator {
   // face searched for over its own tracking region when that fails; the features of the regions
   // around all of them when any of them was not found so (the ones found are not given twice).
   LocateResult track(const cv::Mat& left, const cv::Mat& right, const std::vector<Instance>& last);
-  // While tracking, now and then: the whole image (a part that came into view), and the tracked
-  // instances it did not find again from their last poses (the whole image can miss a far part
-  // that tracking holds), each part once; timings, counts and rejected lines of both.
+  // While tracking, now and then: track(left, right, last) and the whole image (a part that came
+  // into view; the whole image alone can miss a far part that tracking holds), each part once:
+  // the tracked ones first, in their order, then the whole image's new ones; timings, counts and
+  // rejected lines of both.
   LocateResult redetect(const cv::Mat& left, const cv::Mat& right,
                         const std::vector<Instance>& last);
 

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <filesystem>
+#include <mutex>
 #include <thread>
 
 #include "daemon/cell_daemon.hpp"
@@ -32,12 +33,25 @@ CommandReply ask(CellDaemon& d, const std::string& cmd) {
   return f.get();
 }
 
+// Counts the pairs located, and those that extracted features (the whole image, not the last
+// pose alone).
+struct FrameCounter : sg::daemon::CellObserver {
+  std::mutex mu;
+  int pairs = 0, with_features = 0;
+  void on_frame(const sg::daemon::FrameEvent& e) override {
+    std::lock_guard<std::mutex> lk(mu);
+    ++pairs;
+    if (e.result && e.result->features > 0) ++with_features;
+  }
+};
+
 struct Running {
   Cell cell;
   EmulatorProcess emu;
   CellConfig cfg;
   JsonLog log;
   std::shared_ptr<RecordingObserver> obs = std::make_shared<RecordingObserver>();
+  std::shared_ptr<FrameCounter> frames = std::make_shared<FrameCounter>();
   std::atomic<bool> stop{false};
   std::unique_ptr<CellDaemon> daemon;
   RunReport report;
@@ -53,6 +67,7 @@ struct Running {
     cfg.daemon.status_period_s = 0.2;
     CellDeps deps = cell.deps(emu.port());
     deps.observers.push_back(obs);
+    deps.observers.push_back(frames);
     daemon = std::make_unique<CellDaemon>(cfg, std::move(deps), log);
     thread = std::thread([this] { report = daemon->run(stop); });
   }
@@ -91,18 +106,22 @@ std::string arm_state(const RecordingObserver& o) {
 }  // namespace
 
 // While tracking, every daemon.redetect_every-th pair is the whole image as well (a part that
-// came into view would be found): with 3, the poses of a still part alternate between the whole
-// image's (keypoints or outline; the tracked one is the same part) and the last pose's.
+// came into view would be found): with 3, a still part is tracked from its last pose (the pose
+// published stays the tracked one) and one pair in four extracts features.
 TEST(DaemonCommands, TrackingSearchesTheWholeImageEveryRedetectPairs) {
   Running r(5, /*autostart=*/false, /*cycles=*/1, /*redetect_every=*/3);
   RecordingObserver& o = *r.obs;
   ASSERT_TRUE(o.wait([](const auto& x) { return x.poses().size() >= 12; }, 60s))
       << "no poses while stopped";
-  int from_last_pose = 0, whole = 0;
-  for (const auto& q : o.poses()) (q["found_by"] == "last_pose" ? from_last_pose : whole) += 1;
-  EXPECT_GE(from_last_pose, 6);
-  EXPECT_GE(whole, 3);  // the first and at least two after 3 tracked pairs each
-  EXPECT_LE(whole, 6);
+  int from_last_pose = 0;
+  for (const auto& q : o.poses()) from_last_pose += q["found_by"] == "last_pose" ? 1 : 0;
+  EXPECT_GE(from_last_pose, 10);  // all but the first
+  std::lock_guard<std::mutex> lk(r.frames->mu);
+  const int pairs = r.frames->pairs, whole = r.frames->with_features;
+  EXPECT_GE(pairs, 12);
+  // The first pair, then one in every 4 (3 tracked, then the whole image as well).
+  EXPECT_GE(whole, 1 + (pairs - 1) / 4 - 1) << pairs << " pairs";
+  EXPECT_LE(whole, 1 + (pairs - 1) / 4 + 2) << pairs << " pairs";
 }
 
 TEST(DaemonCommands, StoppedCellLocatesButNeverGraspsUntilStartAndEstopNeedsReset) {

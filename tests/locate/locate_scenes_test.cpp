@@ -324,6 +324,11 @@ TEST(LocateScenes, TrackFollowsTwoPartsAtOnce) {
       EXPECT_EQ(r.features, 0);  // both from their last poses
       for (const auto& in : r.instances) EXPECT_EQ(in.found_by, "last_pose");
       for (const auto& err : e.errors) EXPECT_LT(err.position_m, 0.003);
+      // The first stays the same part (the daemon grasps the first).
+      ASSERT_FALSE(r.instances.empty());
+      EXPECT_LT(cv::norm(r.instances[0].T_cam_obj.translation() -
+                         whole.instances[0].T_cam_obj.translation()),
+                0.01);
     }
     // One taken away: the other is found, and nothing where the first one was.
     sg::sim::SimScene one = scene;
@@ -367,7 +372,11 @@ TEST(LocateScenes, RedetectAddsNewPartsAndKeepsTrackedOnes) {
     const auto e = sg::sim::score_scene(more, scene);
     EXPECT_EQ(e.detected, 2);
     EXPECT_EQ(e.false_detections, 0);
-    EXPECT_EQ(more.instances.size(), 2u);  // the tracked one not twice
+    ASSERT_EQ(more.instances.size(), 2u);  // the tracked one not twice, and first
+    EXPECT_EQ(more.instances[0].found_by, "last_pose");
+    EXPECT_LT(cv::norm(more.instances[0].T_cam_obj.translation() -
+                       whole.instances[0].T_cam_obj.translation()),
+              0.003);
     EXPECT_FALSE(blind.locate(pair.left, pair.right).found);
     const auto kept = blind.redetect(pair.left, pair.right, whole.instances);
     EXPECT_EQ(sg::sim::score_scene(kept, scene).detected, 2);
