@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 
 #include "features/binary_index.hpp"
@@ -45,6 +46,28 @@ struct SceneBench {
     so.min_distance = 0.45;
     so.max_distance = max_distance;
     return so;
+  }
+  // Scene `seed` with the part twice (0.45-0.75 m), its first pair and the whole image's result;
+  // none when there is no place for two or the whole image does not find both (not the concern
+  // of the tests that track them).
+  struct TwoParts {
+    sg::sim::SimScene scene;
+    sg::sim::RenderedPair pair;
+    sg::locate::LocateResult whole;
+  };
+  std::optional<TwoParts> two_parts(uint64_t seed) {
+    sg::sim::SceneOptions so = options(0.75);
+    so.workpieces.push_back(so.workpieces.front());
+    TwoParts t;
+    try {
+      t.scene = sg::sim::generate_scene(rig, *fx.tex, so, seed);
+    } catch (const std::runtime_error&) {
+      return std::nullopt;
+    }
+    t.pair = renderer.render(t.scene, 0, 2);
+    t.whole = loc.locate(t.pair.left, t.pair.right);
+    if (sg::sim::score_scene(t.whole, t.scene).detected < 2) return std::nullopt;
+    return t;
   }
 };
 
@@ -299,20 +322,13 @@ TEST(LocateScenes, TrackFollowsThePartFromItsLastPose) {
 // reported where the removed one was.
 TEST(LocateScenes, TrackFollowsTwoPartsAtOnce) {
   SceneBench bench;
-  sg::sim::SceneOptions so = bench.options(0.75);
-  so.workpieces.push_back(so.workpieces.front());  // the same part twice
   int pairs = 0;
   for (const uint64_t seed : {7002u, 7005u, 7009u, 7013u}) {
     SCOPED_TRACE("seed " + std::to_string(seed));
-    sg::sim::SimScene scene;
-    try {
-      scene = sg::sim::generate_scene(bench.rig, *bench.fx.tex, so, seed);
-    } catch (const std::runtime_error&) {
-      continue;  // no place for two
-    }
-    const auto first = bench.renderer.render(scene, 0, 2);
-    const auto whole = bench.loc.locate(first.left, first.right);
-    if (sg::sim::score_scene(whole, scene).detected < 2) continue;  // not this test's
+    const auto two = bench.two_parts(seed);
+    if (!two) continue;
+    const sg::sim::SimScene& scene = two->scene;
+    const sg::locate::LocateResult& whole = two->whole;
     ++pairs;
     for (const double step : {0.0, 0.004}) {
       const sg::sim::SimScene now = moved(scene, cv::Vec3d(step, -step, 0), step > 0 ? 2.0 : 0.0);
@@ -349,8 +365,6 @@ TEST(LocateScenes, TrackFollowsTwoPartsAtOnce) {
 // (here a locator whose keypoint and outline passes find nothing) is kept from its last pose.
 TEST(LocateScenes, RedetectAddsNewPartsAndKeepsTrackedOnes) {
   SceneBench bench;
-  sg::sim::SceneOptions so = bench.options(0.75);
-  so.workpieces.push_back(so.workpieces.front());
   sg::locate::LocateOptions blind_options;
   blind_options.recognise.min_matches = 1000000;
   blind_options.outline.enabled = false;
@@ -358,15 +372,11 @@ TEST(LocateScenes, RedetectAddsNewPartsAndKeepsTrackedOnes) {
   int checked = 0;
   for (const uint64_t seed : {7002u, 7005u, 7009u, 7013u}) {
     SCOPED_TRACE("seed " + std::to_string(seed));
-    sg::sim::SimScene scene;
-    try {
-      scene = sg::sim::generate_scene(bench.rig, *bench.fx.tex, so, seed);
-    } catch (const std::runtime_error&) {
-      continue;
-    }
-    const auto pair = bench.renderer.render(scene, 0, 2);
-    const auto whole = bench.loc.locate(pair.left, pair.right);
-    if (sg::sim::score_scene(whole, scene).detected < 2) continue;
+    const auto two = bench.two_parts(seed);
+    if (!two) continue;
+    const sg::sim::SimScene& scene = two->scene;
+    const sg::sim::RenderedPair& pair = two->pair;
+    const sg::locate::LocateResult& whole = two->whole;
     ++checked;
     const auto more = bench.loc.redetect(pair.left, pair.right, {whole.instances[0]});
     const auto e = sg::sim::score_scene(more, scene);
