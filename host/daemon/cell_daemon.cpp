@@ -602,6 +602,7 @@ RunReport CellDaemon::run(const std::atomic<bool>& stop) {
       const int every = m.cfg.daemon.redetect_every;
       const bool redetect = every > 0 && tracked_pairs >= every;
       if (last.empty()) {
+        tracked_pairs = 0;  // the whole image now: the count starts again
         r = m.deps.locator->locate(f->left, f->right);
       } else if (redetect) {
         tracked_pairs = 0;

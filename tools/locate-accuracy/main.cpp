@@ -576,6 +576,7 @@ int main(int argc, char** argv) {
                      static_cast<unsigned long long>(s), ms[k].name.c_str(), ps.group.c_str(),
                      ps.part.texture.c_str(), ps.part.size[0] * 1e3, ps.part.size[1] * 1e3,
                      ps.distance, sc.workpieces, sc.detected, sc.false_detections);
+        const auto truths = true_outlines(loc->model(), scene, truth);
         // How the (first) part is seen: its face's tilt from the line of sight and its size in
         // the image (square root of the outline's area).
         for (const auto& o : scene.objects) {
@@ -583,9 +584,8 @@ int main(int argc, char** argv) {
           const cv::Vec3d n = o.T_cam_obj.rotation() * cv::Vec3d(0, 0, 1);
           const cv::Vec3d c = o.T_cam_obj * cv::Vec3d(0, 0, ps.part.size[2] / 2);
           const double tilt = std::acos(std::abs(n.dot(c)) / cv::norm(c)) * 180 / CV_PI;
-          const auto outl = true_outlines(loc->model(), scene, truth);
           std::fprintf(stderr, " view %.0f deg %.0f px", tilt,
-                       std::sqrt(std::abs(cv::contourArea(outl[0]))));
+                       std::sqrt(std::abs(cv::contourArea(truths[0]))));
           break;
         }
         for (const auto& e : sc.errors) {
@@ -595,7 +595,6 @@ int main(int argc, char** argv) {
                        eb.rotation_rad * 180 / CV_PI);
         }
         if (!r.found) std::fprintf(stderr, "  reason %s", why_not.c_str());
-        const auto truths = true_outlines(loc->model(), scene, truth);
         for (const auto& in : r.instances)
           std::fprintf(stderr, "  sigma %.2f mm %.3f deg lr %.2f px %s outline %.3f x size off",
                        cv::norm(in.sigma_position) * 1e3, cv::norm(in.sigma_rotation) * 180 / CV_PI,
