@@ -13,6 +13,7 @@ sg_host_library(sg_locate
   guided_matching.cpp
   outline_quads.cpp
   outline_candidates.cpp
+  plane_view.cpp
   stereo_region.cpp
   pose.cpp
   align.cpp

@@ -193,6 +193,54 @@ std::vector<Detection> outline_candidates(const WorkpieceModel& model, const cv:
                                           double z_min, double z_max, double min_side_px,
                                           double max_face_px, const OutlineOptions& options);
 
+// Plane-view candidates (stage 3e), for an image where neither the keypoints nor the outlines
+// gave an instance: the support plane (the table) from a coarse disparity map (StereoBM at half
+// resolution, bm_block, over the area; RANSAC in disparity space with ransac_iterations, inliers
+// within plane_tolerance_px, least squares on them), kept when it holds at least min_plane_share
+// of min_plane_points or more valid disparities. The area is then resampled onto that plane
+// raised by the model's thickness (a part lying on it shows its face there), at the pitch that
+// gives the face's shorter side face_px pixels (coarser when the view would exceed max_view_px),
+// in `turns` turns about its normal (a multiple of 4: one view serves a template's four quarter
+// turns); the face image (its border, 10 %, left out, both blurred by blur_sigma) is correlated
+// over each, at half resolution first (the local maxima above coarse_min_score, at most
+// max_coarse_peaks per turn, go on to full resolution), and the best peaks above min_score, at
+// least half the face's shorter side apart and within the depth range, give up to max_candidates
+// faces lying on the plane. ECC and the stereo checks verify them (no inliers).
+struct PlaneViewOptions {
+  bool enabled = true;
+  int bm_block = 9;
+  int min_plane_points = 200;
+  int ransac_iterations = 200;
+  double plane_tolerance_px = 1.0;
+  double min_plane_share = 0.25;
+  double face_px = 20;
+  int max_view_px = 800;
+  int turns = 24;
+  double blur_sigma = 1.0;
+  double min_score = 0.45;
+  double coarse_min_score = 0.3;  // at half the view's resolution, where the search starts
+  int max_coarse_peaks = 50;      // per turn, best first
+  int max_candidates = 4;
+  bool guide_from_left_face = true;  // Detection::guide_from_left_face of the candidates
+};
+// The support plane in the rectified left frame: normal . X = distance (normal away from the
+// camera, distance > 0); its disparity plane d = a x + b y + c (rectified pixels); the share of
+// the valid disparities within the tolerance of it.
+struct SupportPlane {
+  cv::Vec3d normal;
+  double distance = 0;
+  cv::Vec3d disparity_plane;
+  double share = 0;
+};
+std::optional<SupportPlane> support_plane(const cv::Mat& left_rect, const cv::Mat& right_rect,
+                                          const cv::Rect& area, double min_disparity,
+                                          double max_disparity, const stereo::RectifiedRig& cam,
+                                          const PlaneViewOptions& options);
+std::vector<Detection> plane_view_candidates(const WorkpieceModel& model, const cv::Mat& grey,
+                                             const cv::Rect& area, const stereo::RectifiedRig& cam,
+                                             const SupportPlane& plane, double z_min, double z_max,
+                                             const PlaneViewOptions& options);
+
 // A left point matched into the right image on the same row (rectified pixels).
 struct StereoObservation {
   int model_index = -1;  // model keypoint, -1 for a grid point

@@ -278,6 +278,15 @@ LocateResult Locator::Impl::run(const cv::Mat& left, const cv::Mat& right, const
   tm.rectify = ms_since(t0);
   res.searched = area;
   std::optional<stereo::RegionMatcher> matcher;  // made when the first candidate needs it
+  auto need_right = [&]() {
+    if (!right_rect.empty()) return;
+    if (right_future.valid()) {
+      right_rect = right_future.get();
+    } else {
+      right_rect = prepare_right();
+      tm.rectify += right_ms;
+    }
+  };
   Reason why = Reason::none;
   bool first_reject = true;
   // Every candidate of a pass verified (check_candidate); `pass` names the pass in the lines of
@@ -286,12 +295,7 @@ LocateResult Locator::Impl::run(const cv::Mat& left, const cv::Mat& right, const
                     const std::string& pass, const char* found_by) {
     if (dets.empty()) return;
     if (!matcher) {
-      if (right_future.valid()) {
-        right_rect = right_future.get();
-      } else {
-        right_rect = prepare_right();
-        tm.rectify += right_ms;
-      }
+      need_right();
       t0 = Clock::now();
       matcher.emplace(left_rect, right_rect, s.region);
       tm.stereo += ms_since(t0);
@@ -412,6 +416,22 @@ LocateResult Locator::Impl::run(const cv::Mat& left, const cv::Mat& right, const
                            ro.max_face_px, o.outline);
     tm.homography += ms_since(t0);
     verify(dets, features::Features{}, 1.0, "outline", "outline");
+  }
+  // Nor those: the face searched for on the support plane (a part lying on the table). Over the
+  // whole image only: within a tracking region the dominant plane may be the part's own face.
+  if (res.instances.empty() && o.plane_view.enabled && !s.model.face_image.empty() &&
+      area == full) {
+    need_right();
+    t0 = Clock::now();
+    const std::optional<SupportPlane> plane =
+        support_plane(left_rect, right_rect, area, s.region.min_disparity, s.region.max_disparity,
+                      s.cam, o.plane_view);
+    std::vector<Detection> dets;
+    if (plane)
+      dets = plane_view_candidates(s.model, left_rect, area, s.cam, *plane, o.z_min, o.z_max,
+                                   o.plane_view);
+    tm.homography += ms_since(t0);
+    verify(dets, features::Features{}, 1.0, "plane view", "plane_view");
   }
   if (right_future.valid()) right_future.get();
   // Most inliers first; stable: the parts tracked from their last poses (0 inliers) keep the

@@ -37,6 +37,9 @@ struct LocateOptions {
   // When neither pass found an instance: candidates from closed outlines (models with a face
   // image), verified as the keypoints' are.
   OutlineOptions outline;
+  // When the outlines gave none either: the face searched for on the support plane (a part lying
+  // on the table, its face parallel to it; locate_stages.hpp).
+  PlaneViewOptions plane_view;
   features::ExtractorOptions extractor = locate_extractor_options();
   int min_stereo_points = 6;              // fewer: too_few_inliers
   double max_plane_rms = 0.004;           // m; a less planar face is rejected: not_planar
@@ -120,8 +123,9 @@ struct Instance {
   // right alignment failed or disagreed) or "stereo_points" (model without a face image).
   std::string pose_source;
   double upsample = 0;  // the resampling of the pass that found it (LocateOptions)
-  // What proposed it: "keypoints" (a pass's matches), "outline" (LocateOptions::outline) or
-  // "last_pose" (Locator::track); inliers is 0 for the last two.
+  // What proposed it: "keypoints" (a pass's matches), "outline" (LocateOptions::outline),
+  // "plane_view" (LocateOptions::plane_view) or "last_pose" (Locator::track); inliers is 0 for
+  // all but the first.
   std::string found_by = "keypoints";
 };
 

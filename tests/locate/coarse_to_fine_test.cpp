@@ -67,7 +67,10 @@ TEST(ModelViews, SteepAndSmallerViewsFindMoreParts) {
     int found[2] = {0, 0}, sc_parts = 0;
     for (int k = 0; k < 2; ++k) {
       const auto model = sg::sim::build_photo_model(tex, ps.part, scene, k ? now : before, seed);
-      sg::locate::Locator loc(model, rig);
+      // The keypoints' stage is what the views change: the plane view, after it, is off.
+      sg::locate::LocateOptions lo;
+      lo.plane_view.enabled = false;
+      sg::locate::Locator loc(model, rig, cv::Affine3d::Identity(), lo);
       const auto r = loc.locate(pair.left, pair.right);
       const auto sc = sg::sim::score_scene(r, scene);
       EXPECT_EQ(sc.false_detections, 0) << seed << (k ? " default views" : " 35/55 x 1");
@@ -106,6 +109,7 @@ TEST(CoarseToFine, SecondPassFindsSmallFarParts) {
     const auto pair = renderer.render(scene, 0, 2);
     sg::locate::LocateOptions one;
     one.retry_upsample = 0;
+    one.plane_view.enabled = false;  // the passes are compared, not what comes after them
     sg::locate::Locator first(model, rig, cv::Affine3d::Identity(), one);
     const auto r1 = first.locate(pair.left, pair.right);
     if (r1.found) continue;  // the first pass found it here: nothing to show
@@ -113,6 +117,7 @@ TEST(CoarseToFine, SecondPassFindsSmallFarParts) {
     ++tried;
     sg::locate::LocateOptions two;
     ASSERT_GT(two.retry_upsample, two.upsample);  // on by default
+    two.plane_view.enabled = false;
     sg::locate::Locator both(model, rig, cv::Affine3d::Identity(), two);
     const auto r2 = both.locate(pair.left, pair.right);
     EXPECT_GT(r2.features, r1.features) << seed;  // the second pass's keypoints are added

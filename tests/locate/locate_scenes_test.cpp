@@ -368,6 +368,7 @@ TEST(LocateScenes, RedetectAddsNewPartsAndKeepsTrackedOnes) {
   sg::locate::LocateOptions blind_options;
   blind_options.recognise.min_matches = 1000000;
   blind_options.outline.enabled = false;
+  blind_options.plane_view.enabled = false;
   sg::locate::Locator blind(bench.fx.model, bench.rig, cv::Affine3d::Identity(), blind_options);
   int checked = 0;
   for (const uint64_t seed : {7002u, 7005u, 7009u, 7013u}) {

@@ -14,54 +14,16 @@
 
 #include "locate/locate_stages.hpp"
 #include "locate/locator.hpp"
-#include "scene_pool.hpp"
-#include "seed_sets.hpp"
+#include "pool_case.hpp"
 #include "sim/default_rig.hpp"
 #include "sim/locate_score.hpp"
-#include "sim/renderer.hpp"
-#include "sim/scene_generator.hpp"
-#include "sim/workpiece_photo.hpp"
-#include "sim/workpiece_reference.hpp"
 #include "stereo/rectifier.hpp"
-#include "stereo/triangulate.hpp"
 
 namespace {
 
-struct Case {
-  sg::tools::PoolScene drawn;
-  sg::sim::SimScene scene;
-  sg::locate::WorkpieceModel model;
-  sg::sim::RenderedPair pair;
-};
-
-bool make_case(uint64_t seed, Case& c) {
-  static const auto tex = std::make_shared<const sg::sim::TextureSet>();
-  const auto rig = sg::sim::default_rig();
-  sg::tools::seed_set("tuning", seed, 1);
-  c.drawn = sg::tools::draw_scene(sg::tools::Pool::varied, seed, false, 0.4, 1.2, tex->names());
-  const sg::tools::PoolScene& ps = c.drawn;
-  try {
-    c.scene = sg::sim::generate_scene(rig, *tex, ps.options, seed);
-    c.model =
-        sg::sim::build_photo_model(tex, ps.part, c.scene, sg::sim::sim_model_spec(ps.part), seed);
-  } catch (const std::exception&) {
-    return false;
-  }
-  c.pair = sg::sim::StereoRenderer(rig, tex).render(c.scene, 0, 2);
-  return true;
-}
-
-// The largest corner distance (px) between an outline and the truth, over the 4 rotations of
-// the corner order (a near-square face may be proposed turned; ECC tells).
-double corner_error(const std::vector<cv::Point2f>& a, const std::vector<cv::Point2f>& truth) {
-  double best = 1e9;
-  for (int s = 0; s < 4; ++s) {
-    double e = 0;
-    for (int i = 0; i < 4; ++i) e = std::max(e, double(cv::norm(a[(i + s) % 4] - truth[i])));
-    best = std::min(best, e);
-  }
-  return best;
-}
+using sg::test::corner_error;
+using Case = sg::test::PoolCase;
+const auto& make_case = sg::test::make_pool_case;
 
 // Seeds (tuning set, past the range the stage was tuned on) whose part the keypoint passes miss.
 const std::vector<uint64_t> kSeeds = {7311, 7319, 7341, 7370, 7374};
@@ -76,12 +38,7 @@ TEST(OutlineCandidates, ProposesThePlainFacesTrueOutline) {
     if (!make_case(seed, c)) continue;
     ++tried;
     const cv::Mat left = rectifier.rectify_grey(sg::stereo::Rectifier::Camera::left, c.pair.left);
-    cv::Affine3d T;
-    for (const auto& ob : c.scene.objects)
-      if (ob.workpiece) T = cv::Affine3d(cam.R1(), cv::Vec3d()) * ob.T_cam_obj;
-    std::vector<cv::Point2f> truth;
-    for (const auto& q : c.model.face_corners())
-      truth.emplace_back(cam.project(T * cv::Vec3d(q.x, q.y, q.z)));
+    const std::vector<cv::Point2f> truth = sg::test::true_face_outline(c, cam);
     const double size = std::sqrt(cv::contourArea(truth));
     const auto dets = sg::locate::outline_candidates(
         c.model, left, cv::Rect(0, 0, left.cols, left.rows), cam, 0.4, 1.2, 12, 1e9, {});
@@ -103,13 +60,15 @@ TEST(OutlineCandidates, LocateFindsWhatTheKeypointsMiss) {
     if (!make_case(seed, c)) continue;
     sg::locate::LocateOptions off;
     off.outline.enabled = false;
+    off.plane_view.enabled = false;  // (the stage after the outlines: tests/plane_view_test.cpp)
     const auto r0 = sg::locate::Locator(c.model, rig, cv::Affine3d::Identity(), off)
                         .locate(c.pair.left, c.pair.right);
     EXPECT_EQ(sg::sim::score_scene(r0, c.scene).false_detections, 0) << seed;
     if (r0.found) continue;  // the keypoints found it here: nothing to show
     ++missed;
-    const sg::locate::LocateOptions on;
+    sg::locate::LocateOptions on;
     ASSERT_TRUE(on.outline.enabled);  // on by default
+    on.plane_view.enabled = false;
     const auto r1 = sg::locate::Locator(c.model, rig, cv::Affine3d::Identity(), on)
                         .locate(c.pair.left, c.pair.right);
     const auto sc = sg::sim::score_scene(r1, c.scene);
@@ -131,7 +90,7 @@ TEST(OutlineCandidates, LocateFindsWhatTheKeypointsMiss) {
 // The same scenes with the part taken away (its look-alikes in the clutter stay: boxes of every
 // texture and size), the model still the part's: the outlines must give no pose.
 TEST(OutlineCandidates, NoPoseWithoutThePart) {
-  static const auto tex = std::make_shared<const sg::sim::TextureSet>();
+  const auto& tex = sg::test::pool_textures();
   const auto rig = sg::sim::default_rig();
   int tried = 0, outline_candidates_seen = 0;
   for (const uint64_t seed : kSeeds) {

@@ -142,6 +142,8 @@ TEST(LocateReasons, NotPlanar) {
 TEST(LocateReasons, HighReprojection) {
   LocateOptions o;
   o.max_reprojection_px = 1e-4;
+  // (The plane view's candidates have no keypoints to reproject: it would find the part.)
+  o.plane_view.enabled = false;
   expect_only(bench().locate(o), Reason::high_reprojection);
 }
 
