@@ -7,6 +7,8 @@
 //   guided_matches   each candidate's matches redone near where its homography puts the model's
 //                    keypoints (refine_by_guided_matching refits it, twice)
 //   outline_candidates  nothing found by keypoints: candidates from the face's outline
+//   support_plane, plane_view_candidates  nor by outlines: the face searched for on the table's
+//                    plane seen from above
 //   stereo_in_region inlier keypoints -> right image: epipolar limits + ZNCC region matching
 //   edge_centre      Canny, an open and a close, the mean of the edge points inside the region
 //   estimate_pose    plane fit (face normal) + homography (in-plane rotation), refined by a
