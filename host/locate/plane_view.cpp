@@ -26,6 +26,71 @@ bool plane_through(const cv::Point3f& p, const cv::Point3f& q, const cv::Point3f
   return true;
 }
 
+// A correlation peak in a plane view: the template's centre (view pixels), which of its quarter
+// turns, its score.
+struct ViewPeak {
+  double score;
+  cv::Point2d centre;
+  int quarter;
+};
+
+// The face's peaks in one view (templ: the face image and its three quarter turns, templ_c the
+// same at half resolution; valid: the view's pixels that come from the searched area). Coarse to
+// fine: the correlation at half the view's resolution everywhere, then at full resolution within
+// +-3 px of its best local maxima only (a quarter of the work, the same detections on tuning).
+std::vector<ViewPeak> correlate_in_view(const cv::Mat& view, const cv::Mat& valid,
+                                        const cv::Mat (&templ)[4], const cv::Mat (&templ_c)[4],
+                                        const PlaneViewOptions& o) {
+  std::vector<ViewPeak> out;
+  cv::Mat view_c, valid_c;
+  cv::pyrDown(view, view_c);
+  cv::resize(valid, valid_c, view_c.size(), 0, 0, cv::INTER_NEAREST);
+  for (int q = 0; q < 4; ++q) {
+    const cv::Mat& t = templ[q];
+    const cv::Mat& tc = templ_c[q];
+    if (t.cols + 4 >= view.cols || t.rows + 4 >= view.rows || tc.cols >= view_c.cols ||
+        tc.rows >= view_c.rows)
+      continue;
+    cv::Mat score, inside, dil;
+    cv::matchTemplate(view_c, tc, score, cv::TM_CCOEFF_NORMED);
+    // Only where the whole template lies on image pixels of the area.
+    cv::erode(valid_c, inside, cv::getStructuringElement(cv::MORPH_RECT, tc.size(), {0, 0}));
+    score.setTo(-1, inside(cv::Rect(0, 0, score.cols, score.rows)) == 0);
+    cv::dilate(score, dil, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
+    std::vector<std::pair<float, cv::Point>> coarse;
+    for (int y = 0; y < score.rows; ++y)
+      for (int x = 0; x < score.cols; ++x) {
+        const float sc = score.at<float>(y, x);
+        if (sc >= o.coarse_min_score && sc >= dil.at<float>(y, x)) coarse.push_back({sc, {x, y}});
+      }
+    std::sort(coarse.begin(), coarse.end(),
+              [](const auto& a, const auto& b) { return a.first > b.first; });
+    if (static_cast<int>(coarse.size()) > o.max_coarse_peaks) coarse.resize(o.max_coarse_peaks);
+    for (const auto& c : coarse) {
+      // Its template centre at full resolution, searched within +-3 px.
+      const double cx = 2.0 * (c.second.x + 0.5 * (tc.cols - 1)) + 0.5,
+                   cy = 2.0 * (c.second.y + 0.5 * (tc.rows - 1)) + 0.5;
+      const cv::Rect win = cv::Rect(cvRound(cx - 0.5 * (t.cols - 1)) - 3,
+                                    cvRound(cy - 0.5 * (t.rows - 1)) - 3, t.cols + 6, t.rows + 6) &
+                           cv::Rect(0, 0, view.cols, view.rows);
+      if (win.width < t.cols || win.height < t.rows) continue;
+      cv::Mat fine;
+      cv::matchTemplate(view(win), t, fine, cv::TM_CCOEFF_NORMED);
+      double best = -1;
+      cv::Point b;
+      cv::minMaxLoc(fine, nullptr, &best, nullptr, &b);
+      if (!(best >= o.min_score)) continue;
+      if (cv::countNonZero(valid(cv::Rect(win.x + b.x, win.y + b.y, t.cols, t.rows))) !=
+          t.cols * t.rows)
+        continue;
+      // The template's centre is the face's (its margin is the same on every side).
+      out.push_back(
+          {best, {win.x + b.x + 0.5 * (t.cols - 1), win.y + b.y + 0.5 * (t.rows - 1)}, q});
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 std::optional<SupportPlane> support_plane(const cv::Mat& left_rect, const cv::Mat& right_rect,
@@ -200,55 +265,9 @@ std::vector<Detection> plane_view_candidates(const WorkpieceModel& model, const 
     cv::warpPerspective(valid_area, valid, cv::Mat(G), {Wu, Wv},
                         cv::INTER_NEAREST | cv::WARP_INVERSE_MAP, cv::BORDER_CONSTANT, 0);
     cv::GaussianBlur(view, view, {0, 0}, o.blur_sigma);
-    // Coarse to fine: the correlation at half the view's resolution everywhere, then at full
-    // resolution around its local maxima only (a quarter of the work, the same peaks).
-    cv::Mat view_c, valid_c;
-    cv::pyrDown(view, view_c);
-    cv::resize(valid, valid_c, view_c.size(), 0, 0, cv::INTER_NEAREST);
-    for (int q = 0; q < 4; ++q) {
-      const cv::Mat& t = templ[q];
-      const cv::Mat& tc = templ_c[q];
-      if (t.cols + 4 >= Wu || t.rows + 4 >= Wv || tc.cols >= view_c.cols || tc.rows >= view_c.rows)
-        continue;
-      cv::Mat score, inside, dil;
-      cv::matchTemplate(view_c, tc, score, cv::TM_CCOEFF_NORMED);
-      // Only where the whole template lies on image pixels of the area.
-      cv::erode(valid_c, inside, cv::getStructuringElement(cv::MORPH_RECT, tc.size(), {0, 0}));
-      score.setTo(-1, inside(cv::Rect(0, 0, score.cols, score.rows)) == 0);
-      cv::dilate(score, dil, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
-      std::vector<std::pair<float, cv::Point>> coarse;
-      for (int y = 0; y < score.rows; ++y)
-        for (int x = 0; x < score.cols; ++x) {
-          const float sc = score.at<float>(y, x);
-          if (sc >= o.coarse_min_score && sc >= dil.at<float>(y, x)) coarse.push_back({sc, {x, y}});
-        }
-      std::sort(coarse.begin(), coarse.end(),
-                [](const auto& a, const auto& b) { return a.first > b.first; });
-      if (static_cast<int>(coarse.size()) > o.max_coarse_peaks) coarse.resize(o.max_coarse_peaks);
-      for (const auto& [sc, at] : coarse) {
-        // Its template centre at full resolution, searched within +-3 px.
-        const double cx = 2.0 * (at.x + 0.5 * (tc.cols - 1)) + 0.5,
-                     cy = 2.0 * (at.y + 0.5 * (tc.rows - 1)) + 0.5;
-        const cv::Rect win =
-            cv::Rect(cvRound(cx - 0.5 * (t.cols - 1)) - 3, cvRound(cy - 0.5 * (t.rows - 1)) - 3,
-                     t.cols + 6, t.rows + 6) &
-            cv::Rect(0, 0, Wu, Wv);
-        if (win.width < t.cols || win.height < t.rows) continue;
-        cv::Mat fine, ok;
-        cv::matchTemplate(view(win), t, fine, cv::TM_CCOEFF_NORMED);
-        double best = -1;
-        cv::Point b;
-        cv::minMaxLoc(fine, nullptr, &best, nullptr, &b);
-        if (!(best >= o.min_score)) continue;
-        // The whole template on image pixels of the area.
-        if (cv::countNonZero(valid(cv::Rect(win.x + b.x, win.y + b.y, t.cols, t.rows))) !=
-            t.cols * t.rows)
-          continue;
-        // The template's centre is the face's (its margin is the same on every side).
-        const double i = win.x + b.x + 0.5 * (t.cols - 1), j = win.y + b.y + 0.5 * (t.rows - 1);
-        peaks.push_back({best, o3 + pitch * (i * a1 + j * a2), turn + 0.5 * CV_PI * q});
-      }
-    }
+    for (const ViewPeak& vp : correlate_in_view(view, valid, templ, templ_c, o))
+      peaks.push_back({vp.score, o3 + pitch * (vp.centre.x * a1 + vp.centre.y * a2),
+                       turn + 0.5 * CV_PI * vp.quarter});
   }
   std::sort(peaks.begin(), peaks.end(),
             [](const Peak& a, const Peak& b) { return a.score > b.score; });
