@@ -91,6 +91,8 @@ const std::vector<LocateOptionInfo>& locate_option_table() {
     SG_OPT("track_last_pose", "", true, 0, 1, o.track_last_pose, "tracking: 1: the face aligned from the last pose before any features"),
     SG_OPT("track_search", "", true, 0, 1, o.track_search, "tracking: 1: that failing, the face searched for over the region by correlation, then aligned"),
     SG_OPT("track_search_min_score", "", false, -1, 1, o.track_search_min_score, "that search's least normalised correlation"),
+    SG_OPT("track_search_max_turn_deg", "deg", false, 0, 180, o.track_search_max_turn_deg, "tracking: that search also with the face turned by up to this (0: translation only)"),
+    SG_OPT("track_search_turn_step_deg", "deg", false, 1, 90, o.track_search_turn_step_deg, "tracking: the turns' step"),
     SG_OPT("max_keypoints", "", true, 0, 100000, o.extractor.max_keypoints, "keypoint budget of the scene (0: none)"),
     SG_OPT("hessian_threshold", "", false, 0, 10000, o.extractor.surf.hessian_threshold, "SURF Hessian threshold of the scene"),
   };

@@ -288,6 +288,11 @@ std::vector<StereoObservation> stereo_on_face_grid(const stereo::RegionMatcher& 
 std::optional<cv::Matx33d> search_face_translation(const WorkpieceModel& model, const cv::Mat& grey,
                                                    const cv::Matx33d& H, const cv::Rect& area,
                                                    double min_score = 0.5);
+// The same over several turns of the face about its normal (degrees, 0 = as H shows it; a part
+// turned on the table while it moved): H turned and moved by the best turn and translation.
+std::optional<cv::Matx33d> search_face(const WorkpieceModel& model, const cv::Mat& grey,
+                                       const cv::Matx33d& H, const cv::Rect& area, double min_score,
+                                       const std::vector<double>& turns_deg);
 
 // A guide for stereo_on_face_grid when the keypoints give none (Detection::guide_from_left_face):
 // the face's corners at the disparities of the pose its left homography alone

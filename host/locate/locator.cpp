@@ -392,14 +392,26 @@ LocateResult Locator::Impl::run(const cv::Mat& left, const cv::Mat& right, const
     // Moved beyond the alignment's reach: the face searched for over the area, then aligned.
     if (res.instances.size() == before && o.track_search) {
       t0 = Clock::now();
-      const std::optional<cv::Matx33d> H = search_face_translation(
-          s.model, left_rect, H_last,
-          previous.outline_px.empty()
-              ? area
-              : rectified_area(tracking_region(previous, full.size())) & area,
-          o.track_search_min_score);
+      const cv::Rect searched = previous.outline_px.empty()
+                                    ? area
+                                    : rectified_area(tracking_region(previous, full.size())) & area;
+      std::optional<cv::Matx33d> H =
+          search_face(s.model, left_rect, H_last, searched, o.track_search_min_score, {0.0});
       tm.homography += ms_since(t0);
       if (H) verify_at(*H, "last pose, searched");
+      // Not there as it was turned: the face turned by +-step, +-2 step, ... (a turned one may
+      // outscore the true unturned face, hence after it).
+      std::vector<double> turns;
+      for (double t = o.track_search_turn_step_deg;
+           o.track_search_turn_step_deg > 0 && t <= o.track_search_max_turn_deg + 1e-9;
+           t += o.track_search_turn_step_deg)
+        turns.insert(turns.end(), {t, -t});
+      if (res.instances.size() == before && !turns.empty()) {
+        t0 = Clock::now();
+        H = search_face(s.model, left_rect, H_last, searched, o.track_search_min_score, turns);
+        tm.homography += ms_since(t0);
+        if (H) verify_at(*H, "last pose, searched turned");
+      }
     }
   }
   // One of the tracked parts not found from its last pose: the features (the instances found

@@ -99,6 +99,12 @@ struct LocateOptions {
   // features; the best score must reach track_search_min_score.
   bool track_search = true;
   double track_search_min_score = 0.5;
+  // When that fails too: the search again with the face turned about its normal by +-1, 2, ...
+  // track_search_turn_step_deg up to track_search_max_turn_deg (a part turned as it moved); 0:
+  // translation only. After the unturned search, not with it: on small moves a turned template
+  // can outscore the true one.
+  double track_search_max_turn_deg = 30;
+  double track_search_turn_step_deg = 10;
 };
 
 struct Instance {

@@ -283,17 +283,31 @@ TEST(LocateScenes, TrackFollowsThePartFromItsLastPose) {
       EXPECT_LT(e.errors[0].position_m, std::max(0.0015, 2 * e_whole.errors[0].position_m));
       EXPECT_LT(e.errors[0].rotation_rad * 180 / CV_PI, 1.0);
     }
-    // Turned as well (30 mm, 20 deg): the features around the last pose.
+    // Turned as well (30 mm, 20 deg): the face searched for turned (track_search_max_turn_deg),
+    // then aligned, still without features; without the turns, the features around the last
+    // pose.
     {
       const sg::sim::SimScene now = moved(scene, cv::Vec3d(0.03, 0.01, 0), 20.0);
       const auto pair = bench.renderer.render(now, 1, 2);
-      const auto r = bench.loc.track(pair.left, pair.right, last);
-      ASSERT_TRUE(r.found) << sg::locate::to_string(r.reason);
-      EXPECT_GT(r.features, 0);  // the fallback ran
-      const auto e = sg::sim::score_scene(r, now);
-      ASSERT_EQ(e.detected, 1);
-      EXPECT_LT(e.errors[0].position_m, 0.002);
-      EXPECT_LT(e.errors[0].rotation_rad * 180 / CV_PI, 1.0);
+      sg::locate::LocateOptions no_turns;
+      ASSERT_GE(no_turns.track_search_max_turn_deg, 20.0);  // on by default
+      no_turns.track_search_max_turn_deg = 0;
+      sg::locate::Locator plain(bench.fx.model, bench.rig, cv::Affine3d::Identity(), no_turns);
+      for (const bool turns : {true, false}) {
+        SCOPED_TRACE(turns ? "with turns" : "translation only");
+        const auto r = (turns ? bench.loc : plain).track(pair.left, pair.right, last);
+        ASSERT_TRUE(r.found) << sg::locate::to_string(r.reason);
+        if (turns) {
+          EXPECT_EQ(r.instances[0].found_by, "last_pose");
+          EXPECT_EQ(r.features, 0);
+        } else {
+          EXPECT_GT(r.features, 0);  // the fallback ran
+        }
+        const auto e = sg::sim::score_scene(r, now);
+        ASSERT_EQ(e.detected, 1);
+        EXPECT_LT(e.errors[0].position_m, 0.002);
+        EXPECT_LT(e.errors[0].rotation_rad * 180 / CV_PI, 1.0);
+      }
     }
     // Taken away: nothing, and the attempt from the last pose is named among the rejected.
     {
