@@ -53,69 +53,26 @@ TEST(OutlineCandidates, ProposesThePlainFacesTrueOutline) {
 }
 
 TEST(OutlineCandidates, LocateFindsWhatTheKeypointsMiss) {
-  const auto rig = sg::sim::default_rig();
-  int missed = 0, found = 0;
-  for (const uint64_t seed : kSeeds) {
-    Case c;
-    if (!make_case(seed, c)) continue;
-    sg::locate::LocateOptions off;
-    off.outline.enabled = false;
-    off.plane_view.enabled = false;  // (the stage after the outlines: tests/plane_view_test.cpp)
-    const auto r0 = sg::locate::Locator(c.model, rig, cv::Affine3d::Identity(), off)
-                        .locate(c.pair.left, c.pair.right);
-    EXPECT_EQ(sg::sim::score_scene(r0, c.scene).false_detections, 0) << seed;
-    if (r0.found) continue;  // the keypoints found it here: nothing to show
-    ++missed;
-    sg::locate::LocateOptions on;
-    ASSERT_TRUE(on.outline.enabled);  // on by default
-    on.plane_view.enabled = false;
-    const auto r1 = sg::locate::Locator(c.model, rig, cv::Affine3d::Identity(), on)
-                        .locate(c.pair.left, c.pair.right);
-    const auto sc = sg::sim::score_scene(r1, c.scene);
-    EXPECT_EQ(sc.false_detections, 0) << seed;
-    EXPECT_LE(r1.instances.size(), 1u) << seed;  // one face, not one per outline candidate
-    if (!r1.found) continue;
-    ASSERT_EQ(sc.detected, 1) << seed;
-    EXPECT_LT(sc.errors[0].position_m, 0.004) << seed;
-    EXPECT_LT(sc.errors[0].rotation_rad * 180 / CV_PI, 2.0) << seed;
-    EXPECT_EQ(r1.instances[0].found_by, "outline") << seed;
-    EXPECT_EQ(r1.instances[0].inliers, 0) << seed;
-    ++found;
-  }
-  std::printf("found by their outline: %d of %d the keypoints missed\n", found, missed);
-  EXPECT_GE(missed, 3);
-  EXPECT_GE(found, 3);
+  sg::locate::LocateOptions off;
+  off.outline.enabled = false;
+  off.plane_view.enabled = false;  // (the stage after the outlines: plane_view_test.cpp)
+  sg::locate::LocateOptions on;
+  ASSERT_TRUE(on.outline.enabled);  // on by default
+  on.plane_view.enabled = false;
+  const auto r = sg::test::rescued_by(kSeeds, off, on, "outline");
+  std::printf("found by their outline: %d of %d the keypoints missed\n", r.found, r.missed);
+  EXPECT_GE(r.missed, 3);
+  EXPECT_GE(r.found, 3);
 }
 
 // The same scenes with the part taken away (its look-alikes in the clutter stay: boxes of every
 // texture and size), the model still the part's: the outlines must give no pose.
 TEST(OutlineCandidates, NoPoseWithoutThePart) {
-  const auto& tex = sg::test::pool_textures();
-  const auto rig = sg::sim::default_rig();
-  int tried = 0, outline_candidates_seen = 0;
-  for (const uint64_t seed : kSeeds) {
-    Case c;
-    if (!make_case(seed, c)) continue;
-    sg::tools::PoolScene empty = c.drawn;
-    empty.options.workpieces.clear();
-    sg::sim::SimScene scene;
-    try {
-      scene = sg::sim::generate_scene(rig, *tex, empty.options, seed);
-    } catch (const std::exception&) {
-      continue;
-    }
-    const auto pair = sg::sim::StereoRenderer(rig, tex).render(scene, 0, 2);
-    const auto r = sg::locate::Locator(c.model, rig).locate(pair.left, pair.right);
-    ++tried;
-    EXPECT_FALSE(r.found) << seed;
-    EXPECT_TRUE(r.instances.empty()) << seed;
-    for (const auto& line : r.rejected)
-      if (line.find("(outline)") != std::string::npos) ++outline_candidates_seen;
-  }
-  std::printf("scenes without the part: %d, outline candidates turned down: %d\n", tried,
-              outline_candidates_seen);
-  EXPECT_GE(tried, 4);
-  EXPECT_GT(outline_candidates_seen, 0);  // the stage ran and proposed something to turn down
+  const auto w = sg::test::no_pose_without_part(kSeeds, "(outline)");
+  std::printf("scenes without the part: %d, outline candidates turned down: %d\n", w.tried,
+              w.rejected_by_pass);
+  EXPECT_GE(w.tried, 4);
+  EXPECT_GT(w.rejected_by_pass, 0);  // the stage ran and proposed something to turn down
 }
 
 }  // namespace
