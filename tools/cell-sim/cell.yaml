@@ -43,8 +43,8 @@ daemon:
   status_period_s: 1.0
   log: ""
   # 1: the next pair from the part last found: its face aligned where that pose puts it, or
-  # searched for around it (no features), then the features around it, the whole image when
-  # lost (locate options track_last_pose, track_search)
+  # searched for around it, also turned (no features), then the features around it, the whole
+  # image when lost (locate options track_last_pose, track_search, track_search_max_turn_deg)
   track: 1
   # while tracking, the whole image as well every this many pairs (a part come into view; one
   # whole-image locate costs about 25 tracked pairs); 0: after a miss only
