@@ -281,15 +281,12 @@ std::vector<StereoObservation> stereo_on_face_grid(const stereo::RegionMatcher& 
                                                    const Detection& detection,
                                                    const std::vector<StereoObservation>& guide);
 
-// Tracking's second seed: the model's face image as H (face mm -> rectified px) shows it, the box
-// of its inner 45 %, searched over `area` of `grey` by normalised correlation (half resolution for
-// faces of 48 px and more); H moved by the best translation, or nullopt when the best score is
-// below min_score. Locator::track uses it when the alignment from the last pose fails.
-std::optional<cv::Matx33d> search_face_translation(const WorkpieceModel& model, const cv::Mat& grey,
-                                                   const cv::Matx33d& H, const cv::Rect& area,
-                                                   double min_score = 0.5);
-// The same over several turns of the face about its normal (degrees, 0 = as H shows it; a part
-// turned on the table while it moved): H turned and moved by the best turn and translation.
+// Tracking's second seed: the model's face image as H (face mm -> rectified px) shows it, turned
+// about the face's normal by each of `turns_deg` (0: as H shows it; a part turned on the table as
+// it moved), the box of its inner 45 %, searched over `area` of `grey` by normalised correlation
+// (half resolution for faces of 48 px and more); H turned and moved by the best turn and
+// translation, or nullopt when the best score is below min_score. Locator::track uses it when the
+// alignment from the last pose fails: unturned first, then turned.
 std::optional<cv::Matx33d> search_face(const WorkpieceModel& model, const cv::Mat& grey,
                                        const cv::Matx33d& H, const cv::Rect& area, double min_score,
                                        const std::vector<double>& turns_deg);

@@ -95,7 +95,7 @@ struct LocateOptions {
   // or moved little costs no feature extraction or matching); false: features in the region.
   bool track_last_pose = true;
   // When that alignment fails: the face's predicted appearance searched for over the tracking
-  // region (normalised correlation, search_face_translation) and aligned from there, before the
+  // region (normalised correlation, search_face) and aligned from there, before the
   // features; the best score must reach track_search_min_score.
   bool track_search = true;
   double track_search_min_score = 0.5;
@@ -180,9 +180,10 @@ class Locator {
   LocateResult locate(const cv::Mat& left, const cv::Mat& right, const cv::Rect& region);
   // Tracking from the previous pair's instance: first the face aligned where `last`'s pose puts
   // it, left and right, and verified as any candidate (found_by "last_pose", no features, so
-  // inliers 0); when that fails, the face searched for over tracking_region(last) by correlation
-  // and aligned from there (LocateOptions::track_search); when that fails too (the part turned
-  // or moved farther, or is gone), the features of tracking_region(last) as locate(left, right,
+  // inliers 0); when that fails, the face searched for over tracking_region(last) by correlation,
+  // unturned, then turned, and aligned from there (LocateOptions::track_search,
+  // track_search_max_turn_deg); when that fails too (the part turned or moved farther, or is
+  // gone), the features of tracking_region(last) as locate(left, right,
   // region) does. Without LocateOptions::track_last_pose, only the latter.
   LocateResult track(const cv::Mat& left, const cv::Mat& right, const Instance& last);
   // Several parts tracked at once (the previous pair's instances): each from its last pose, its

@@ -69,10 +69,4 @@ std::optional<cv::Matx33d> search_face(const WorkpieceModel& model, const cv::Ma
   return best_H;
 }
 
-std::optional<cv::Matx33d> search_face_translation(const WorkpieceModel& model, const cv::Mat& grey,
-                                                   const cv::Matx33d& H, const cv::Rect& area,
-                                                   double min_score) {
-  return search_face(model, grey, H, area, min_score, {0.0});
-}
-
 }  // namespace sg::locate
