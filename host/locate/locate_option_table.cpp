@@ -62,7 +62,7 @@ const std::vector<LocateOptionInfo>& locate_option_table() {
     SG_OPT("outline_min_segment_px", "px", false, 2, 1000, o.outline.min_segment_px, "shortest line segment used as a side"),
     SG_OPT("plane_view", "", true, 0, 1, o.plane_view.enabled, "1: nothing found by keypoints or outlines, the face searched for on the support plane (a part lying on the table)"),
     SG_OPT("plane_view_face_px", "px", false, 8, 100, o.plane_view.face_px, "the face's shorter side in the plane view"),
-    SG_OPT("plane_view_turns", "", true, 4, 360, o.plane_view.turns, "turns of the face searched for in the plane view"),
+    SG_OPT("plane_view_turns", "", true, 4, 360, o.plane_view.turns, "turns of the face searched for in the plane view (a multiple of 4)"),
     SG_OPT("plane_view_min_score", "", false, -1, 1, o.plane_view.min_score, "plane view: least correlation of a candidate"),
     SG_OPT("plane_view_coarse_min_score", "", false, -1, 1, o.plane_view.coarse_min_score, "plane view: least correlation at half resolution where the full one is tried"),
     SG_OPT("plane_view_max_coarse_peaks", "", true, 1, 100000, o.plane_view.max_coarse_peaks, "plane view: half-resolution peaks per turn tried at full resolution"),
@@ -135,6 +135,10 @@ void check_locate_options(const LocateOptions& o) {
                                 " and " + number(o.z_max));
   if (o.align.blur % 2 == 0)
     throw std::invalid_argument("align_blur_px must be odd, got " + std::to_string(o.align.blur));
+  // One plane view serves a template's four quarter turns.
+  if (o.plane_view.turns % 4 != 0)
+    throw std::invalid_argument("plane_view_turns must be a multiple of 4, got " +
+                                std::to_string(o.plane_view.turns));
 }
 
 }  // namespace sg::locate

@@ -226,12 +226,10 @@ struct PlaneViewOptions {
   bool guide_from_left_face = true;  // Detection::guide_from_left_face of the candidates
 };
 // The support plane in the rectified left frame: normal . X = distance (normal away from the
-// camera, distance > 0); its disparity plane d = a x + b y + c (rectified pixels); the share of
-// the valid disparities within the tolerance of it.
+// camera, distance > 0), and the share of the valid disparities within the tolerance of it.
 struct SupportPlane {
   cv::Vec3d normal;
   double distance = 0;
-  cv::Vec3d disparity_plane;
   double share = 0;
 };
 std::optional<SupportPlane> support_plane(const cv::Mat& left_rect, const cv::Mat& right_rect,

@@ -172,7 +172,6 @@ std::optional<SupportPlane> support_plane(const cv::Mat& left_rect, const cv::Ma
   if (!(len > 0)) return std::nullopt;
   s.normal = N / len;
   s.distance = f * cam.baseline() / len;
-  s.disparity_plane = best;
   return s;
 }
 

@@ -81,6 +81,7 @@ TEST(LocateConfig, BadValuesNameTheFileAndTheKey) {
       {"locate:\n  z_min_m: 0.01\n", "locate.z_min_m must be in [0.05, 10] m"},
       {"locate:\n  z_min_m: 1.0\n  z_max_m: 0.8\n", "locate.z_min_m must be less than z_max_m"},
       {"locate:\n  align_blur_px: 4\n", "locate.align_blur_px must be odd"},
+      {"locate:\n  plane_view_turns: 30\n", "locate.plane_view_turns must be a multiple of 4"},
       {"locate:\n  stereo_fallback: 2\n", "locate.stereo_fallback must be in [0, 1]"},
       {"locate:\n  depth_min: 0.4\n", "locate.depth_min is not a locate option"},
       {"locate: 3\n", "locate must be a map"},

@@ -320,6 +320,9 @@ TEST(LocateScenes, TrackFollowsThePartFromItsLastPose) {
       EXPECT_FALSE(r.found);
       ASSERT_FALSE(r.rejected.empty());
       EXPECT_NE(r.rejected[0].find("(last pose)"), std::string::npos) << r.rejected[0];
+      // The plane view is the whole image's: not within a tracking region.
+      for (const auto& line : r.rejected)
+        EXPECT_EQ(line.find("(plane view)"), std::string::npos) << line;
       // It was proposed where the last pose put the face.
       ASSERT_EQ(r.rejected_outlines.size(), r.rejected.size());
       ASSERT_EQ(r.rejected_outlines[0].size(), last.outline_px.size());
