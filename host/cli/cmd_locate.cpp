@@ -13,8 +13,9 @@
 // inliers, stereo_points, reprojection_px, sigma_position_m, sigma_rotation_deg, centre_px,
 // correlation (ECC of the aligned face), lr_disagreement_px (RMS misfit of the left and right
 // aligned faces to one rigid pose, -1 when the right face did not align), pose_source
-// (both_faces | both_faces_reseeded | left_face_and_stereo_points | stereo_points), found_by
-// (keypoints | outline: what proposed the candidate; inliers 0 for an outline), timings_ms
+// (both_faces | both_faces_reseeded | both_faces_left_seed | left_face_and_stereo_points |
+// stereo_points), found_by (keypoints | outline | plane_view: what proposed the candidate;
+// inliers 0 but for keypoints), timings_ms
 // {rectify, features, match, homography, stereo, centre, pose, align, total}, rejected (one line
 // per candidate turned down, why) and rejected_reasons (their reasons). Nothing found: found false
 // with reason (sg::locate::Reason, locate_stages.hpp): no_match | too_few_inliers |

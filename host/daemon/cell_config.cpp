@@ -125,6 +125,8 @@ CellConfig load_cell_config(const std::filesystem::path& file) {
   d.track = track != 0;
   read_number(dn, "daemon", "redetect_every", d.redetect_every, where);
   check_range(d.redetect_every, 0, 1000000, "daemon.redetect_every", where);
+  read_number(dn, "daemon", "plane_view_every", d.plane_view_every, where);
+  check_range(d.plane_view_every, 0, 1000000, "daemon.plane_view_every", where);
   d.log = resolve(dir, d.log);
   check_range(d.queue_depth, 1, 64, "daemon.queue_depth", where);
   check_range(d.camera_timeout_s, 0.05, 600.0, "daemon.camera_timeout_s", where);
@@ -192,6 +194,10 @@ CellConfig load_cell_config(const std::filesystem::path& file) {
     }
   }
   return c;
+}
+
+bool plane_view_due(const DaemonSettings& d, int misses) {
+  return d.plane_view_every > 0 && misses % d.plane_view_every == 0;
 }
 
 }  // namespace sg::daemon

@@ -81,7 +81,15 @@ struct DaemonSettings {
   // While tracking, every this many pairs the whole image as well (a part that came into view is
   // found; costs one whole-image locate, about 25 tracked pairs' worth); 0: only after a miss.
   int redetect_every = 150;
+  // While nothing is found, the whole image's plane-view search (locate.plane_view, far and small
+  // parts) runs on every this many pairs only, the first of them included: over an empty table
+  // it costs more than the rest of a pair. 1: every pair; 0: never.
+  int plane_view_every = 4;
 };
+
+// Whether the whole-image locate of a pair runs the plane view, after `misses` whole-image pairs
+// in a row that found nothing (daemon.plane_view_every).
+bool plane_view_due(const DaemonSettings& d, int misses);
 
 struct CellConfig {
   std::filesystem::path file;  // where it was read from

@@ -574,6 +574,7 @@ RunReport CellDaemon::run(const std::atomic<bool>& stop) {
   // daemon.redetect_every-th tracked pair, the whole image as well (Locator::redetect).
   std::vector<locate::Instance> last;
   int tracked_pairs = 0;
+  int whole_misses = 0;  // whole-image pairs in a row that found nothing (plane_view_due)
   while (!stop) {
     if (cap.fatal()) {
       m.report.fatal = cap.fatal_error();
@@ -603,7 +604,11 @@ RunReport CellDaemon::run(const std::atomic<bool>& stop) {
       const bool redetect = every > 0 && tracked_pairs >= every;
       if (last.empty()) {
         tracked_pairs = 0;  // the whole image now: the count starts again
-        r = m.deps.locator->locate(f->left, f->right);
+        const bool pv = plane_view_due(m.cfg.daemon, whole_misses);
+        r = m.deps.locator->locate(f->left, f->right,
+                                   pv ? locate::Locator::PlaneViewSearch::if_enabled
+                                      : locate::Locator::PlaneViewSearch::skip);
+        whole_misses = r.found ? 0 : whole_misses + 1;
       } else if (redetect) {
         tracked_pairs = 0;
         r = m.deps.locator->redetect(f->left, f->right, last);

@@ -86,7 +86,21 @@ CandidateCheck check_candidate(const CandidateContext& c, const features::Featur
     st.insert(st.end(), g.begin(), g.end());
   }
   tm.stereo += ms_since(t0);
-  if (static_cast<int>(st.size()) < o.min_stereo_points) {
+  const int measured = static_cast<int>(st.size());
+  // Too few points matched along the rows (a low-contrast face, wood or cardboard, or one whose
+  // texture runs along the rows): with left_face_seed, the pose the left face's homography alone
+  // implies (its size gives the depth) only seeds the right alignment, and the pose must then come
+  // from both aligned faces; the stereo-points fallback is not open to it, nor are its seed
+  // points counted as measured.
+  bool seed_only = false;
+  if (measured < o.min_stereo_points && dense && o.left_face_seed) {
+    std::vector<StereoObservation> seed = left_face_disparity_guide(c.model, d.H, c.cam);
+    if (seed.size() >= 4) {
+      st = std::move(seed);
+      seed_only = true;
+    }
+  }
+  if (!seed_only && measured < o.min_stereo_points) {
     return rejected(counts.out_of_range * 2 > counts.tried ? Reason::out_of_depth_range
                                                            : Reason::few_stereo_matches,
                     std::to_string(st.size()) + " stereo points (need " +
@@ -136,10 +150,10 @@ CandidateCheck check_candidate(const CandidateContext& c, const features::Featur
       return q.ok;
     };
     if (try_right(right_homography(d.H, st)))
-      source = "both_faces";
+      source = seed_only ? "both_faces_left_seed" : "both_faces";
     else if (try_right(right_homography_from_pose(c.model, pe.T_rect_obj, c.cam)))
       source = "both_faces_reseeded";
-    else if (o.stereo_fallback) {
+    else if (o.stereo_fallback && !seed_only) {
       const PoseEstimate q =
           refine_pose_left_stereo(c.model, d.H, st, c.cam, pe, o.max_fallback_rms_px);
       fallback_rms = q.misfit_px;
@@ -150,6 +164,15 @@ CandidateCheck check_candidate(const CandidateContext& c, const features::Featur
     }
     tm.align += ms_since(t0);
     if (!dp.ok) {
+      if (seed_only)
+        return rejected(
+            Reason::few_stereo_matches,
+            std::to_string(measured) + " stereo points (need " +
+                std::to_string(o.min_stereo_points) +
+                "), and the right face seeded from the left face's pose " +
+                (right_aligned ? "fits no rigid pose with it (left-right disagreement " +
+                                     std::to_string(lr) + " px RMS)"
+                               : "did not align"));
       if (right_aligned)
         return rejected(
             Reason::stereo_disagreement,
@@ -201,7 +224,7 @@ CandidateCheck check_candidate(const CandidateContext& c, const features::Featur
   in.T_base_obj = c.T_base_cam * in.T_cam_obj;
   in.T_base_grasp = in.T_base_obj * c.model.T_obj_grasp;
   in.inliers = static_cast<int>(d.inliers.size());
-  in.stereo_points = pe.points;
+  in.stereo_points = seed_only ? measured : pe.points;
   in.reprojection_px = pe.reprojection_px;
   in.correlation = left_al.correlation;
   in.plane_rms_m = pe.plane_rms_m;

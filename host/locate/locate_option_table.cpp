@@ -31,6 +31,7 @@ const std::vector<LocateOptionInfo>& locate_option_table() {
     SG_OPT("max_sigma_position_m", "m", false, 1e-05, 1, o.max_sigma_position, "reported position 1-sigma; more: uncertain_pose"),
     SG_OPT("max_sigma_rotation_deg", "deg", false, 0.001, 90, o.max_sigma_rotation_deg, "reported rotation 1-sigma; more: uncertain_pose"),
     SG_OPT("stereo_fallback", "", true, 0, 1, o.stereo_fallback, "1: pose from the left face and the stereo matches when the right face fails"),
+    SG_OPT("left_face_seed", "", true, 0, 1, o.left_face_seed, "1: too few stereo points: the right face seeded from the left face's own pose"),
     SG_OPT("max_fallback_rms_px", "px", false, 0, 20, o.max_fallback_rms_px, "that fallback's RMS residual accepted"),
     SG_OPT("ratio", "", false, 0.1, 1, o.recognise.ratio, "Lowe's ratio test"),
     SG_OPT("knn", "", true, 2, 32, o.recognise.knn, "neighbours searched for the ratio test"),

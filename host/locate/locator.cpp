@@ -76,9 +76,9 @@ struct Locator::Impl {
   cv::Ptr<cv::DescriptorMatcher> index;  // LocateOptions::lsh_index, multi_index_min_rows
 
   // locate() and track(): the instances of `last` (none: locate) are tried first, each from its
-  // pose (LocateOptions::track_last_pose).
+  // pose (LocateOptions::track_last_pose). plane_view false: the plane view's search is skipped.
   LocateResult run(const cv::Mat& left, const cv::Mat& right, const cv::Rect& region,
-                   const std::vector<Instance>& last);
+                   const std::vector<Instance>& last, bool plane_view = true);
 
   Impl(WorkpieceModel m, const calib::StereoCalibration& c, const cv::Affine3d& T, LocateOptions o)
       : model(std::move(m)),
@@ -157,6 +157,11 @@ LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right, const cv
   return impl_->run(left, right, region, {});
 }
 
+LocateResult Locator::locate(const cv::Mat& left, const cv::Mat& right,
+                             PlaneViewSearch plane_view) {
+  return impl_->run(left, right, cv::Rect(), {}, plane_view == PlaneViewSearch::if_enabled);
+}
+
 LocateResult Locator::track(const cv::Mat& left, const cv::Mat& right, const Instance& last) {
   return track(left, right, std::vector<Instance>{last});
 }
@@ -213,7 +218,7 @@ LocateResult Locator::redetect(const cv::Mat& left, const cv::Mat& right,
 }
 
 LocateResult Locator::Impl::run(const cv::Mat& left, const cv::Mat& right, const cv::Rect& region,
-                                const std::vector<Instance>& last) {
+                                const std::vector<Instance>& last, bool plane_view) {
   Impl& s = *this;
   const LocateOptions& o = s.opt;
   if (left.empty() || right.empty() || left.depth() != CV_8U || right.depth() != CV_8U)
@@ -431,7 +436,7 @@ LocateResult Locator::Impl::run(const cv::Mat& left, const cv::Mat& right, const
   }
   // Nor those: the face searched for on the support plane (a part lying on the table). Over the
   // whole image only: within a tracking region the dominant plane may be the part's own face.
-  if (res.instances.empty() && o.plane_view.enabled && !s.model.face_image.empty() &&
+  if (res.instances.empty() && plane_view && o.plane_view.enabled && !s.model.face_image.empty() &&
       area == full) {
     need_right();
     t0 = Clock::now();

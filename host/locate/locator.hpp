@@ -67,6 +67,10 @@ struct LocateOptions {
   // Off by default: on tuning seeds 7200-7247 it gave one pose in 57 scenes, 7.9 deg off (a wrong
   // pose is worse than none).
   bool stereo_fallback = false;
+  // Fewer than min_stereo_points matched along the rows: the right face aligned from the pose the
+  // left face alone implies (its known size gives the depth), the pose from both aligned faces
+  // (pose_source "both_faces_left_seed"); otherwise few_stereo_matches.
+  bool left_face_seed = true;
   double max_fallback_rms_px = 1.0;
   int threads = 1;        // 2: the right image is prepared on a second thread
   double upsample = 1.5;  // left image resampled by this before feature extraction (1: off)
@@ -125,7 +129,8 @@ struct Instance {
   // the smallest over the right alignments tried; -1 when no right alignment converged.
   double lr_disagreement_px = -1;
   // Where the pose came from: "both_faces" (the right face aligned from the disparity plane),
-  // "both_faces_reseeded" (aligned from the keypoint pose), "left_face_and_stereo_points" (the
+  // "both_faces_reseeded" (aligned from the keypoint pose), "both_faces_left_seed" (too few
+  // stereo points; aligned from the left face's own pose), "left_face_and_stereo_points" (the
   // right alignment failed or disagreed) or "stereo_points" (model without a face image).
   std::string pose_source;
   double upsample = 0;  // the resampling of the pass that found it (LocateOptions)
@@ -174,6 +179,11 @@ class Locator {
   // std::invalid_argument otherwise. Finding nothing is a result (found = false), not an error.
   // When nothing is found, `reason` is that of the candidate which got farthest in the pipeline.
   LocateResult locate(const cv::Mat& left, const cv::Mat& right);
+  // Whether a whole-image locate may run the plane view's search (LocateOptions::plane_view).
+  // Over an empty table it runs on every pair and costs more than the rest of the pair; a caller
+  // that sees nothing pair after pair may skip it on most of them (daemon.plane_view_every).
+  enum class PlaneViewSearch { if_enabled, skip };
+  LocateResult locate(const cv::Mat& left, const cv::Mat& right, PlaneViewSearch plane_view);
   // Tracking: features are extracted only inside `region` (raw left image pixels, e.g. the last
   // instance's outline_px bounding box grown by a margin); every other stage as above. An empty
   // region, or one too small for the detector, is the whole image.

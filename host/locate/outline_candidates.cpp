@@ -194,8 +194,10 @@ std::vector<Detection> outline_candidates(const WorkpieceModel& model, const cv:
   }
   std::sort(scored.begin(), scored.end(),
             [](const Scored& a, const Scored& b) { return a.score > b.score; });
-  // The best of each outline (found more than once: by several sources, a cycle from each of its
-  // segments), its sides refitted to the edge pixels.
+  // The best of each outline and corner assignment (an outline is found more than once: by
+  // several sources, a cycle from each of its segments), its sides refitted to the edge pixels.
+  // The corners are compared in order: the second assignment of a near-symmetric face is another
+  // candidate, not the same one.
   std::vector<cv::Point> edge_px;
   for (Scored& c : scored) {
     if (static_cast<int>(out.size()) >= o.max_candidates) break;
@@ -204,12 +206,7 @@ std::vector<Detection> outline_candidates(const WorkpieceModel& model, const cv:
     bool same = false;
     for (const Detection& other : out) {
       double far = 0;
-      for (int i = 0; i < 4; ++i) {
-        double best = 1e9;
-        for (int j = 0; j < 4; ++j)
-          best = std::min(best, double(cv::norm(q[i] - other.outline[j])));
-        far = std::max(far, best);
-      }
+      for (int i = 0; i < 4; ++i) far = std::max(far, double(cv::norm(q[i] - other.outline[i])));
       if (far < std::max(2.0, 0.1 * size)) same = true;
     }
     if (same) continue;

@@ -72,6 +72,7 @@ TEST(CellConfig, ShippedSimCellLoadsWithRepoFilesOnly) {
   EXPECT_EQ(c.link.port, "");
   EXPECT_TRUE(c.daemon.track);
   EXPECT_EQ(c.daemon.redetect_every, 150);
+  EXPECT_EQ(c.daemon.plane_view_every, 4);
   // And everything it references is readable by its loader.
   const sg::daemon::CellDeps d = sg::daemon::load_cell(c, "/dev/null");
   // The daemon alone knows no `sim` camera: the program that offers it passes it in.
@@ -122,6 +123,9 @@ TEST(CellConfig, BadValuesNameTheFileAndTheKey) {
       t.write("r.yaml", cell_yaml(kSimCamera, "daemon:\n  redetect_every: -1\n"));
   EXPECT_NE(error_of(redetect).find("daemon.redetect_every"), std::string::npos)
       << error_of(redetect);
+  const std::string pv =
+      t.write("pv.yaml", cell_yaml(kSimCamera, "daemon:\n  plane_view_every: -2\n"));
+  EXPECT_NE(error_of(pv).find("daemon.plane_view_every"), std::string::npos) << error_of(pv);
   const std::string nomodel =
       t.write("nomodel.yaml", cell_yaml(kSimCamera, "", (t.path / "absent.yaml").string()));
   EXPECT_NE(error_of(nomodel).find("model: no such file"), std::string::npos) << error_of(nomodel);
@@ -169,4 +173,19 @@ TEST(CellConfig, MissingCameraIsFatalWithAClearError) {
   EXPECT_EQ(sg::test::run_cli("run --json --port /dev/null --config " + cfg, &out), 3) << out;
   EXPECT_NE(out.find("stereograsp run: camera: "), std::string::npos) << out;
   EXPECT_NE(out.find("/dev/video-absent"), std::string::npos) << out;
+}
+
+// While nothing is found, the plane view runs on the first whole-image pair and then on every
+// plane_view_every-th; 1 is every pair, 0 never.
+TEST(CellConfig, PlaneViewEveryFewPairsWhileNothingIsFound) {
+  sg::daemon::DaemonSettings d;
+  d.plane_view_every = 4;
+  std::string due;
+  for (int misses = 0; misses < 10; ++misses)
+    due += sg::daemon::plane_view_due(d, misses) ? 'x' : '.';
+  EXPECT_EQ(due, "x...x...x.");
+  d.plane_view_every = 1;
+  for (int misses = 0; misses < 5; ++misses) EXPECT_TRUE(sg::daemon::plane_view_due(d, misses));
+  d.plane_view_every = 0;
+  for (int misses = 0; misses < 5; ++misses) EXPECT_FALSE(sg::daemon::plane_view_due(d, misses));
 }

@@ -140,4 +140,21 @@ TEST(PlaneView, NoPoseWithoutThePart) {
   EXPECT_GT(w.rejected_by_pass, 0);  // the stage ran and proposed something to turn down
 }
 
+// A caller may skip the search on a pair (Locator::PlaneViewSearch::skip, the daemon's pairs
+// between two plane views while nothing is found): then the part only the plane view finds is
+// not found, and no plane-view candidate is proposed.
+TEST(PlaneView, SkippedWhenTheCallerAsks) {
+  Case c;
+  ASSERT_TRUE(make_case(kSeeds[0], c));
+  sg::locate::Locator loc(c.model, sg::sim::default_rig(), cv::Affine3d::Identity(), {});
+  using Search = sg::locate::Locator::PlaneViewSearch;
+  const auto with = loc.locate(c.pair.left, c.pair.right, Search::if_enabled);
+  ASSERT_TRUE(with.found);
+  EXPECT_EQ(with.instances[0].found_by, "plane_view");
+  const auto without = loc.locate(c.pair.left, c.pair.right, Search::skip);
+  EXPECT_FALSE(without.found);
+  for (const std::string& why : without.rejected)
+    EXPECT_EQ(why.find("(plane view)"), std::string::npos) << why;
+}
+
 }  // namespace

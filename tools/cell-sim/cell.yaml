@@ -49,3 +49,6 @@ daemon:
   # while tracking, the whole image as well every this many pairs (a part come into view; one
   # whole-image locate costs about 25 tracked pairs); 0: after a miss only
   redetect_every: 150
+  # while nothing is found, the plane-view search (far and small parts on the table) on every
+  # this many pairs only, the first included; 1: every pair, 0: never
+  plane_view_every: 4
