@@ -83,7 +83,7 @@ struct DaemonSettings {
   int redetect_every = 150;
   // While nothing is found, the whole image's plane-view search (locate.plane_view, far and small
   // parts) runs on every this many pairs only, the first of them included: over an empty table
-  // it costs more than the rest of a pair. 1: every pair; 0: never.
+  // it adds a fifth to three quarters to a pair's cost. 1: every pair; 0: never.
   int plane_view_every = 4;
 };
 

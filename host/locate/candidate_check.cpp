@@ -91,7 +91,8 @@ CandidateCheck check_candidate(const CandidateContext& c, const features::Featur
   // texture runs along the rows): with left_face_seed, the pose the left face's homography alone
   // implies (its size gives the depth) only seeds the right alignment, and the pose must then come
   // from both aligned faces; the stereo-points fallback is not open to it, nor are its seed
-  // points counted as measured.
+  // points counted as measured. (The seed lies on a plane, so not_planar cannot turn it down:
+  // the two aligned faces' fit to one rigid pose is then the only check that the face is flat.)
   bool seed_only = false;
   if (measured < o.min_stereo_points && dense && o.left_face_seed) {
     std::vector<StereoObservation> seed = left_face_disparity_guide(c.model, d.H, c.cam);

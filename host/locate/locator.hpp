@@ -180,8 +180,9 @@ class Locator {
   // When nothing is found, `reason` is that of the candidate which got farthest in the pipeline.
   LocateResult locate(const cv::Mat& left, const cv::Mat& right);
   // Whether a whole-image locate may run the plane view's search (LocateOptions::plane_view).
-  // Over an empty table it runs on every pair and costs more than the rest of the pair; a caller
-  // that sees nothing pair after pair may skip it on most of them (daemon.plane_view_every).
+  // Over an empty table it runs on every pair and adds a fifth to three quarters to its cost
+  // (BENCHMARKS.md); a caller that sees nothing pair after pair may skip it on most of them
+  // (daemon.plane_view_every).
   enum class PlaneViewSearch { if_enabled, skip };
   LocateResult locate(const cv::Mat& left, const cv::Mat& right, PlaneViewSearch plane_view);
   // Tracking: features are extracted only inside `region` (raw left image pixels, e.g. the last
