@@ -5,8 +5,9 @@
 // aligned faces. Scenes of the accuracy benchmark's varied pool (tuning seeds 7602-7721, outside
 // the ranges the locate stages were tuned on), model from a photo of the part, the true rig. The
 // path is forced on every candidate by asking for more stereo points than any face gives:
-// then, with the seed, the part is found as well as by the stereo points; without it, nothing
-// is; with the part taken away, nothing either.
+// then, with the seed, the part is found within the near group's bounds (the errors of the
+// pose from the stereo points are printed beside, not compared); without it, nothing is; with
+// the part taken away, nothing either.
 #include <gtest/gtest.h>
 
 #include <cmath>
