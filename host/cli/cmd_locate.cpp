@@ -14,14 +14,14 @@
 // correlation (ECC of the aligned face), lr_disagreement_px (RMS misfit of the left and right
 // aligned faces to one rigid pose, -1 when the right face did not align), pose_source
 // (both_faces | both_faces_reseeded | both_faces_left_seed | left_face_and_stereo_points |
-// stereo_points), found_by (keypoints | outline | plane_view: what proposed the candidate;
-// inliers 0 but for keypoints), timings_ms
-// {rectify, features, match, homography, stereo, centre, pose, align, total}, rejected (one line
-// per candidate turned down, why) and rejected_reasons (their reasons). Nothing found: found false
-// with reason (sg::locate::Reason, locate_stages.hpp): no_match | too_few_inliers |
-// implausible_outline | left_alignment_failed | few_stereo_matches | no_pose |
-// right_alignment_failed | stereo_disagreement | not_planar | high_reprojection | centre_mismatch
-// | uncertain_pose | out_of_depth_range, exit 0.
+// both_images_joint | stereo_points), joint_refined (the position refined on both images at
+// once, LocateOptions::joint_refine), found_by (keypoints | outline | plane_view: what proposed the
+// candidate; inliers 0 but for keypoints), timings_ms {rectify, features, match, homography,
+// stereo, centre, pose, align, total}, rejected (one line per candidate turned down, why) and
+// rejected_reasons (their reasons). Nothing found: found false with reason (sg::locate::Reason,
+// locate_stages.hpp): no_match | too_few_inliers | implausible_outline | left_alignment_failed |
+// few_stereo_matches | no_pose | right_alignment_failed | stereo_disagreement | not_planar |
+// high_reprojection | centre_mismatch | uncertain_pose | out_of_depth_range, exit 0.
 #include <opencv2/imgcodecs.hpp>
 
 #include <nlohmann/json.hpp>
@@ -119,6 +119,7 @@ nlohmann::json instance_json(const sg::locate::Instance& in) {
           {"correlation", in.correlation},
           {"lr_disagreement_px", in.lr_disagreement_px},
           {"pose_source", in.pose_source},
+          {"joint_refined", in.joint_refined},
           {"found_by", in.found_by}};
 }
 

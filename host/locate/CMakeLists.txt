@@ -18,6 +18,7 @@ sg_host_library(sg_locate
   pose.cpp
   align.cpp
   align_covariance.cpp
+  joint_refine.cpp
   face_template.cpp
   track_search.cpp
   candidate_check.cpp

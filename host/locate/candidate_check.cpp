@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <opencv2/imgproc.hpp>
 
@@ -34,6 +35,70 @@ std::vector<cv::Vec3d> face_points(const WorkpieceModel& m, const cv::Affine3d& 
       p.push_back(T_cam_obj *
                   cv::Vec3d(0.5 * i * m.face_width, 0.5 * j * m.face_height, m.thickness / 2));
   return p;
+}
+
+// The pose refined on both images at once from `start`, into `dp` when each image's correlation
+// under it is within joint_max_correlation_loss of its free alignment's (and at least the
+// alignment's least). With keep_rotation, the rotation stays dp's (the free alignments') and only
+// the position is refined: the covariance is then dp's rotation block with the position's
+// conditional one, the rotation's uncertainty carried into the translation as the pose's
+// perturbation (rotation about the rectified frame's origin) carries it.
+bool joint_pose(const CandidateContext& c, const cv::Affine3d& start, double left_corr,
+                double right_corr, bool keep_rotation, PoseEstimate& dp, double* worse = nullptr) {
+  const LocateOptions& o = c.options;
+  JointOptions jo = o.joint;
+  jo.free_rotation = !keep_rotation;
+  const JointRefinement j =
+      refine_pose_joint(c.model, c.left_rect, c.right_rect, c.cam, start, o.align, jo);
+  if (!j.ok) return false;
+  const double least = o.align.min_correlation;
+  if (j.correlation_left < std::max(least, left_corr - o.joint_max_correlation_loss) ||
+      j.correlation_right < std::max(least, right_corr - o.joint_max_correlation_loss))
+    return false;
+  if (worse) *worse = std::min(j.correlation_left, j.correlation_right);
+  cv::Matx66d C = j.covariance;
+  if (keep_rotation) {
+    const cv::Matx33d Crr = dp.covariance.get_minor<3, 3>(0, 0);
+    const cv::Vec3d t = j.T_rect_obj.translation();
+    const cv::Matx33d K(0, -t[2], t[1], t[2], 0, -t[0], -t[1], t[0], 0);  // [t]x
+    const cv::Matx33d Ctt = K * Crr * K.t() + j.covariance.get_minor<3, 3>(3, 3);
+    const cv::Matx33d Ctr = K * Crr;
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) {
+        C(a, b) = Crr(a, b);
+        C(a + 3, b + 3) = Ctt(a, b);
+        C(a + 3, b) = Ctr(a, b);
+        C(a, b + 3) = Ctr(b, a);
+      }
+  }
+  dp.ok = true;
+  dp.T_rect_obj = j.T_rect_obj;
+  dp.covariance = C;
+  return true;
+}
+
+// The joint refinement where the two free alignments fit no rigid pose (or the right one did not
+// align): from their best rigid fit, the left face's own pose and the stereo points' pose, the
+// accepted result with the highest correlation in its worse image.
+bool joint_rescue(const CandidateContext& c, const cv::Matx33d& H_left,
+                  const std::optional<cv::Affine3d>& fit, const cv::Affine3d& stereo_pose,
+                  double left_corr, double right_corr, PoseEstimate& dp) {
+  std::vector<cv::Affine3d> starts;
+  if (fit) starts.push_back(*fit);
+  if (const auto lf = left_face_pose(c.model, H_left, c.cam)) starts.push_back(*lf);
+  starts.push_back(stereo_pose);
+  bool found = false;
+  double best = -1;
+  for (const cv::Affine3d& s : starts) {
+    PoseEstimate q;
+    double worse = 0;
+    if (joint_pose(c, s, left_corr, right_corr, false, q, &worse) && worse > best) {
+      best = worse;
+      dp = q;
+      found = true;
+    }
+  }
+  return found;
 }
 
 }  // namespace
@@ -124,6 +189,7 @@ CandidateCheck check_candidate(const CandidateContext& c, const features::Featur
                     "no pose from the " + std::to_string(st.size()) + " stereo points");
   }
   std::string source = "stereo_points";  // a model without a face image
+  bool joint_refined = false;
   double lr = -1;
   if (dense) {
     // Left-right agreement: the right face aligned from the disparity plane; when it does not
@@ -133,6 +199,10 @@ CandidateCheck check_candidate(const CandidateContext& c, const features::Featur
     PoseEstimate dp;
     bool right_aligned = false;
     double right_corr = -1, fallback_rms = -1;
+    // The free alignments' best rigid fit, refused or not, and its right correlation: the joint
+    // refinement's start and its reference.
+    std::optional<cv::Affine3d> fit_pose;
+    double fit_right_corr = -1;
     auto try_right = [&](const cv::Matx33d& seed) {
       const FaceAlignment al = align_face(c.model, c.right_rect, seed, o.align);
       right_corr = std::max(right_corr, al.correlation);
@@ -146,7 +216,11 @@ CandidateCheck check_candidate(const CandidateContext& c, const features::Featur
       const bool own = o.alignment_sigma && left_al.has_covariance && al.has_covariance;
       const PoseEstimate q = refine_pose_dense(c.model, d.H, al.H, c.cam, pe,
                                                o.max_lr_disagreement_px, own ? &ac : nullptr);
-      if (q.misfit_px > 0 && (lr < 0 || q.misfit_px < lr)) lr = q.misfit_px;
+      if (q.misfit_px > 0 && (lr < 0 || q.misfit_px < lr)) {
+        lr = q.misfit_px;
+        fit_pose = q.T_rect_obj;
+        fit_right_corr = al.correlation;
+      }
       if (q.ok) dp = q;
       return q.ok;
     };
@@ -154,6 +228,10 @@ CandidateCheck check_candidate(const CandidateContext& c, const features::Featur
       source = seed_only ? "both_faces_left_seed" : "both_faces";
     else if (try_right(right_homography_from_pose(c.model, pe.T_rect_obj, c.cam)))
       source = "both_faces_reseeded";
+    else if (o.joint_refine >= 2 &&
+             joint_rescue(c, d.H, fit_pose, pe.T_rect_obj, left_al.correlation,
+                          fit_pose ? fit_right_corr : o.align.min_correlation, dp))
+      source = "both_images_joint";
     else if (o.stereo_fallback && !seed_only) {
       const PoseEstimate q =
           refine_pose_left_stereo(c.model, d.H, st, c.cam, pe, o.max_fallback_rms_px);
@@ -186,6 +264,13 @@ CandidateCheck check_candidate(const CandidateContext& c, const features::Featur
                             std::to_string(right_corr) + "; left face + stereo points " +
                             std::to_string(fallback_rms) + " px RMS)");
     }
+    t0 = Clock::now();
+    if (o.joint_refine >= 1 && source != "both_images_joint" &&
+        joint_pose(c, dp.T_rect_obj, left_al.correlation,
+                   fit_right_corr > 0 ? fit_right_corr : o.align.min_correlation,
+                   !o.joint_free_rotation, dp))
+      joint_refined = true;
+    tm.align += ms_since(t0);
     pe.T_rect_obj = dp.T_rect_obj;
     pe.covariance = dp.covariance;
     // The inlier keypoints' left reprojection under the final pose.
@@ -252,6 +337,7 @@ CandidateCheck check_candidate(const CandidateContext& c, const features::Featur
   in.outline_px = c.rectifier.unrectify_left_points(d.outline);
   in.lr_disagreement_px = lr;
   in.pose_source = source;
+  in.joint_refined = joint_refined || source == "both_images_joint";
   CandidateCheck out;
   out.ok = true;
   out.instance = std::move(in);

@@ -400,4 +400,42 @@ PoseEstimate refine_pose_left_stereo(const WorkpieceModel& model, const cv::Matx
                                      const stereo::RectifiedRig& cam, const PoseEstimate& initial,
                                      double max_rms_px = 1.0);
 
+// The pose the left face's homography alone implies (IPPE on its corners; the face's known size
+// gives the depth), in the rectified left frame; nullopt when the outline is not finite.
+std::optional<cv::Affine3d> left_face_pose(const WorkpieceModel& model, const cv::Matx33d& H_left,
+                                           const stereo::RectifiedRig& cam);
+
+// Joint refinement of the pose on both rectified images (stage 8b): the face plane under one
+// rigid pose, the model's face image warped into the left and the right image, each image modelled
+// as gain x template + bias (+ with light_gradient a linear gradient across the face, the fall-off
+// of a lamp over a low-contrast face), Gauss-Newton with Huber weights from `initial` on every
+// stride-th template pixel (at most about max_samples per image). The left-right agreement is
+// built in rather than checked: the caller compares the correlations with those of the two free
+// alignments. covariance: cluster-robust over blocks of the face (1/12, 1/6, 1/4 of its side, the
+// largest), a block's left and right scores pooled (their template mismatch is shared), x
+// sigma_scale^2. ok = false when a view leaves its image or the normal equations are singular.
+struct JointOptions {
+  int iterations = 15;
+  double max_samples = 6000;  // template samples per image
+  bool light_gradient = false;
+  // The covariance's sigma factor: the residual's correlation over more than a quarter of the face
+  // (the template against the scene). 2: median |position error| / sigma 1.0 on tuning seeds
+  // 7200-7247 and 7400-7495 (1: 1.47).
+  double sigma_scale = 2.0;
+  // false: the rotation stays `initial`'s, and the covariance holds only the translation's
+  // (conditional on that rotation).
+  bool free_rotation = true;
+};
+struct JointRefinement {
+  bool ok = false;
+  cv::Affine3d T_rect_obj;
+  cv::Matx66d covariance = cv::Matx66d::zeros();  // (rotation vector, translation) perturbations
+  double correlation_left = 0, correlation_right = 0;  // of the face under the pose (ECC's measure)
+  int iterations = 0;
+};
+JointRefinement refine_pose_joint(const WorkpieceModel& model, const cv::Mat& left_rect,
+                                  const cv::Mat& right_rect, const stereo::RectifiedRig& cam,
+                                  const cv::Affine3d& initial, const AlignOptions& align,
+                                  const JointOptions& options);
+
 }  // namespace sg::locate

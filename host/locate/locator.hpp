@@ -71,6 +71,23 @@ struct LocateOptions {
   // left face alone implies (its known size gives the depth), the pose from both aligned faces
   // (pose_source "both_faces_left_seed"); otherwise few_stereo_matches.
   bool left_face_seed = true;
+  // The pose refined on both images at once (refine_pose_joint: one rigid pose, the face image
+  // warped into both, the model's scale and the rectification's vertical offset free):
+  //   1 (default): every accepted pose's position is refined so, its rotation kept from the two
+  //     free alignments (pose_source gains "+joint"); joint_free_rotation refines the rotation too.
+  //   2: also when the two free alignments fit no rigid pose within max_lr_disagreement_px or the
+  //     right one did not align (pose_source "both_images_joint").
+  //   0: off.
+  // A joint pose is taken when each image's correlation under it is at least its free alignment's
+  // less joint_max_correlation_loss, and at least align.min_correlation. Tuning seeds 7200-7247
+  // (A) and 7400-7495 (B), SURF_FREAK, generated calibration, photo models, against 0: found 29 ->
+  // 31 of 56 and 55 -> 70 of 115; near position RMS 0.79 -> 0.38 mm and 0.99 -> 0.45 mm, far
+  // 1.18 -> 0.68 mm and 1.45 -> 0.71 mm; no false pose. The rotation refined too made it worse
+  // (B near 0.32 -> 0.73 deg), and mode 2 gave 5 wrong poses on B (wood faces proposed turned).
+  int joint_refine = 1;
+  double joint_max_correlation_loss = 0.02;
+  bool joint_free_rotation = false;
+  JointOptions joint;
   double max_fallback_rms_px = 1.0;
   int threads = 1;        // 2: the right image is prepared on a second thread
   double upsample = 1.5;  // left image resampled by this before feature extraction (1: off)
@@ -131,8 +148,13 @@ struct Instance {
   // Where the pose came from: "both_faces" (the right face aligned from the disparity plane),
   // "both_faces_reseeded" (aligned from the keypoint pose), "both_faces_left_seed" (too few
   // stereo points; aligned from the left face's own pose), "left_face_and_stereo_points" (the
-  // right alignment failed or disagreed) or "stereo_points" (model without a face image).
+  // right alignment failed or disagreed), "both_images_joint" (the two free alignments fit no
+  // rigid pose; the pose refined on both images at once, joint_refine 2) or "stereo_points"
+  // (model without a face image).
   std::string pose_source;
+  // The pose's position (with joint_free_rotation its rotation too) refined on both images at once
+  // (LocateOptions::joint_refine): the position's sigma then is that refinement's.
+  bool joint_refined = false;
   double upsample = 0;  // the resampling of the pass that found it (LocateOptions)
   // What proposed it: "keypoints" (a pass's matches), "outline" (LocateOptions::outline),
   // "plane_view" (LocateOptions::plane_view) or "last_pose" (Locator::track); inliers is 0 for

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "locate/locate_stages.hpp"
 
@@ -390,23 +391,32 @@ cv::Matx33d left_homography_from_pose(const WorkpieceModel& model, const cv::Aff
   return homography_from_pose(model, T_rect_obj, cam, false);
 }
 
-std::vector<StereoObservation> left_face_disparity_guide(const WorkpieceModel& model,
-                                                         const cv::Matx33d& H_left,
-                                                         const stereo::RectifiedRig& cam) {
-  // The face's corners (its plane z = 0 here: only the disparities are used) and their pixels.
+std::optional<cv::Affine3d> left_face_pose(const WorkpieceModel& model, const cv::Matx33d& H_left,
+                                           const stereo::RectifiedRig& cam) {
+  // The face's corners on its plane z = 0, and their pixels.
   std::vector<cv::Point3f> obj = model.face_corners();
   for (cv::Point3f& q : obj) q.z = 0;
   const std::vector<cv::Point2f> img = face_outline(model, H_left);
   for (const cv::Point2f& p : img)
-    if (!std::isfinite(p.x) || !std::isfinite(p.y)) return {};
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) return std::nullopt;
   const cv::Matx33d K(cam.focal(), 0, cam.cx(), 0, cam.focal(), cam.cy(), 0, 0, 1);
   cv::Vec3d rvec, tvec;
-  if (!cv::solvePnP(obj, img, K, cv::noArray(), rvec, tvec, false, cv::SOLVEPNP_IPPE)) return {};
+  if (!cv::solvePnP(obj, img, K, cv::noArray(), rvec, tvec, false, cv::SOLVEPNP_IPPE))
+    return std::nullopt;
   cv::Matx33d R;
   cv::Rodrigues(rvec, R);
+  // The object frame's face plane is z = thickness / 2.
+  return cv::Affine3d(R, tvec - R * cv::Vec3d(0, 0, model.thickness / 2));
+}
+
+std::vector<StereoObservation> left_face_disparity_guide(const WorkpieceModel& model,
+                                                         const cv::Matx33d& H_left,
+                                                         const stereo::RectifiedRig& cam) {
+  const std::optional<cv::Affine3d> T = left_face_pose(model, H_left, cam);
+  if (!T) return {};
   std::vector<StereoObservation> guide;
-  for (size_t i = 0; i < obj.size(); ++i) {
-    const cv::Vec3d X = R * cv::Vec3d(obj[i].x, obj[i].y, 0) + tvec;
+  for (const cv::Point3f& c : model.face_corners()) {
+    const cv::Vec3d X = *T * cv::Vec3d(c.x, c.y, model.thickness / 2);
     if (!(X[2] > 0)) return {};
     const cv::Point2d p = cam.project(X);
     guide.push_back({-1, cv::Point2f(static_cast<float>(p.x), static_cast<float>(p.y)),

@@ -23,10 +23,10 @@ sg_add_gtest(test_locate_config
 
 # Held-out scenes of the accuracy benchmark's varied pool, and look-alike scenes; the coarse-to-fine
 # pass and the steep model views on tuning scenes; the outline candidates on scenes past the range
-# they were tuned on; the plane view and the left face's seed on such scenes.
+# they were tuned on; the plane view, the left face's seed and the joint refinement on such scenes.
 sg_add_gtest(test_locate_held_out
   SOURCES held_out_scenes_test.cpp coarse_to_fine_test.cpp outline_candidates_test.cpp
-          plane_view_test.cpp left_face_seed_test.cpp
+          plane_view_test.cpp left_face_seed_test.cpp joint_refine_test.cpp
           ${PROJECT_SOURCE_DIR}/tools/locate-accuracy/scene_pool.cpp
   LIBS sg_sim_locate
   LABELS unit)

@@ -67,9 +67,11 @@ TEST(ModelViews, SteepAndSmallerViewsFindMoreParts) {
     int found[2] = {0, 0}, sc_parts = 0;
     for (int k = 0; k < 2; ++k) {
       const auto model = sg::sim::build_photo_model(tex, ps.part, scene, k ? now : before, seed);
-      // The keypoints' stage is what the views change: the plane view, after it, is off.
+      // The keypoints' stage is what the views change: the plane view, after it, is off, and so
+      // is the joint refinement of the pose, which takes parts over the sigma limit either way.
       sg::locate::LocateOptions lo;
       lo.plane_view.enabled = false;
+      lo.joint_refine = 0;
       sg::locate::Locator loc(model, rig, cv::Affine3d::Identity(), lo);
       const auto r = loc.locate(pair.left, pair.right);
       const auto sc = sg::sim::score_scene(r, scene);

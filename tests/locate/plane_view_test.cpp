@@ -144,17 +144,23 @@ TEST(PlaneView, NoPoseWithoutThePart) {
 // between two plane views while nothing is found): then the part only the plane view finds is
 // not found, and no plane-view candidate is proposed.
 TEST(PlaneView, SkippedWhenTheCallerAsks) {
-  Case c;
-  ASSERT_TRUE(make_case(kSeeds[0], c));
-  sg::locate::Locator loc(c.model, sg::sim::default_rig(), cv::Affine3d::Identity(), {});
   using Search = sg::locate::Locator::PlaneViewSearch;
-  const auto with = loc.locate(c.pair.left, c.pair.right, Search::if_enabled);
-  ASSERT_TRUE(with.found);
-  EXPECT_EQ(with.instances[0].found_by, "plane_view");
-  const auto without = loc.locate(c.pair.left, c.pair.right, Search::skip);
-  EXPECT_FALSE(without.found);
-  for (const std::string& why : without.rejected)
-    EXPECT_EQ(why.find("(plane view)"), std::string::npos) << why;
+  int checked = 0;
+  for (const uint64_t seed : kSeeds) {
+    Case c;
+    if (!make_case(seed, c)) continue;
+    sg::locate::Locator loc(c.model, sg::sim::default_rig(), cv::Affine3d::Identity(), {});
+    const auto with = loc.locate(c.pair.left, c.pair.right, Search::if_enabled);
+    // The first scene whose part only the plane view finds (it runs when nothing else found one).
+    if (!with.found || with.instances[0].found_by != "plane_view") continue;
+    const auto without = loc.locate(c.pair.left, c.pair.right, Search::skip);
+    EXPECT_FALSE(without.found) << seed;
+    for (const std::string& why : without.rejected)
+      EXPECT_EQ(why.find("(plane view)"), std::string::npos) << seed << ": " << why;
+    ++checked;
+    break;
+  }
+  EXPECT_EQ(checked, 1);
 }
 
 }  // namespace

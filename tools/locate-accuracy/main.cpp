@@ -597,10 +597,11 @@ int main(int argc, char** argv) {
         if (!r.found) std::fprintf(stderr, "  reason %s", why_not.c_str());
         for (const auto& in : r.instances)
           std::fprintf(stderr,
-                       "  by %s sigma %.2f mm %.3f deg lr %.2f px %s outline %.3f x size off",
+                       "  by %s sigma %.2f mm %.3f deg lr %.2f px %s%s outline %.3f x size off",
                        in.found_by.c_str(), cv::norm(in.sigma_position) * 1e3,
                        cv::norm(in.sigma_rotation) * 180 / CV_PI, in.lr_disagreement_px,
-                       in.pose_source.c_str(), outline_off(in.outline_px, truths).direct);
+                       in.pose_source.c_str(), in.joint_refined ? "+joint" : "",
+                       outline_off(in.outline_px, truths).direct);
         std::fprintf(stderr, "  feat %d match %d total %.1f ms\n", r.features, r.matches,
                      r.timings_ms.total);
         if (!r.found && diagnose_outlines)
