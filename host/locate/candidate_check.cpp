@@ -48,6 +48,8 @@ bool joint_pose(const CandidateContext& c, const cv::Affine3d& start, double lef
   const LocateOptions& o = c.options;
   JointOptions jo = o.joint;
   jo.free_rotation = !keep_rotation;
+  // Only a rescue starts farther off than the accepted pose's pixel or two.
+  jo.coarse_to_fine = worse != nullptr;
   const JointRefinement j =
       refine_pose_joint(c.model, c.left_rect, c.right_rect, c.cam, start, o.align, jo);
   if (!j.ok) return false;

@@ -22,7 +22,14 @@ namespace {
 // gradient x, y).
 constexpr int kMaxParams = 8 + 2 * 4;
 constexpr int kPhoto = 8;
-constexpr int kBlocks = 12;  // the face is split into kBlocks x kBlocks for the covariance
+constexpr int kBlocks = 12;
+// A view's row: 6 pose, vertical offset, scale, then its photometric terms.
+constexpr int kLocal = 8 + 4;
+
+// A view's compact row index -> the parameter's index.
+inline int global(int x, int view, int per_view) {
+  return x < 8 ? x : kPhoto + view * per_view + (x - 8);
+}  // the face is split into kBlocks x kBlocks for the covariance
 
 // One rectified image around where the face is expected, pre-filtered as ECC filters it.
 struct View {
@@ -109,6 +116,7 @@ Pass run_pass(const std::vector<Sample>& samples, const View views[2],
   Pass p;
   p.N.setZero();
   p.g.setZero();
+  double local[2][kLocal * kLocal] = {}, gl[2][kLocal] = {};
   const double f = cam.focal(), b = cam.baseline();
   for (size_t k = 0; k < samples.size(); ++k) {
     const Sample& q = samples[k];
@@ -146,7 +154,10 @@ Pass run_pass(const std::vector<Sample>& samples, const View views[2],
       const double dv[3] = {0, f * iz, -f * Xv[1] * iz * iz};
       const double dI[3] = {gx * du[0] + gy * dv[0], gx * du[1] + gy * dv[1],
                             gx * du[2] + gy * dv[2]};
-      Row j = Row::Zero();
+      // The row's non-zero entries only (pose, vertical offset, scale, this view's photometric
+      // terms), accumulated into this view's compact upper triangle: a rank update of the full
+      // row cost 5x the rest of the pass.
+      double j[kLocal];
       // dI . (omega x Xc) = omega . (Xc x dI)
       j[0] = Xc[1] * dI[2] - Xc[2] * dI[1];
       j[1] = Xc[2] * dI[0] - Xc[0] * dI[2];
@@ -154,22 +165,40 @@ Pass run_pass(const std::vector<Sample>& samples, const View views[2],
       j[3] = dI[0];
       j[4] = dI[1];
       j[5] = dI[2];
-      if (views[v].right) j[6] = gy;
+      j[6] = views[v].right ? gy : 0.0;
       j[7] = dI[0] * ex[0] + dI[1] * ex[1] + dI[2] * ex[2];
-      const int o = kPhoto + v * per_view;
-      j[o] = -q.t;
-      j[o + 1] = -1;
-      if (per_view == 4) {
-        j[o + 2] = -q.su;
-        j[o + 3] = -q.sv;
+      j[8] = -q.t;
+      j[9] = -1;
+      j[10] = -q.su;
+      j[11] = -q.sv;
+      const int L = 8 + per_view;
+      double* Nl = local[v];
+      const double wr = w * r;
+      for (int x = 0; x < L; ++x) {
+        const double wj = w * j[x];
+        double* row = Nl + x * kLocal;
+        for (int y = x; y < L; ++y) row[y] += wj * j[y];
+        gl[v][x] += wr * j[x];
       }
-      p.N.selfadjointView<Eigen::Lower>().rankUpdate(j, w);
-      p.g += w * r * j;
-      if (scores) (*scores)[static_cast<size_t>(q.by * kBlocks + q.bx)] += w * r * j;
+      if (scores) {
+        Row& sc = (*scores)[static_cast<size_t>(q.by * kBlocks + q.bx)];
+        for (int x = 0; x < L; ++x) sc[global(x, v, per_view)] += wr * j[x];
+      }
     }
   }
-  const Eigen::Matrix<double, kMaxParams, kMaxParams> full = p.N.selfadjointView<Eigen::Lower>();
-  p.N = full;
+  // The two views' compact triangles into the full normal equations.
+  for (int v = 0; v < 2; ++v) {
+    const int L = 8 + per_view;
+    for (int x = 0; x < L; ++x) {
+      const int gx_ = global(x, v, per_view);
+      p.g[gx_] += gl[v][x];
+      for (int y = x; y < L; ++y) {
+        const int gy_ = global(y, v, per_view);
+        p.N(gx_, gy_) += local[v][x * kLocal + y];
+        if (gx_ != gy_) p.N(gy_, gx_) += local[v][x * kLocal + y];
+      }
+    }
+  }
   return p;
 }
 
@@ -280,14 +309,17 @@ int solve_level(const std::vector<Sample>& samples, const View views[2],
     for (size_t i = 0; i < idx.size(); ++i) d[idx[i]] = step[static_cast<Eigen::Index>(i)];
     State next = s;
     perturb(next, d, per_view);
-    const Pass q = run_pass(samples, views, cam, next, per_view, huber, true, nullptr);
+    // The trial's cost only; its normal equations when it is taken.
+    const Pass q = run_pass(samples, views, cam, next, per_view, huber, false, nullptr);
     if (q.used < p.used * 0.9 || q.cost > p.cost) {
       lambda *= 10;
-      if (lambda > 1e3) break;  // no step lowers the cost: converged
+      if (lambda > 1e2) break;  // no step lowers the cost: converged
       continue;
     }
+    const bool small_gain = q.cost > p.cost * (1 - 1e-7);
     s = next;
-    p = q;
+    p = run_pass(samples, views, cam, s, per_view, huber, true, nullptr);
+    if (small_gain) break;
     lambda = std::max(1e-6, lambda * 0.3);
     // The step's largest move of a face point in the image (px): converged below 1e-3 px.
     const double moved = cam.focal() / s.t[2] *
@@ -323,7 +355,7 @@ JointRefinement refine_pose_joint(const WorkpieceModel& model, const cv::Mat& le
   // Coarse to fine, as align_face: a level at half resolution first (a wider basin) when the face
   // is at least 48 px across.
   std::vector<double> levels;
-  if (size_px >= 48) levels.push_back(0.5);
+  if (o.coarse_to_fine && size_px >= 48) levels.push_back(0.5);
   levels.push_back(1.0);
   std::vector<Sample> samples;
   View views[2];
@@ -350,11 +382,6 @@ JointRefinement refine_pose_joint(const WorkpieceModel& model, const cv::Mat& le
       return out;
     out.iterations +=
         solve_level(samples, views, ck, s, per_view, huber, o.iterations, face_radius, idx, p);
-    if (k == 1.0) {
-      // The final pass with the thresholds at the solution, and each block's scores.
-      photometric_start(samples, views, ck, s, per_view, huber);
-      solve_level(samples, views, ck, s, per_view, huber, 3, face_radius, idx, p);
-    }
   }
   std::vector<Row> scores(static_cast<size_t>(kBlocks * kBlocks), Row::Zero());
   p = run_pass(samples, views, cam, s, per_view, huber, true, &scores);

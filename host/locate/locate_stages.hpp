@@ -416,7 +416,7 @@ std::optional<cv::Affine3d> left_face_pose(const WorkpieceModel& model, const cv
 // sigma_scale^2. ok = false when a view leaves its image or the normal equations are singular.
 struct JointOptions {
   int iterations = 15;
-  double max_samples = 6000;  // template samples per image
+  double max_samples = 3000;  // template samples per image
   bool light_gradient = false;
   // The covariance's sigma factor: the residual's correlation over more than a quarter of the face
   // (the template against the scene). 2: median |position error| / sigma 1.0 on tuning seeds
@@ -425,6 +425,8 @@ struct JointOptions {
   // false: the rotation stays `initial`'s, and the covariance holds only the translation's
   // (conditional on that rotation).
   bool free_rotation = true;
+  // A level at half resolution first (faces >= 48 px): a start farther than a pixel or two off.
+  bool coarse_to_fine = true;
 };
 struct JointRefinement {
   bool ok = false;
