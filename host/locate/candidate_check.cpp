@@ -266,8 +266,11 @@ CandidateCheck check_candidate(const CandidateContext& c, const features::Featur
                             std::to_string(right_corr) + "; left face + stereo points " +
                             std::to_string(fallback_rms) + " px RMS)");
     }
+    // The accepted pose's position refined on both images at once (not the fallback's: its right
+    // face did not align or disagreed).
     t0 = Clock::now();
     if (o.joint_refine >= 1 && source != "both_images_joint" &&
+        source != "left_face_and_stereo_points" &&
         joint_pose(c, dp.T_rect_obj, left_al.correlation,
                    fit_right_corr > 0 ? fit_right_corr : o.align.min_correlation,
                    !o.joint_free_rotation, dp))
