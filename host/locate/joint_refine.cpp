@@ -1,9 +1,11 @@
-// Stage 8b of locate: the 6-D pose refined on both rectified images at once. Each image is
-// modelled as gain x the model's face image + bias (+ a linear light gradient across the face)
-// under the one rigid pose, so the left-right agreement is built in instead of checked after two
-// free 8-parameter alignments; Gauss-Newton on the 6 pose and 2 x 2 (or 2 x 4) photometric
-// parameters with Huber weights, its covariance cluster-robust over blocks of the face that
-// pool the left and the right image (their template mismatch is the same).
+// Stage 8b of locate: the pose refined on both rectified images at once. Each image is modelled as
+// gain x the model's face image + bias (+ a linear light gradient across the face) under the one
+// rigid pose, so the left-right agreement is built in instead of checked after two free
+// 8-parameter alignments. Also free: the model's scale (a face taught from a photo is known to
+// about a per cent; fixed, the depth follows its error) and the right image's vertical offset
+// (what the calibration leaves of the vertical disparity). Levenberg-Marquardt with Huber weights,
+// the rotation optionally held; the covariance cluster-robust over blocks of the face that pool
+// the left and the right image (their template mismatch is the same).
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -22,14 +24,14 @@ namespace {
 // gradient x, y).
 constexpr int kMaxParams = 8 + 2 * 4;
 constexpr int kPhoto = 8;
-constexpr int kBlocks = 12;
+constexpr int kBlocks = 12;  // the face is split into kBlocks x kBlocks for the covariance
 // A view's row: 6 pose, vertical offset, scale, then its photometric terms.
 constexpr int kLocal = 8 + 4;
 
 // A view's compact row index -> the parameter's index.
 inline int global(int x, int view, int per_view) {
   return x < 8 ? x : kPhoto + view * per_view + (x - 8);
-}  // the face is split into kBlocks x kBlocks for the covariance
+}
 
 // One rectified image around where the face is expected, pre-filtered as ECC filters it.
 struct View {
@@ -272,7 +274,6 @@ bool photometric_start(const std::vector<Sample>& samples, const View views[2],
   return true;
 }
 
-// Levenberg-Marquardt at one level from s; the last accepted pass in p.
 // The parameters solved for: all np, or all but the rotation (0..2).
 std::vector<int> free_parameters(int np, bool rotation) {
   std::vector<int> idx;
@@ -293,6 +294,7 @@ Eigen::VectorXd select(const Row& g, const std::vector<int>& idx) {
   return a;
 }
 
+// Levenberg-Marquardt at one level from s; the last accepted pass in p. Returns the iterations.
 int solve_level(const std::vector<Sample>& samples, const View views[2],
                 const stereo::RectifiedRig& cam, State& s, int per_view, const double huber[2],
                 int iterations, double face_radius_m, const std::vector<int>& idx, Pass& p) {

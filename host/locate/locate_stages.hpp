@@ -15,6 +15,8 @@
 //                    stereo PnP (left and right reprojection of the model's metric points)
 //   align_face       ECC alignment of the model's face image, left and right: verification
 //   refine_pose_dense  the pose that fits both aligned homographies
+//   refine_pose_joint  its position refined on both images at once (one rigid pose, the face
+//                    image warped into both)
 //
 // Everything is in the RECTIFIED left camera frame (pinhole, no distortion) until Locator turns
 // it into the left camera frame and the robot base frame.
@@ -408,19 +410,21 @@ std::optional<cv::Affine3d> left_face_pose(const WorkpieceModel& model, const cv
 // Joint refinement of the pose on both rectified images (stage 8b): the face plane under one
 // rigid pose, the model's face image warped into the left and the right image, each image modelled
 // as gain x template + bias (+ with light_gradient a linear gradient across the face, the fall-off
-// of a lamp over a low-contrast face), Gauss-Newton with Huber weights from `initial` on every
-// stride-th template pixel (at most about max_samples per image). The left-right agreement is
-// built in rather than checked: the caller compares the correlations with those of the two free
-// alignments. covariance: cluster-robust over blocks of the face (1/12, 1/6, 1/4 of its side, the
-// largest), a block's left and right scores pooled (their template mismatch is shared), x
-// sigma_scale^2. ok = false when a view leaves its image or the normal equations are singular.
+// of a lamp over a low-contrast face); also free, the model's scale (one factor) and the right
+// image's vertical offset. Levenberg-Marquardt with Huber weights from `initial` on every
+// stride-th template pixel (at most about max_samples per image), the rotation held with
+// free_rotation false. The left-right agreement is built in rather than checked: the caller
+// compares the correlations with those of the two free alignments. covariance: cluster-robust
+// over blocks of the face (1/12, 1/6, 1/4 of its side, the largest), a block's left and right
+// scores pooled (their template mismatch is shared), x sigma_scale^2. ok = false when a view
+// leaves its image or the normal equations are singular.
 struct JointOptions {
   int iterations = 15;
   double max_samples = 3000;  // template samples per image
   bool light_gradient = false;
   // The covariance's sigma factor: the residual's correlation over more than a quarter of the face
   // (the template against the scene). 2: median |position error| / sigma 1.0 on tuning seeds
-  // 7200-7247 and 7400-7495 (1: 1.47).
+  // 7200-7247 and 7400-7495 (1: 1.47 on the first).
   double sigma_scale = 2.0;
   // false: the rotation stays `initial`'s, and the covariance holds only the translation's
   // (conditional on that rotation).
