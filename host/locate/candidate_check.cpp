@@ -39,17 +39,16 @@ std::vector<cv::Vec3d> face_points(const WorkpieceModel& m, const cv::Affine3d& 
 
 // The pose refined on both images at once from `start`, into `dp` when each image's correlation
 // under it is within joint_max_correlation_loss of its free alignment's (and at least the
-// alignment's least). With keep_rotation, the rotation stays dp's (the free alignments') and only
-// the position is refined: the covariance is then dp's rotation block with the position's
-// conditional one, the rotation's uncertainty carried into the translation as the pose's
-// perturbation (rotation about the rectified frame's origin) carries it.
+// alignment's least). With jo.free_rotation false, the rotation stays dp's (the free alignments')
+// and only the position is refined: the covariance is then dp's rotation block with the
+// position's conditional one, the rotation's uncertainty carried into the translation as the
+// pose's perturbation (rotation about the rectified frame's origin) carries it. `worse`: the
+// lower of the two correlations.
 bool joint_pose(const CandidateContext& c, const cv::Affine3d& start, double left_corr,
-                double right_corr, bool keep_rotation, PoseEstimate& dp, double* worse = nullptr) {
+                double right_corr, const JointOptions& jo, PoseEstimate& dp,
+                double* worse = nullptr) {
   const LocateOptions& o = c.options;
-  JointOptions jo = o.joint;
-  jo.free_rotation = !keep_rotation;
-  // Only a rescue starts farther off than the accepted pose's pixel or two.
-  jo.coarse_to_fine = worse != nullptr;
+  const bool keep_rotation = !jo.free_rotation;
   const JointRefinement j =
       refine_pose_joint(c.model, c.left_rect, c.right_rect, c.cam, start, o.align, jo);
   if (!j.ok) return false;
@@ -89,12 +88,16 @@ bool joint_rescue(const CandidateContext& c, const cv::Matx33d& H_left,
   if (fit) starts.push_back(*fit);
   if (const auto lf = left_face_pose(c.model, H_left, c.cam)) starts.push_back(*lf);
   starts.push_back(stereo_pose);
+  // These starts can be farther off than an accepted pose's pixel or two: coarse to fine.
+  JointOptions jo = c.options.joint;
+  jo.free_rotation = true;
+  jo.coarse_to_fine = true;
   bool found = false;
   double best = -1;
   for (const cv::Affine3d& s : starts) {
     PoseEstimate q;
     double worse = 0;
-    if (joint_pose(c, s, left_corr, right_corr, false, q, &worse) && worse > best) {
+    if (joint_pose(c, s, left_corr, right_corr, jo, q, &worse) && worse > best) {
       best = worse;
       dp = q;
       found = true;
@@ -269,11 +272,13 @@ CandidateCheck check_candidate(const CandidateContext& c, const features::Featur
     // The accepted pose's position refined on both images at once (not the fallback's: its right
     // face did not align or disagreed).
     t0 = Clock::now();
+    JointOptions jo = o.joint;
+    jo.free_rotation = o.joint_free_rotation;
+    jo.coarse_to_fine = false;  // from the accepted pose, a pixel or two off at most
     if (o.joint_refine >= 1 && source != "both_images_joint" &&
         source != "left_face_and_stereo_points" &&
         joint_pose(c, dp.T_rect_obj, left_al.correlation,
-                   fit_right_corr > 0 ? fit_right_corr : o.align.min_correlation,
-                   !o.joint_free_rotation, dp))
+                   fit_right_corr > 0 ? fit_right_corr : o.align.min_correlation, jo, dp))
       joint_refined = true;
     tm.align += ms_since(t0);
     pe.T_rect_obj = dp.T_rect_obj;

@@ -341,9 +341,8 @@ JointRefinement refine_pose_joint(const WorkpieceModel& model, const cv::Mat& le
   JointRefinement out;
   out.T_rect_obj = initial;
   if (model.face_image.empty() || left.type() != CV_8UC1 || right.type() != CV_8UC1) return out;
-  const cv::Matx33d HL = left_homography_from_pose(model, initial, cam);
-  const std::vector<cv::Point2f> outline_l = face_outline(model, HL);
-  const double size_px = std::sqrt(std::abs(cv::contourArea(outline_l)));
+  const double size_px = std::sqrt(std::abs(
+      cv::contourArea(face_outline(model, left_homography_from_pose(model, initial, cam)))));
   if (!(size_px >= 12)) return out;
   const int per_view = o.light_gradient ? 4 : 2;
   const int np = kPhoto + 2 * per_view;
@@ -374,12 +373,11 @@ JointRefinement refine_pose_joint(const WorkpieceModel& model, const cv::Mat& le
                                   k * (cam.cy() + 0.5) - 0.5, cam.baseline());
     const cv::Affine3d T(s.R, s.t);
     const int margin = align.roi_margin_px;
-    if (!make_view(l, face_outline(model, left_homography_from_pose(model, T, ck)), margin,
-                   align.blur, false, views[0]) ||
+    const cv::Matx33d Hl = left_homography_from_pose(model, T, ck);
+    if (!make_view(l, face_outline(model, Hl), margin, align.blur, false, views[0]) ||
         !make_view(r, face_outline(model, right_homography_from_pose(model, T, ck)), margin,
                    align.blur, true, views[1]) ||
-        !face_samples(model, left_homography_from_pose(model, T, ck), 1.0, max_side, align,
-                      o.max_samples, samples) ||
+        !face_samples(model, Hl, 1.0, max_side, align, o.max_samples, samples) ||
         !photometric_start(samples, views, ck, s, per_view, huber))
       return out;
     out.iterations +=

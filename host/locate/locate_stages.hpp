@@ -421,6 +421,8 @@ std::optional<cv::Affine3d> left_face_pose(const WorkpieceModel& model, const cv
 struct JointOptions {
   int iterations = 15;
   double max_samples = 3000;  // template samples per image
+  // On tuning seeds 7200-7247: 31 of 56 found either way, near position RMS 0.38 -> 0.40 mm,
+  // far 0.71 -> 0.70 mm; off.
   bool light_gradient = false;
   // The covariance's sigma factor: the residual's correlation over more than a quarter of the face
   // (the template against the scene). 2: median |position error| / sigma 1.0 on tuning seeds
