@@ -32,7 +32,7 @@ const std::vector<LocateOptionInfo>& locate_option_table() {
     SG_OPT("max_sigma_rotation_deg", "deg", false, 0.001, 90, o.max_sigma_rotation_deg, "reported rotation 1-sigma; more: uncertain_pose"),
     SG_OPT("stereo_fallback", "", true, 0, 1, o.stereo_fallback, "1: pose from the left face and the stereo matches when the right face fails"),
     SG_OPT("left_face_seed", "", true, 0, 1, o.left_face_seed, "1: too few stereo points: the right face seeded from the left face's own pose"),
-    SG_OPT("joint_refine", "", true, 0, 2, o.joint_refine, "1: the faces fit no rigid pose: the pose refined on both images at once; 2: every pose; 0: off"),
+    SG_OPT("joint_refine", "", true, 0, 2, o.joint_refine, "1: every accepted pose's position refined on both images at once; 2: also where the two faces fit no rigid pose; 0: off"),
     SG_OPT("joint_max_correlation_loss", "", false, 0, 1, o.joint_max_correlation_loss, "the joint pose's correlation in each image may fall this far below its free alignment's"),
     SG_OPT("joint_free_rotation", "", true, 0, 1, o.joint_free_rotation, "1: the joint refinement of an accepted pose also refines its rotation; 0: its position only"),
     SG_OPT("joint_light_gradient", "", true, 0, 1, o.joint.light_gradient, "1: the joint refinement models a linear light gradient across the face"),

@@ -333,6 +333,9 @@ int main(int argc, char** argv) {
   app.add_flag("--diagnose-outlines", diagnose_outlines,
                "--verbose, a scene where the part was missed: how near the truth the outline "
                "stage's raw quadrilaterals and its ranked candidates (all of them) come");
+  bool list_rejected = false;
+  app.add_flag("--rejected", list_rejected,
+               "--verbose: every candidate turned down, with why, under its scene's line");
   std::string dump_dir;
   app.add_option("--dump", dump_dir,
                  "write each scene's raw pair (SEED_left.png, SEED_right.png) and, with photo "
@@ -594,7 +597,15 @@ int main(int argc, char** argv) {
                        e.rotation_rad * 180 / CV_PI, eb.position_m * 1e3,
                        eb.rotation_rad * 180 / CV_PI);
         }
-        if (!r.found) std::fprintf(stderr, "  reason %s", why_not.c_str());
+        if (!r.found) {
+          std::fprintf(stderr, "  reason %s", why_not.c_str());
+          // The deciding candidate's own words (the first one turned down for that reason).
+          for (size_t j = 0; j < r.rejected.size() && j < r.rejected_reasons.size(); ++j)
+            if (r.rejected_reasons[j] == r.reason) {
+              std::fprintf(stderr, " (%s)", r.rejected[j].c_str());
+              break;
+            }
+        }
         for (const auto& in : r.instances)
           std::fprintf(stderr,
                        "  by %s sigma %.2f mm %.3f deg lr %.2f px %s%s outline %.3f x size off",
@@ -604,6 +615,8 @@ int main(int argc, char** argv) {
                        outline_off(in.outline_px, truths).direct);
         std::fprintf(stderr, "  feat %d match %d total %.1f ms\n", r.features, r.matches,
                      r.timings_ms.total);
+        if (list_rejected)
+          for (const std::string& line : r.rejected) std::fprintf(stderr, "    %s\n", line.c_str());
         if (!r.found && diagnose_outlines)
           std::fprintf(stderr, "    outlines: %s\n",
                        outline_diagnosis(*loc, rig, pair.left, truths).c_str());
