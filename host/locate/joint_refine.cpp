@@ -297,8 +297,15 @@ Eigen::VectorXd select(const Row& g, const std::vector<int>& idx) {
 // Levenberg-Marquardt at one level from s; the last accepted pass in p. Returns the iterations.
 int solve_level(const std::vector<Sample>& samples, const View views[2],
                 const stereo::RectifiedRig& cam, State& s, int per_view, const double huber[2],
-                int iterations, double face_radius_m, const std::vector<int>& idx, Pass& p) {
-  p = run_pass(samples, views, cam, s, per_view, huber, true, nullptr);
+                int iterations, double face_radius_m, const std::vector<int>& idx, Pass& p,
+                std::vector<Row>& scores) {
+  // Every pass with normal equations also keeps the blocks' scores: the last one is at the
+  // solution, and the covariance needs no pass of its own.
+  const auto full_pass = [&](const State& at) {
+    std::fill(scores.begin(), scores.end(), Row::Zero());
+    return run_pass(samples, views, cam, at, per_view, huber, true, &scores);
+  };
+  p = full_pass(s);
   double lambda = 1e-4;
   int it = 0;
   for (; it < iterations; ++it) {
@@ -320,14 +327,14 @@ int solve_level(const std::vector<Sample>& samples, const View views[2],
     }
     const bool small_gain = q.cost > p.cost * (1 - 1e-7);
     s = next;
-    p = run_pass(samples, views, cam, s, per_view, huber, true, nullptr);
+    p = full_pass(s);
     if (small_gain) break;
     lambda = std::max(1e-6, lambda * 0.3);
-    // The step's largest move of a face point in the image (px): converged below 1e-3 px.
+    // The step's largest move of a face point in the image (px): converged below 0.01 px.
     const double moved = cam.focal() / s.t[2] *
                          (cv::norm(cv::Vec3d(d[3], d[4], d[5])) +
                           cv::norm(cv::Vec3d(d[0], d[1], d[2])) * face_radius_m);
-    if (moved < 1e-3) break;
+    if (moved < 1e-2) break;
   }
   return it;
 }
@@ -359,6 +366,7 @@ JointRefinement refine_pose_joint(const WorkpieceModel& model, const cv::Mat& le
   if (o.coarse_to_fine && size_px >= 48) levels.push_back(0.5);
   levels.push_back(1.0);
   std::vector<Sample> samples;
+  std::vector<Row> scores(static_cast<size_t>(kBlocks * kBlocks), Row::Zero());
   View views[2];
   double huber[2];
   Pass p;
@@ -380,11 +388,9 @@ JointRefinement refine_pose_joint(const WorkpieceModel& model, const cv::Mat& le
         !face_samples(model, Hl, 1.0, max_side, align, o.max_samples, samples) ||
         !photometric_start(samples, views, ck, s, per_view, huber))
       return out;
-    out.iterations +=
-        solve_level(samples, views, ck, s, per_view, huber, o.iterations, face_radius, idx, p);
+    out.iterations += solve_level(samples, views, ck, s, per_view, huber, o.iterations, face_radius,
+                                  idx, p, scores);
   }
-  std::vector<Row> scores(static_cast<size_t>(kBlocks * kBlocks), Row::Zero());
-  p = run_pass(samples, views, cam, s, per_view, huber, true, &scores);
   out.correlation_left = correlation(p, 0);
   out.correlation_right = correlation(p, 1);
   out.T_rect_obj = cv::Affine3d(s.R, s.t);
