@@ -333,9 +333,6 @@ int main(int argc, char** argv) {
   app.add_flag("--diagnose-outlines", diagnose_outlines,
                "--verbose, a scene where the part was missed: how near the truth the outline "
                "stage's raw quadrilaterals and its ranked candidates (all of them) come");
-  bool list_rejected = false;
-  app.add_flag("--rejected", list_rejected,
-               "--verbose: every candidate turned down, with why, under its scene's line");
   std::string dump_dir;
   app.add_option("--dump", dump_dir,
                  "write each scene's raw pair (SEED_left.png, SEED_right.png) and, with photo "
@@ -615,8 +612,6 @@ int main(int argc, char** argv) {
                        outline_off(in.outline_px, truths).direct);
         std::fprintf(stderr, "  feat %d match %d total %.1f ms\n", r.features, r.matches,
                      r.timings_ms.total);
-        if (list_rejected)
-          for (const std::string& line : r.rejected) std::fprintf(stderr, "    %s\n", line.c_str());
         if (!r.found && diagnose_outlines)
           std::fprintf(stderr, "    outlines: %s\n",
                        outline_diagnosis(*loc, rig, pair.left, truths).c_str());
