@@ -18,7 +18,13 @@ struct FaceTemplate {
 // pixels) gives at the face centre, leaving out `margin` of its width and height at each side.
 // False when that pitch is not finite, the face would be wider or higher than max_side_px at it
 // (a degenerate homography can claim any pitch), or less than 12 px remain inside the margin.
+// Where the face is sampled 2^L or more times smaller than model.face_image, it is halved L times
+// first: from model.face_halvings when prepared, computed here otherwise (the same pixels).
 bool sample_face_template(const WorkpieceModel& model, const cv::Matx33d& H, double k,
                           double margin, double max_side_px, FaceTemplate& out);
+
+// Fills model.face_halvings: face_image halved while both sides stay at least 16 px (one-time
+// set-up for a Locator).
+void prepare_face_halvings(WorkpieceModel& model);
 
 }  // namespace sg::locate

@@ -15,6 +15,7 @@
 
 #include "features/binary_index.hpp"
 #include "features/reusable_buffer.hpp"
+#include "locate/face_template.hpp"
 #include "stereo/epipolar_filter.hpp"
 #include "stereo/rectifier.hpp"
 
@@ -88,6 +89,7 @@ struct Locator::Impl {
         cam(c),
         rectifier(c),
         extractor(features::make_extractor(model.detector, model.descriptor, opt.extractor)) {
+    prepare_face_halvings(model);
     const stereo::EpipolarLimits lim =
         stereo::limits_for_depth_range(cam.focal(), cam.baseline(), opt.z_min, opt.z_max);
     region = opt.region;

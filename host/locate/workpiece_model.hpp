@@ -78,6 +78,9 @@ struct WorkpieceModel {
   std::vector<cv::Point2f> centre_offsets;
   std::vector<float> size_mm;
   cv::Mat face_image;  // CV_8UC1, the face fronto-parallel (columns along x, rows along -y)
+  // Derived, not saved: face_image halved 1, 2, ... times by 2 x 2 averaging (the Locator
+  // prepares them once; without them the dense alignment computes them where it needs them).
+  std::vector<cv::Mat> face_halvings;
   int views = 0;
   // The simulated views the model was built with (ModelSpec::tilts_deg and scales); an older
   // file does not say (views_known false).

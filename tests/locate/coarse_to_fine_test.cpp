@@ -45,15 +45,16 @@ TEST(ModelViews, SteepTiltAddsKeypoints) {
 
 // Faces seen steeply or far and blurred: the default model views (35/55/70 deg, each view also
 // at 0.6 and 0.36) find parts that views at 35/55 deg at one scale miss, within the bounds.
-// Photo models, the true rig; tuning scenes (on 7250-7297 the default views found 22 parts and
-// 35/55 x 1 20, none that the default missed; 7205 and 7284 are such differences, 7222 one both
-// find), so this shows the mechanism, not a held-out rate.
+// Photo models, the true rig, the keypoints' stage alone; tuning scenes (on 7200-7295 the
+// default views found 33 parts and 35/55 x 1 30: 5 only the default found, 7205, 7244 and 7279
+// among them, all faces seen at 67-69 deg, and 2 only 35/55 x 1; 7222 is one both find), so
+// this shows the mechanism, not a held-out rate.
 TEST(ModelViews, SteepAndSmallerViewsFindMoreParts) {
   const auto tex = std::make_shared<const sg::sim::TextureSet>();
   const auto rig = sg::sim::default_rig();
   const sg::sim::StereoRenderer renderer(rig, tex);
   int found_default = 0, found_before = 0, tried = 0;
-  for (const uint64_t seed : {7205ull, 7222ull, 7284ull}) {
+  for (const uint64_t seed : {7205ull, 7222ull, 7244ull, 7279ull}) {
     sg::tools::seed_set("tuning", seed, 1);
     const sg::tools::PoolScene ps =
         sg::tools::draw_scene(sg::tools::Pool::varied, seed, false, 0.4, 1.2, tex->names());
@@ -67,9 +68,11 @@ TEST(ModelViews, SteepAndSmallerViewsFindMoreParts) {
     int found[2] = {0, 0}, sc_parts = 0;
     for (int k = 0; k < 2; ++k) {
       const auto model = sg::sim::build_photo_model(tex, ps.part, scene, k ? now : before, seed);
-      // The keypoints' stage is what the views change: the plane view, after it, is off, and so
-      // is the joint refinement of the pose, which takes parts over the sigma limit either way.
+      // The keypoints' stage is what the views change: the outline and plane-view stages after
+      // it are off, and so is the joint refinement of the pose, which takes parts over the sigma
+      // limit either way.
       sg::locate::LocateOptions lo;
+      lo.outline.enabled = false;
       lo.plane_view.enabled = false;
       lo.joint_refine = 0;
       sg::locate::Locator loc(model, rig, cv::Affine3d::Identity(), lo);
