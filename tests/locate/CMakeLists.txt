@@ -1,10 +1,11 @@
 # Workpiece model and locate: YAML round trip and bad files, locate on generated scenes against
 # the simulator's ground truth, the dense refinement's covariance against a Monte-Carlo spread,
-# and the CLI's handling of bad model / calibration / hand-eye files.
+# the dense alignment's face template where it is halved first, and the CLI's handling of bad
+# model / calibration / hand-eye files.
 sg_add_gtest(test_locate
   SOURCES model_test.cpp locate_scenes_test.cpp reasons_test.cpp calibration_sigma_test.cpp
           face_photo_test.cpp dense_pose_sigma_test.cpp guided_matching_test.cpp
-          alignment_covariance_test.cpp model_views_test.cpp
+          alignment_covariance_test.cpp model_views_test.cpp face_template_test.cpp
   LIBS sg_sim_locate
   LABELS unit)
 
