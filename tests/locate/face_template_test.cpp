@@ -24,14 +24,17 @@ WorkpieceModel disk_face(double x_mm, double y_mm) {
   const double cols_per_mm = 320 / 120.0, rows_per_mm = 213 / 80.0;
   // Pixel centres: column c is at x = -60 + (c + 0.5) / cols_per_mm; drawn with 4 fractional bits.
   const double c = (x_mm + 60) * cols_per_mm - 0.5, r = (40 - y_mm) * rows_per_mm - 0.5;
-  cv::circle(m.face_image, cv::Point(static_cast<int>(std::lround(c * 16)),
-                                     static_cast<int>(std::lround(r * 16))),
-             6 * 16, cv::Scalar(230), cv::FILLED, cv::LINE_AA, 4);
+  cv::circle(
+      m.face_image,
+      cv::Point(static_cast<int>(std::lround(c * 16)), static_cast<int>(std::lround(r * 16))),
+      6 * 16, cv::Scalar(230), cv::FILLED, cv::LINE_AA, 4);
   return m;
 }
 
 // Fronto-parallel: face mm (x right, y up) -> image px at s px per mm around (300, 200).
-cv::Matx33d seen_at(double s) { return {s, 0, 300, 0, -s, 200, 0, 0, 1}; }
+cv::Matx33d seen_at(double s) {
+  return {s, 0, 300, 0, -s, 200, 0, 0, 1};
+}
 
 // The template's intensity-weighted centroid above its background, in face mm.
 cv::Point2d centroid_mm(const FaceTemplate& t) {
