@@ -101,7 +101,8 @@ void perturb(State& s, const Eigen::Matrix<double, kMaxParams, 1>& d, int per_vi
 using Row = Eigen::Matrix<double, kMaxParams, 1>;
 
 // One pass over the samples at state s: the Huber-weighted cost, and with `normal` the normal
-// equations; with `scores` each sample's weighted score added to its block, per view. Returns
+// equations; with `scores` each sample's weighted score added to its block, per view; with
+// `intensities` each (image value, template value) pair it sampled, per view. Returns
 // the number of (sample, view) pairs inside their image.
 struct Pass {
   double cost = 0;
@@ -114,7 +115,8 @@ struct Pass {
 
 Pass run_pass(const std::vector<Sample>& samples, const View views[2],
               const stereo::RectifiedRig& cam, const State& s, int per_view, const double huber[2],
-              bool normal, std::vector<Row>* scores, std::vector<double>* residuals = nullptr) {
+              bool normal, std::vector<Row>* scores,
+              std::vector<cv::Vec2d>* intensities = nullptr) {
   Pass p;
   p.N.setZero();
   p.g.setZero();
@@ -138,7 +140,7 @@ Pass run_pass(const std::vector<Sample>& samples, const View views[2],
       double model = a[0] * q.t + a[1];
       if (per_view == 4) model += a[2] * q.su + a[3] * q.sv;
       const double r = I - model;
-      if (residuals) residuals[v].push_back(std::abs(r));
+      if (intensities) intensities[v].push_back({I, q.t});
       // Huber weight at k = huber[v] (1.345 x the residual's robust sigma).
       const double w = std::abs(r) <= huber[v] ? 1.0 : huber[v] / std::abs(r);
       p.cost += std::abs(r) <= huber[v] ? 0.5 * r * r : huber[v] * (std::abs(r) - 0.5 * huber[v]);
@@ -255,7 +257,10 @@ bool face_samples(const WorkpieceModel& model, const cv::Matx33d& HL, double k, 
 bool photometric_start(const std::vector<Sample>& samples, const View views[2],
                        const stereo::RectifiedRig& cam, State& s, int per_view, double huber[2]) {
   huber[0] = huber[1] = 1e30;
-  const Pass p0 = run_pass(samples, views, cam, s, per_view, huber, false, nullptr);
+  // One pass: the gain and bias fitted from its sums, the residuals under them from the image
+  // values it sampled (the pose, and so every sample's place, stays).
+  std::vector<cv::Vec2d> seen[2];
+  const Pass p0 = run_pass(samples, views, cam, s, per_view, huber, false, nullptr, seen);
   for (int v = 0; v < 2; ++v) {
     if (p0.n[v] < 50) return false;
     const double n = p0.n[v];
@@ -265,7 +270,11 @@ bool photometric_start(const std::vector<Sample>& samples, const View views[2],
     s.photo[v][2] = s.photo[v][3] = 0;
   }
   std::vector<double> res[2];
-  run_pass(samples, views, cam, s, per_view, huber, false, nullptr, res);
+  for (int v = 0; v < 2; ++v) {
+    res[v].reserve(seen[v].size());
+    for (const cv::Vec2d& it : seen[v])
+      res[v].push_back(std::abs(it[0] - (s.photo[v][0] * it[1] + s.photo[v][1])));
+  }
   for (int v = 0; v < 2; ++v) {
     auto mid = res[v].begin() + static_cast<std::ptrdiff_t>(res[v].size() / 2);
     std::nth_element(res[v].begin(), mid, res[v].end());
