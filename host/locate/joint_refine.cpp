@@ -260,6 +260,7 @@ bool photometric_start(const std::vector<Sample>& samples, const View views[2],
   // One pass: the gain and bias fitted from its sums, the residuals under them from the image
   // values it sampled (the pose, and so every sample's place, stays).
   std::vector<cv::Vec2d> seen[2];
+  for (auto& v : seen) v.reserve(samples.size());
   const Pass p0 = run_pass(samples, views, cam, s, per_view, huber, false, nullptr, seen);
   for (int v = 0; v < 2; ++v) {
     if (p0.n[v] < 50) return false;
