@@ -15,7 +15,8 @@
 // aligned faces to one rigid pose, -1 when the right face did not align), pose_source
 // (both_faces | both_faces_reseeded | both_faces_left_seed | left_face_and_stereo_points |
 // both_images_joint | stereo_points), joint_refined (the position refined on both images at
-// once, LocateOptions::joint_refine), found_by (keypoints | outline | plane_view: what proposed the
+// once, LocateOptions::joint_refine), tilt_from_table (the tilt taken from the table,
+// LocateOptions::table_prior), found_by (keypoints | outline | plane_view: what proposed the
 // candidate; inliers 0 but for keypoints), timings_ms {rectify, features, match, homography,
 // stereo, centre, pose, align, total}, rejected (one line per candidate turned down, why) and
 // rejected_reasons (their reasons). Nothing found: found false with reason (sg::locate::Reason,
@@ -120,6 +121,7 @@ nlohmann::json instance_json(const sg::locate::Instance& in) {
           {"lr_disagreement_px", in.lr_disagreement_px},
           {"pose_source", in.pose_source},
           {"joint_refined", in.joint_refined},
+          {"tilt_from_table", in.tilt_from_table},
           {"found_by", in.found_by}};
 }
 

@@ -64,6 +64,7 @@ nlohmann::json PoseEvent::to_json() const {
           {"reprojection_px", r6(in.reprojection_px)},
           {"pose_source", in.pose_source},
           {"joint_refined", in.joint_refined},
+          {"tilt_from_table", in.tilt_from_table},
           {"found_by", in.found_by},
           {"correlation", r6(in.correlation)},
           {"lr_disagreement_px", r6(in.lr_disagreement_px)}};

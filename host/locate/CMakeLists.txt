@@ -19,6 +19,7 @@ sg_host_library(sg_locate
   align.cpp
   align_covariance.cpp
   joint_refine.cpp
+  table_prior.cpp
   face_template.cpp
   track_search.cpp
   candidate_check.cpp

@@ -196,6 +196,7 @@ CandidateCheck check_candidate(const CandidateContext& c, const features::Featur
   std::string source = "stereo_points";  // a model without a face image
   bool joint_refined = false;
   double lr = -1;
+  std::optional<TablePriorCheck> table;  // tried: what the table's tilt gave
   if (dense) {
     // Left-right agreement: the right face aligned from the disparity plane; when it does not
     // align or fits no rigid pose with the left one, aligned again from the keypoint pose;
@@ -233,7 +234,8 @@ CandidateCheck check_candidate(const CandidateContext& c, const features::Featur
       source = seed_only ? "both_faces_left_seed" : "both_faces";
     else if (try_right(right_homography_from_pose(c.model, pe.T_rect_obj, c.cam)))
       source = "both_faces_reseeded";
-    else if (o.joint_refine >= 2 &&
+    else if ((o.joint_refine >= 2 ||
+              (o.joint_refine >= 1 && fit_pose && lr < o.joint_rescue_below_px)) &&
              joint_rescue(c, d.H, fit_pose, pe.T_rect_obj, left_al.correlation,
                           fit_pose ? fit_right_corr : o.align.min_correlation, dp))
       source = "both_images_joint";
@@ -269,18 +271,30 @@ CandidateCheck check_candidate(const CandidateContext& c, const features::Featur
                             std::to_string(right_corr) + "; left face + stereo points " +
                             std::to_string(fallback_rms) + " px RMS)");
     }
-    // The accepted pose's position refined on both images at once (not the fallback's: its right
-    // face did not align or disagreed).
-    t0 = Clock::now();
+    // A face whose own images fix its tilt poorly (far or small): the table's, where it lies on
+    // it. Before the joint refinement of the position, which then refines it under that tilt
+    // (after it when that refinement frees the rotation too).
+    const TablePriorOptions& tp = o.table_prior;
+    auto table_tilt = [&](PoseEstimate& q) {
+      if (!tp.enabled || !c.support) return;
+      const double own = std::sqrt(std::max(0.0, cv::trace(q.covariance.get_minor<3, 3>(0, 0))));
+      const SupportPlane* plane = own > tp.above_deg * CV_PI / 180 ? c.support() : nullptr;
+      if (plane) table = apply_table_prior(c.model, *plane, tp, q.T_rect_obj, q.covariance);
+    };
     JointOptions jo = o.joint;
     jo.free_rotation = o.joint_free_rotation;
     jo.coarse_to_fine = false;  // from the accepted pose, a pixel or two off at most
+    if (!jo.free_rotation) table_tilt(dp);
+    // The accepted pose's position refined on both images at once (not the fallback's: its right
+    // face did not align or disagreed).
+    t0 = Clock::now();
     if (o.joint_refine >= 1 && source != "both_images_joint" &&
         source != "left_face_and_stereo_points" &&
         joint_pose(c, dp.T_rect_obj, left_al.correlation,
                    fit_right_corr > 0 ? fit_right_corr : o.align.min_correlation, jo, dp))
       joint_refined = true;
     tm.align += ms_since(t0);
+    if (jo.free_rotation) table_tilt(dp);
     pe.T_rect_obj = dp.T_rect_obj;
     pe.covariance = dp.covariance;
     // The inlier keypoints' left reprojection under the final pose.
@@ -334,11 +348,13 @@ CandidateCheck check_candidate(const CandidateContext& c, const features::Featur
   in.sigma_rotation = sqrt_diag(C.get_minor<3, 3>(0, 0));
   const double sp = cv::norm(in.sigma_position), sr = cv::norm(in.sigma_rotation);
   if (sp > o.max_sigma_position || sr > o.max_sigma_rotation_deg * CV_PI / 180) {
+    const std::string no_table =
+        table && !table->applied ? "; the table's tilt not taken: " + table->why : "";
     return rejected(Reason::uncertain_pose, "sigma " + std::to_string(sp * 1e3) + " mm, " +
                                                 std::to_string(sr * 180 / CV_PI) + " deg (limits " +
                                                 std::to_string(o.max_sigma_position * 1e3) +
                                                 " mm, " + std::to_string(o.max_sigma_rotation_deg) +
-                                                " deg)");
+                                                " deg" + no_table + ")");
   }
   const cv::Point2f cp =
       centre ? *centre : cv::Point2f(static_cast<float>(fc.x), static_cast<float>(fc.y));
@@ -348,6 +364,7 @@ CandidateCheck check_candidate(const CandidateContext& c, const features::Featur
   in.lr_disagreement_px = lr;
   in.pose_source = source;
   in.joint_refined = joint_refined || source == "both_images_joint";
+  in.tilt_from_table = table && table->applied;
   CandidateCheck out;
   out.ok = true;
   out.instance = std::move(in);

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <string>
 
 #include <opencv2/core.hpp>
@@ -34,6 +35,9 @@ struct CandidateContext {
   const cv::Mat& left_rect;
   const cv::Mat& right_rect;
   const stereo::RegionMatcher& matcher;
+  // The support plane of this pair (or the last whole image's), computed when first asked for;
+  // nullptr when there is none.
+  std::function<const SupportPlane*()> support;
 };
 
 struct CandidateCheck {

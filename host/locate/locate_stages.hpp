@@ -17,6 +17,8 @@
 //   refine_pose_dense  the pose that fits both aligned homographies
 //   refine_pose_joint  its position refined on both images at once (one rigid pose, the face
 //                    image warped into both)
+//   apply_table_prior  a far face lying on the support plane: the plane's tilt as a measurement
+//                    of its own
 //
 // Everything is in the RECTIFIED left camera frame (pinhole, no distortion) until Locator turns
 // it into the left camera frame and the robot base frame.
@@ -27,6 +29,7 @@
 #include <opencv2/features2d.hpp>
 
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "calib/stereo_calibration.hpp"
@@ -226,13 +229,28 @@ struct PlaneViewOptions {
   int max_coarse_peaks = 50;      // per turn, best first
   int max_candidates = 4;
   bool guide_from_left_face = true;  // Detection::guide_from_left_face of the candidates
+  // The support plane's covariance x sigma_scale^2: its normal's error against its sigma from the
+  // fit's residuals was 2.2-2.9 on tuning seeds 7318, 7330, 7343 and 7347 (true rig; block
+  // matching's sub-pixel bias on a slanted table is not in the residuals' spread).
+  double sigma_scale = 2.5;
 };
 // The support plane in the rectified left frame: normal . X = distance (normal away from the
 // camera, distance > 0), and the share of the valid disparities within the tolerance of it.
+// covariance: of (normal, distance), from the least-squares fit's residuals, its variance grown
+// by the number of sampled disparities one block-matching window covers (they share pixels)
+// and by PlaneViewOptions::sigma_scale^2.
 struct SupportPlane {
   cv::Vec3d normal;
   double distance = 0;
   double share = 0;
+  cv::Matx44d covariance = cv::Matx44d::zeros();
+  // Height of a point above the plane (towards the camera) and its variance from the plane's
+  // covariance alone.
+  double height(const cv::Vec3d& X) const { return distance - normal.dot(X); }
+  double height_variance(const cv::Vec3d& X) const {
+    const cv::Vec4d J(-X[0], -X[1], -X[2], 1);
+    return (J.t() * covariance * J)(0);
+  }
 };
 std::optional<SupportPlane> support_plane(const cv::Mat& left_rect, const cv::Mat& right_rect,
                                           const cv::Rect& area, double min_disparity,
@@ -445,5 +463,36 @@ JointRefinement refine_pose_joint(const WorkpieceModel& model, const cv::Mat& le
                                   const cv::Mat& right_rect, const stereo::RectifiedRig& cam,
                                   const cv::Affine3d& initial, const AlignOptions& align,
                                   const JointOptions& options);
+
+// The table's tilt for a face lying on it (stage 8c). A far or small face fixes its own tilt
+// poorly (a 30 px face at 1 m spans about a pixel of disparity), while the support plane's tilt
+// comes from thousands of disparities; the face's yaw and position it fixes well. Where the
+// pose's own rotation 1-sigma exceeds above_deg (0: every face), and the face lies on the plane
+// (its centre height_m above it within max_height_sigmas of the two's sigma plus height_tolerance_m
+// of the model's thickness, and its normal within the chi-square max_chi2 (2 degrees of freedom) of
+// the plane's under the two covariances with lean_sigma_deg added: how far from flat a part lying
+// on the table may be), the plane's normal is taken as a measurement of the face's and the pose
+// and its covariance updated by it (one Kalman update of the 6-D perturbation: the position
+// moves with the rotation as their covariance says). A part leaning on another, or one on a
+// stack, shows a normal or a height off the plane's and keeps its own pose.
+struct TablePriorOptions {
+  bool enabled = true;
+  double above_deg = 0;
+  double lean_sigma_deg = 0.2;
+  double max_chi2 = 9.21;
+  double max_height_sigmas = 3.0;
+  double height_tolerance_m = 0.002;
+};
+struct TablePriorCheck {
+  bool applied = false;
+  double tilt_deg = 0;  // the face's normal from the plane's, before
+  double chi2 = 0;      // that tilt's Mahalanobis distance squared
+  double height_m = 0;  // the face centre's height above the plane, less the thickness
+  double height_sigma_m = 0;
+  std::string why;  // not applied: which test it failed
+};
+TablePriorCheck apply_table_prior(const WorkpieceModel& model, const SupportPlane& plane,
+                                  const TablePriorOptions& options, cv::Affine3d& T_rect_obj,
+                                  cv::Matx66d& covariance);
 
 }  // namespace sg::locate

@@ -72,9 +72,10 @@ struct Locator::Impl {
   stereo::Rectifier rectifier;
   features::Extractor extractor;
   stereo::RegionMatchOptions region;
-  cv::Mat upsampled;                     // the resampled left image: a view of ...
-  cv::Mat upsampled_storage;             // ... this (features::reuse), kept between calls
-  cv::Ptr<cv::DescriptorMatcher> index;  // LocateOptions::lsh_index, multi_index_min_rows
+  cv::Mat upsampled;                       // the resampled left image: a view of ...
+  cv::Mat upsampled_storage;               // ... this (features::reuse), kept between calls
+  cv::Ptr<cv::DescriptorMatcher> index;    // LocateOptions::lsh_index, multi_index_min_rows
+  std::optional<SupportPlane> last_plane;  // the last whole image's (LocateOptions::table_prior)
 
   // locate() and track(): the instances of `last` (none: locate) are tried first, each from its
   // pose (LocateOptions::track_last_pose). plane_view false: the plane view's search is skipped.
@@ -294,6 +295,27 @@ LocateResult Locator::Impl::run(const cv::Mat& left, const cv::Mat& right, const
       tm.rectify += right_ms;
     }
   };
+  // The support plane (the table), once per pair when first needed: over the whole image it is
+  // measured, and kept for the tracking pairs after it (within a tracking region the dominant
+  // plane may be the part's own face).
+  std::optional<SupportPlane> plane;
+  bool plane_tried = false;
+  auto support = [&]() -> const SupportPlane* {
+    if (!plane_tried) {
+      plane_tried = true;
+      if (area == full) {
+        need_right();
+        const auto t1 = Clock::now();
+        plane = support_plane(left_rect, right_rect, area, s.region.min_disparity,
+                              s.region.max_disparity, s.cam, o.plane_view);
+        tm.pose += ms_since(t1);
+        if (plane) s.last_plane = plane;
+      } else {
+        plane = s.last_plane;
+      }
+    }
+    return plane ? &*plane : nullptr;
+  };
   Reason why = Reason::none;
   bool first_reject = true;
   // Every candidate of a pass verified (check_candidate); `pass` names the pass in the lines of
@@ -308,7 +330,7 @@ LocateResult Locator::Impl::run(const cv::Mat& left, const cv::Mat& right, const
       tm.stereo += ms_since(t0);
     }
     const CandidateContext ctx{s.model, s.calib,   s.cam,      s.rectifier, s.T_base_cam,
-                               o,       left_rect, right_rect, *matcher};
+                               o,       left_rect, right_rect, *matcher,    support};
     // A candidate turned down: a line for the user; the farthest one's reason is the result's.
     auto reject = [&](const Detection& det, Reason r, const std::string& what) {
       if (first_reject || stage_of(r) > stage_of(why)) why = r;
@@ -440,14 +462,11 @@ LocateResult Locator::Impl::run(const cv::Mat& left, const cv::Mat& right, const
   // whole image only: within a tracking region the dominant plane may be the part's own face.
   if (res.instances.empty() && plane_view && o.plane_view.enabled && !s.model.face_image.empty() &&
       area == full) {
-    need_right();
+    const SupportPlane* table = support();
     t0 = Clock::now();
-    const std::optional<SupportPlane> plane =
-        support_plane(left_rect, right_rect, area, s.region.min_disparity, s.region.max_disparity,
-                      s.cam, o.plane_view);
     std::vector<Detection> dets;
-    if (plane)
-      dets = plane_view_candidates(s.model, left_rect, area, s.cam, *plane, o.z_min, o.z_max,
+    if (table)
+      dets = plane_view_candidates(s.model, left_rect, area, s.cam, *table, o.z_min, o.z_max,
                                    o.plane_view);
     tm.homography += ms_since(t0);
     verify(dets, features::Features{}, 1.0, "plane view", "plane_view");

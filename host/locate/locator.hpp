@@ -86,9 +86,19 @@ struct LocateOptions {
   // (B near 0.32 -> 0.73 deg), and mode 2 gave 5 wrong poses on B (wood faces proposed turned).
   int joint_refine = 1;
   double joint_max_correlation_loss = 0.02;
+  // With joint_refine 1, mode 2's rescue for two free alignments that fit a rigid pose this
+  // nearly (RMS misfit below this, px; a face proposed turned misfits by several pixels); 0: off.
+  double joint_rescue_below_px = 0;
   bool joint_free_rotation = false;
   JointOptions joint;
   double max_fallback_rms_px = 1.0;
+  // A face lying on the table: the support plane's tilt as a measurement of its own
+  // (apply_table_prior; the plane from a whole-image locate, kept for the tracking pairs after
+  // it). Tuning seeds 7200-7247 (A) and 7400-7495 (B), against off: found 31 -> 37 of 56 and
+  // 70 -> 83 of 115, far rotation RMS 1.17 -> 0.26 and 0.95 -> 0.58 deg, near 0.39 -> 0.25 and
+  // 0.44 -> 0.18 deg; no false pose. Parts leaning 4 deg (7600-7647): 2 of 21 far ones took the
+  // table's tilt wrongly; none of the near ones (BENCHMARKS.md, "The table's tilt").
+  TablePriorOptions table_prior;
   int threads = 1;        // 2: the right image is prepared on a second thread
   double upsample = 1.5;  // left image resampled by this before feature extraction (1: off)
   // When nothing is found at `upsample`, the whole search area again at this resampling (0 or
@@ -155,6 +165,9 @@ struct Instance {
   // The pose's position (with joint_free_rotation its rotation too) refined on both images at once
   // (LocateOptions::joint_refine): the position's sigma then is that refinement's.
   bool joint_refined = false;
+  // The tilt taken from the support plane as a measurement of the face's own
+  // (LocateOptions::table_prior): the rotation's sigma then holds the plane's and the lean's.
+  bool tilt_from_table = false;
   double upsample = 0;  // the resampling of the pass that found it (LocateOptions)
   // What proposed it: "keypoints" (a pass's matches), "outline" (LocateOptions::outline),
   // "plane_view" (LocateOptions::plane_view) or "last_pose" (Locator::track); inliers is 0 for

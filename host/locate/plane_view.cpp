@@ -167,11 +167,42 @@ std::optional<SupportPlane> support_plane(const cv::Mat& left_rect, const cv::Ma
   // d = a x + b y + c with x = f X / Z + cx, d = f B / Z: a f X + b f Y + (a cx + b cy + c) Z = f
   // B.
   const double f = cam.focal();
-  const cv::Vec3d N(best[0] * f, best[1] * f, best[0] * cam.cx() + best[1] * cam.cy() + best[2]);
-  const double len = cv::norm(N);
-  if (!(len > 0)) return std::nullopt;
-  s.normal = N / len;
-  s.distance = f * cam.baseline() / len;
+  auto normal_distance = [&](const cv::Vec3d& abc) {
+    const cv::Vec3d N(abc[0] * f, abc[1] * f, abc[0] * cam.cx() + abc[1] * cam.cy() + abc[2]);
+    const double len = cv::norm(N);
+    const cv::Vec3d nn = N / len;
+    return cv::Vec4d(nn[0], nn[1], nn[2], f * cam.baseline() / len);
+  };
+  const cv::Vec4d nd = normal_distance(best);
+  if (!(std::isfinite(nd[3]) && nd[3] > 0)) return std::nullopt;
+  s.normal = cv::Vec3d(nd[0], nd[1], nd[2]);
+  s.distance = nd[3];
+  // The fit's covariance: residual variance x (A^T A)^-1 over the inliers, grown by the sampled
+  // disparities per matching window (every second half-resolution pixel is sampled, so a
+  // bm_block window holds about (bm_block / 2)^2 of them), then through (normal, distance)'s
+  // Jacobian in (a, b, c) by central differences.
+  cv::Matx33d AtA = cv::Matx33d::zeros();
+  double sq = 0;
+  for (const cv::Point3f& p : pts) {
+    const double res = best[0] * p.x + best[1] * p.y + best[2] - p.z;
+    if (std::abs(res) >= o.plane_tolerance_px) continue;
+    const cv::Vec3d a(p.x, p.y, 1);
+    AtA += a * a.t();
+    sq += res * res;
+  }
+  const double shared =
+      std::max(1.0, 0.25 * o.bm_block * o.bm_block) * o.sigma_scale * o.sigma_scale;
+  const cv::Matx33d C_abc = AtA.inv(cv::DECOMP_CHOLESKY) * (sq / std::max(1, inliers - 3) * shared);
+  cv::Matx<double, 4, 3> J;
+  for (int k = 0; k < 3; ++k) {
+    const double h = 1e-6 * std::max(1.0, std::abs(best[k]));
+    cv::Vec3d up = best, down = best;
+    up[k] += h;
+    down[k] -= h;
+    const cv::Vec4d dv = (normal_distance(up) - normal_distance(down)) * (0.5 / h);
+    for (int i = 0; i < 4; ++i) J(i, k) = dv[i];
+  }
+  s.covariance = J * C_abc * J.t();
   return s;
 }
 

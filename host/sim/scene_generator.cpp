@@ -29,6 +29,11 @@ cv::Matx33d rot_z(double a) {
   return {c, -s, 0, s, c, 0, 0, 0, 1};
 }
 
+cv::Matx33d rot_x(double a) {
+  const double c = std::cos(a), s = std::sin(a);
+  return {1, 0, 0, 0, c, -s, 0, s, c};
+}
+
 // Projected bounding rectangle of an object's 8 box corners in one camera; false if any corner
 // falls outside the image shrunk by `margin` or behind the camera.
 bool project_box(const calib::StereoCalibration& c, const SimObject& o, bool right, int margin,
@@ -132,7 +137,10 @@ SimScene generate_scene(const calib::StereoCalibration& calib, const TextureSet&
       const double t = s.T_cam_table.translation().dot(n) / denom;
       if (t <= 0) continue;
       const cv::Vec3d foot = ray * t;
-      const cv::Vec3d centre = foot + n * (0.5 * o.size[2]);
+      // A leaning workpiece rests on its lower long edge: its centre that edge's height up.
+      const double lean = is_work ? opt.workpiece_lean_deg * CV_PI / 180 : 0.0;
+      const cv::Vec3d centre =
+          foot + n * (0.5 * o.size[1] * std::sin(lean) + 0.5 * o.size[2] * std::cos(lean));
       const double dist = cv::norm(centre);
       if (dist < opt.min_distance || dist > opt.max_distance) continue;
       const double r = 0.5 * std::hypot(o.size[0], o.size[1]);
@@ -143,7 +151,7 @@ SimScene generate_scene(const calib::StereoCalibration& calib, const TextureSet&
         if (cv::norm(dv) < r + 0.5 * std::hypot(other.size[0], other.size[1]) + 0.005) clash = true;
       }
       if (clash) continue;
-      o.T_cam_obj = cv::Affine3d(R_ct * rot_z(rnd.uni(0, 2 * CV_PI)), centre);
+      o.T_cam_obj = cv::Affine3d(R_ct * rot_z(rnd.uni(0, 2 * CV_PI)) * rot_x(lean), centre);
       cv::Rect2d bl;
       const bool in_left = project_box(calib, o, false, 8, &bl);
       const bool in_right = project_box(calib, o, true, 8, nullptr);

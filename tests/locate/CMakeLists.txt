@@ -1,11 +1,13 @@
 # Workpiece model and locate: YAML round trip and bad files, locate on generated scenes against
 # the simulator's ground truth, the dense refinement's covariance against a Monte-Carlo spread,
-# the dense alignment's face template where it is halved first, and the CLI's handling of bad
+# the dense alignment's face template where it is halved first, the table's tilt taken for a far
+# face's, and the CLI's handling of bad
 # model / calibration / hand-eye files.
 sg_add_gtest(test_locate
   SOURCES model_test.cpp locate_scenes_test.cpp reasons_test.cpp calibration_sigma_test.cpp
           face_photo_test.cpp dense_pose_sigma_test.cpp guided_matching_test.cpp
           alignment_covariance_test.cpp model_views_test.cpp face_template_test.cpp
+          table_prior_test.cpp
   LIBS sg_sim_locate
   LABELS unit)
 
@@ -24,10 +26,12 @@ sg_add_gtest(test_locate_config
 
 # Held-out scenes of the accuracy benchmark's varied pool, and look-alike scenes; the coarse-to-fine
 # pass and the steep model views on tuning scenes; the outline candidates on scenes past the range
-# they were tuned on; the plane view, the left face's seed and the joint refinement on such scenes.
+# they were tuned on; the plane view, the left face's seed, the joint refinement and the table's
+# tilt on such scenes.
 sg_add_gtest(test_locate_held_out
   SOURCES held_out_scenes_test.cpp coarse_to_fine_test.cpp outline_candidates_test.cpp
           plane_view_test.cpp left_face_seed_test.cpp joint_refine_test.cpp
+          table_prior_scenes_test.cpp
           ${PROJECT_SOURCE_DIR}/tools/locate-accuracy/scene_pool.cpp
   LIBS sg_sim_locate
   LABELS unit)

@@ -78,10 +78,21 @@ TEST(PlaneView, SupportPlaneIsTheTable) {
     const cv::Vec3d up = T.rotation() * cv::Vec3d(0, 0, 1);
     const double angle = std::acos(std::min(1.0, -plane->normal.dot(up))) * 180 / CV_PI;
     const double distance = -up.dot(T.translation());
-    std::printf("seed %llu: plane %.2f deg off, distance %.4f m (true %.4f), share %.2f\n",
-                static_cast<unsigned long long>(seed), angle, plane->distance, distance,
-                plane->share);
+    // The normal's reported 1-sigma (its covariance is of rank 2: the trace holds both axes).
+    const double sigma_deg =
+        std::sqrt(plane->covariance(0, 0) + plane->covariance(1, 1) + plane->covariance(2, 2)) *
+        180 / CV_PI;
+    const double sigma_distance = std::sqrt(plane->covariance(3, 3));
+    std::printf(
+        "seed %llu: plane %.3f deg off (sigma %.3f), distance %.4f m (true %.4f, sigma %.4f), "
+        "share %.2f\n",
+        static_cast<unsigned long long>(seed), angle, sigma_deg, plane->distance, distance,
+        sigma_distance, plane->share);
     EXPECT_LT(angle, 2.0) << seed;
+    // Its reported sigma holds the error (within 3 sigma; without the fit's window sharing or
+    // its sigma_scale it would be 2.2-13x too small here).
+    EXPECT_LT(angle, 3 * sigma_deg) << seed;
+    EXPECT_LT(std::abs(plane->distance - distance), 3 * sigma_distance + 0.0005) << seed;
     EXPECT_NEAR(plane->distance, distance, 0.01 * distance) << seed;
   }
   EXPECT_GE(tried, 3);

@@ -40,11 +40,13 @@ struct PoolCase {
 };
 
 // False when the seed's scene has no place for the part or its photo cannot be taught.
-inline bool make_pool_case(uint64_t seed, PoolCase& c) {
+// lean_deg: the part propped on one edge (SceneOptions::workpiece_lean_deg).
+inline bool make_leaning_pool_case(uint64_t seed, double lean_deg, PoolCase& c) {
   const auto& tex = pool_textures();
   const auto rig = sim::default_rig();
   tools::seed_set("tuning", seed, 1);
   c.drawn = tools::draw_scene(tools::Pool::varied, seed, false, 0.4, 1.2, tex->names());
+  c.drawn.options.workpiece_lean_deg = lean_deg;
   const tools::PoolScene& ps = c.drawn;
   try {
     c.scene = sim::generate_scene(rig, *tex, ps.options, seed);
@@ -54,6 +56,9 @@ inline bool make_pool_case(uint64_t seed, PoolCase& c) {
   }
   c.pair = sim::StereoRenderer(rig, tex).render(c.scene, 0, 2);
   return true;
+}
+inline bool make_pool_case(uint64_t seed, PoolCase& c) {
+  return make_leaning_pool_case(seed, 0, c);
 }
 
 // The part's face corners in the rectified left image.

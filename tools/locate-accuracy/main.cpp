@@ -280,6 +280,10 @@ int main(int argc, char** argv) {
                  "rectified from its corners; default with the varied pool) or texture (the "
                  "renderer's fronto-parallel view; default with the classic pool)");
   app.add_option("--two-every", every_pair, "every N-th scene holds two instances (0: never)");
+  double lean_deg = 0;
+  app.add_option("--lean-deg", lean_deg,
+                 "the parts propped on one edge, leaning by this (deg; 0: lying flat)")
+      ->check(CLI::Range(0.0, 45.0));
   app.add_option("--supersample", supersample, "renderer rays per pixel side");
   app.add_option("--min-distance", zmin, "camera to workpiece (m)");
   app.add_option("--max-distance", zmax, "camera to workpiece (m)");
@@ -459,6 +463,7 @@ int main(int argc, char** argv) {
     const bool two = !is_empty && every_pair > 0 && i % every_pair == every_pair - 1;
     sg::tools::PoolScene ps = sg::tools::draw_scene(pool, s, two, zmin, zmax, tex->names());
     if (is_empty) ps.options.workpieces.clear();
+    ps.options.workpiece_lean_deg = lean_deg;
     if (plain_light) {
       ps.options.cast_shadows = false;
       ps.options.min_specular = ps.options.max_specular = 0;
@@ -604,12 +609,12 @@ int main(int argc, char** argv) {
             }
         }
         for (const auto& in : r.instances)
-          std::fprintf(stderr,
-                       "  by %s sigma %.2f mm %.3f deg lr %.2f px %s%s outline %.3f x size off",
-                       in.found_by.c_str(), cv::norm(in.sigma_position) * 1e3,
-                       cv::norm(in.sigma_rotation) * 180 / CV_PI, in.lr_disagreement_px,
-                       in.pose_source.c_str(), in.joint_refined ? "+joint" : "",
-                       outline_off(in.outline_px, truths).direct);
+          std::fprintf(
+              stderr, "  by %s sigma %.2f mm %.3f deg lr %.2f px %s%s%s outline %.3f x size off",
+              in.found_by.c_str(), cv::norm(in.sigma_position) * 1e3,
+              cv::norm(in.sigma_rotation) * 180 / CV_PI, in.lr_disagreement_px,
+              in.pose_source.c_str(), in.joint_refined ? "+joint" : "",
+              in.tilt_from_table ? "+table" : "", outline_off(in.outline_px, truths).direct);
         std::fprintf(stderr, "  feat %d match %d total %.1f ms\n", r.features, r.matches,
                      r.timings_ms.total);
         if (!r.found && diagnose_outlines)
