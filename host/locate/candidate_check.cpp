@@ -284,7 +284,8 @@ CandidateCheck check_candidate(const CandidateContext& c, const features::Featur
     JointOptions jo = o.joint;
     jo.free_rotation = o.joint_free_rotation;
     jo.coarse_to_fine = false;  // from the accepted pose, a pixel or two off at most
-    if (!jo.free_rotation) table_tilt(dp);
+    const bool tilt_first = tp.before_joint && !jo.free_rotation;
+    if (tilt_first) table_tilt(dp);
     // The accepted pose's position refined on both images at once (not the fallback's: its right
     // face did not align or disagreed).
     t0 = Clock::now();
@@ -294,7 +295,7 @@ CandidateCheck check_candidate(const CandidateContext& c, const features::Featur
                    fit_right_corr > 0 ? fit_right_corr : o.align.min_correlation, jo, dp))
       joint_refined = true;
     tm.align += ms_since(t0);
-    if (jo.free_rotation) table_tilt(dp);
+    if (!tilt_first) table_tilt(dp);
     pe.T_rect_obj = dp.T_rect_obj;
     pe.covariance = dp.covariance;
     // The inlier keypoints' left reprojection under the final pose.
