@@ -99,7 +99,10 @@ struct LocateOptions {
   // 0.44 -> 0.18 deg; no false pose. Parts leaning 4 deg (7600-7647): 2 of 21 far ones took the
   // table's tilt wrongly; none of the near ones (BENCHMARKS.md, "The table's tilt").
   TablePriorOptions table_prior;
-  int threads = 1;        // 2: the right image is prepared on a second thread
+  // 2: the right image is rectified and prepared on a second thread while the left one is
+  // rectified and the face aligned in it (the same pixels); 1: one thread. The Pi 4's tracking
+  // estimate: 30.1 Hz with 2, 27.4 Hz with 1 (BENCHMARKS.md, "The table's tilt").
+  int threads = 2;
   double upsample = 1.5;  // left image resampled by this before feature extraction (1: off)
   // When nothing is found at `upsample`, the whole search area again at this resampling (0 or
   // <= upsample: no second pass): a small or far face shows SURF more of its fine texture (tuning

@@ -46,13 +46,13 @@ TEST(LocateConfig, BlockSetsOptionsOverTheDefaults) {
   TempDir t;
   const auto c = sg::daemon::load_cell_config(
       t.write("ok.yaml",
-              "locate:\n  z_min_m: 0.35\n  z_max_m: 1.0\n  upsample: 2\n  threads: 2\n"
+              "locate:\n  z_min_m: 0.35\n  z_max_m: 1.0\n  upsample: 2\n  threads: 1\n"
               "  ratio: 0.75\n  min_correlation: 0.65\n  stereo_fallback: 1\n"
               "  max_lr_disagreement_px: 0.8\n  align_blur_px: 5\n  max_keypoints: 3000\n"));
   EXPECT_DOUBLE_EQ(c.locate.z_min, 0.35);
   EXPECT_DOUBLE_EQ(c.locate.z_max, 1.0);
   EXPECT_DOUBLE_EQ(c.locate.upsample, 2.0);
-  EXPECT_EQ(c.locate.threads, 2);
+  EXPECT_EQ(c.locate.threads, 1);  // the default is 2
   EXPECT_FLOAT_EQ(c.locate.recognise.ratio, 0.75f);
   EXPECT_DOUBLE_EQ(c.locate.align.min_correlation, 0.65);
   EXPECT_TRUE(c.locate.stereo_fallback);
