@@ -59,15 +59,20 @@ struct TrackTally {
   double pos_sq = 0, rot_sq = 0, pos_max = 0, rot_max = 0, ms = 0, ms_last_pose = 0;
 };
 
-// Every workpiece of `scene` moved rigidly by up to shift_m (a random direction, left camera
-// frame) and turned by up to turn_deg about its face's normal (uniform in +-turn_deg), drawn
-// from `seed`: what a part does between two pairs at camera rate.
+// Every workpiece of `scene` slid on the table by up to shift_m (a random direction in the
+// table's plane) and turned by up to turn_deg about its face's normal (uniform in +-turn_deg),
+// drawn from `seed`: what a part does between two pairs at camera rate.
 sg::sim::SimScene moved_scene(sg::sim::SimScene scene, uint64_t seed, double shift_m,
                               double turn_deg) {
   cv::RNG rng(seed ^ 0x7ac4u);
+  // A part slides on the table: its shift lies in the table's plane (a shift along its normal
+  // would lift it off the table or sink it into it).
+  const cv::Matx33d Rt = scene.T_cam_table.rotation();
+  const cv::Vec3d up(Rt(0, 2), Rt(1, 2), Rt(2, 2));
   for (sg::sim::SimObject& o : scene.objects) {
     if (!o.workpiece) continue;
     cv::Vec3d d(rng.gaussian(1), rng.gaussian(1), rng.gaussian(1));
+    d -= d.dot(up) * up;
     d *= shift_m * rng.uniform(0.0, 1.0) / std::max(1e-9, cv::norm(d));
     const double turn = rng.uniform(-turn_deg, turn_deg) * CV_PI / 180;
     o.T_cam_obj = cv::Affine3d(cv::Matx33d::eye(), d) * o.T_cam_obj *
@@ -328,7 +333,8 @@ int main(int argc, char** argv) {
   app.add_flag("--track", track,
                "also the pair after each detection, the part moved, by Locator::track from it "
                "(the daemon's tracking): a 'track' row per method");
-  app.add_option("--track-shift-mm", track_shift_mm, "--track: the part moves up to this far");
+  app.add_option("--track-shift-mm", track_shift_mm,
+                 "--track: the part slides on the table up to this far");
   app.add_option("--track-turn-deg", track_turn_deg,
                  "--track: and turns up to this about its face's normal");
   app.add_flag("--json", json, "JSON output");
@@ -570,6 +576,9 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(s), ms[k].name.c_str(), st.detected,
                 rt.found ? rt.instances[0].found_by.c_str() : sg::locate::to_string(rt.reason),
                 st.false_detections, rt.timings_ms.total);
+          if (verbose && !rt.found)
+            for (const std::string& why : rt.rejected)
+              std::fprintf(stderr, "    rejected %s\n", why.c_str());
         } catch (const std::exception& e) {
           std::fprintf(stderr, "scene %llu %s: track threw: %s\n",
                        static_cast<unsigned long long>(s), ms[k].name.c_str(), e.what());
@@ -702,7 +711,8 @@ int main(int argc, char** argv) {
   if (track) {
     if (!json)
       std::printf(
-          "\ntracking (--track): the pair after each detection, the part moved up to %g mm "
+          "\ntracking (--track): the pair after each detection, the part slid on the table up to "
+          "%g mm "
           "and turned up to %g deg\n%-12s %9s %9s %11s %12s %11s %11s %8s %9s %14s\n",
           track_shift_mm, track_turn_deg, "method", "tracked", "rate", "pos RMS mm", "rot RMS deg",
           "pos max mm", "rot max deg", "false", "ms/pair", "last_pose (ms)  parts");
