@@ -45,6 +45,7 @@ const std::vector<LocateOptionInfo>& locate_option_table() {
     SG_OPT("table_max_chi2", "", false, 0, 1000, o.table_prior.max_chi2, "the face's tilt from the table's: largest chi-square (2 degrees of freedom)"),
     SG_OPT("table_max_height_sigmas", "", false, 0, 100, o.table_prior.max_height_sigmas, "the face's height above the table may differ from the part's thickness by this many sigma ..."),
     SG_OPT("table_height_tolerance_m", "m", false, 0, 0.1, o.table_prior.height_tolerance_m, "... plus this"),
+    SG_OPT("table_max_tilt_deg", "deg", false, 0, 90, o.table_prior.max_tilt_deg, "a face tilted more than this from the table does not lie on it"),
     SG_OPT("table_before_joint", "", true, 0, 1, o.table_prior.before_joint, "1: the table's tilt before the joint refinement of the position; 0: after it"),
     SG_OPT("max_fallback_rms_px", "px", false, 0, 20, o.max_fallback_rms_px, "that fallback's RMS residual accepted"),
     SG_OPT("ratio", "", false, 0.1, 1, o.recognise.ratio, "Lowe's ratio test"),

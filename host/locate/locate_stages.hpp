@@ -482,6 +482,9 @@ struct TablePriorOptions {
   double max_chi2 = 9.21;
   double max_height_sigmas = 3.0;
   double height_tolerance_m = 0.002;
+  // A face tilted more than this from the plane is not lying on it, whatever its sigma (the
+  // chi-square sees the tilt's sine: a face turned over would pass it).
+  double max_tilt_deg = 30;
   // Before the joint refinement of the position (which then refines it under the new tilt);
   // false: after it, the update alone.
   bool before_joint = true;

@@ -309,7 +309,7 @@ LocateResult Locator::Impl::run(const cv::Mat& left, const cv::Mat& right, const
         plane = support_plane(left_rect, right_rect, area, s.region.min_disparity,
                               s.region.max_disparity, s.cam, o.plane_view);
         tm.pose += ms_since(t1);
-        if (plane) s.last_plane = plane;
+        s.last_plane = plane;  // none measured: none kept (an old pair's may be stale)
       } else {
         plane = s.last_plane;
       }

@@ -32,6 +32,13 @@ TablePriorCheck apply_table_prior(const WorkpieceModel& model, const SupportPlan
   const cv::Vec3d n_face(R(0, 2), R(1, 2), R(2, 2));  // the face's outward normal
   const cv::Vec3d up = -plane.normal;                 // the table's, towards the camera
   out.tilt_deg = std::acos(std::clamp(n_face.dot(up), -1.0, 1.0)) * 180 / CV_PI;
+  // The chi-square below sees the tilt's sine: a face turned over (its normal near -up, a
+  // mirrored pose) would pass it. No part lying on the table is seen tilted this far from it.
+  if (out.tilt_deg > o.max_tilt_deg) {
+    out.why = "face tilted " + fixed(out.tilt_deg, 1) + " deg from the table (limit " +
+              fixed(o.max_tilt_deg, 1) + ")";
+    return out;
+  }
 
   Eigen::Matrix<double, 6, 6> C;
   for (int i = 0; i < 6; ++i)

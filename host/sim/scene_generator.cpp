@@ -137,7 +137,7 @@ SimScene generate_scene(const calib::StereoCalibration& calib, const TextureSet&
       const double t = s.T_cam_table.translation().dot(n) / denom;
       if (t <= 0) continue;
       const cv::Vec3d foot = ray * t;
-      // A leaning workpiece rests on its lower long edge: its centre that edge's height up.
+      // A leaning workpiece rests on its lower edge along x: its centre that edge's height up.
       const double lean = is_work ? opt.workpiece_lean_deg * CV_PI / 180 : 0.0;
       const cv::Vec3d centre =
           foot + n * (0.5 * o.size[1] * std::sin(lean) + 0.5 * o.size[2] * std::cos(lean));

@@ -23,8 +23,9 @@ struct SceneOptions {
   double min_size = 0.03, max_size = 0.12;        // object sizes (m), issue range 30-120 mm
   double min_distance = 0.4, max_distance = 0.9;  // camera to object centre (m)
   bool occlude_workpieces = false;  // allow clutter in front of a workpiece in the left image
-  // Workpieces propped on one edge, leaning by this about their own x axis (a part on a shim or
-  // against another); 0: lying flat on the table.
+  // Workpieces propped on one edge, leaning by this about their own x axis (resting on an edge
+  // along x; a part on a shim or against another); 0: lying flat on the table. The clash test
+  // between objects still uses the flat footprint.
   double workpiece_lean_deg = 0;
   bool vary_lighting = true;  // random light direction, ambient and per-camera gain
   double min_tilt_deg = 40, max_tilt_deg = 65;  // table pitched down from the horizontal

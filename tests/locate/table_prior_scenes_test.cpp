@@ -26,6 +26,7 @@ const std::vector<uint64_t> kFarSeeds = {7603, 7606, 7607, 7608, 7610};
 
 struct Found {
   bool found = false, tilt_from_table = false;
+  int false_poses = 0;
   double position_mm = 0, rotation_deg = 0;
 };
 
@@ -34,7 +35,8 @@ Found locate_part(const Case& c, const sg::locate::LocateOptions& o) {
   const sg::locate::LocateResult r = loc.locate(c.pair.left, c.pair.right);
   const sg::sim::SceneScore s = sg::sim::score_scene(r, c.scene);
   Found f;
-  if (s.false_detections > 0 || s.errors.empty()) return f;
+  f.false_poses = s.false_detections;
+  if (s.errors.empty()) return f;
   const sg::sim::PoseError& e = s.errors[0];
   f.found = true;
   f.tilt_from_table = r.instances[static_cast<size_t>(e.instance)].tilt_from_table;
@@ -59,6 +61,7 @@ TEST(TablePriorScenes, FarPartsLyingFlatTakeTheTablesTilt) {
                 a.rotation_deg, b.position_mm, b.rotation_deg,
                 b.tilt_from_table ? " (table's tilt)" : "");
     ASSERT_TRUE(a.found && b.found) << seed;
+    EXPECT_EQ(a.false_poses + b.false_poses, 0) << seed;
     EXPECT_TRUE(b.tilt_from_table) << seed;
     EXPECT_FALSE(a.tilt_from_table) << seed;
     ++tried;
@@ -79,21 +82,22 @@ TEST(TablePriorScenes, FarPartsLyingFlatTakeTheTablesTilt) {
 
 TEST(TablePriorScenes, PartsLeaningTenDegreesKeepTheirOwnTilt) {
   const sg::locate::LocateOptions on;
-  int tried = 0;
+  int found = 0;
   for (const uint64_t seed : kFarSeeds) {
     Case c;
     if (!sg::test::make_leaning_pool_case(seed, 10.0, c)) continue;
     const Found f = locate_part(c, on);
+    EXPECT_EQ(f.false_poses, 0) << seed;
     std::printf("seed %llu leaning 10 deg: %s %.2f mm %.3f deg%s\n",
                 static_cast<unsigned long long>(seed), f.found ? "found" : "not found",
                 f.position_mm, f.rotation_deg, f.tilt_from_table ? " (table's tilt)" : "");
-    ++tried;
     EXPECT_FALSE(f.tilt_from_table) << seed;
     if (f.found) {
+      ++found;
       EXPECT_LT(f.rotation_deg, 5.0) << seed;  // not the table's, 10 deg off
     }
   }
-  EXPECT_GE(tried, 3);
+  EXPECT_GE(found, 3);  // 4 of the 5 when it was written (7606 is not found leaning)
 }
 
 }  // namespace

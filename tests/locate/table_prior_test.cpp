@@ -3,8 +3,8 @@
 // far face (tilt 3 deg, yaw 0.3 deg, the centre pinned to 1 mm, so the perturbation's
 // translation carries the rotation about the rectified origin). Checked: a face that lies on the
 // table takes the table's tilt and keeps its centre and yaw, with the rotation's sigma down to
-// the plane's and the lean's; one tilted beyond its own sigma, or raised off the table, or
-// sunk into it, keeps its pose and says why.
+// the plane's and the lean's; one tilted beyond its own sigma, turned over, or raised off the
+// table, or sunk into it, keeps its pose and says why.
 #include <gtest/gtest.h>
 
 #include <opencv2/calib3d.hpp>
@@ -140,6 +140,18 @@ TEST(TablePrior, AFaceTiltedBeyondItsOwnSigmaKeepsItsPose) {
   EXPECT_NE(r.why.find("tilted"), std::string::npos) << r.why;
   EXPECT_EQ(cv::norm(T.matrix - before.matrix), 0);
   EXPECT_EQ(cv::norm(C - C0), 0);
+}
+
+TEST(TablePrior, AFaceTurnedOverIsNotLyingOnTheTable) {
+  const SupportPlane p = table();
+  const TablePriorOptions o;
+  // Its normal 175 deg from the table's (a mirrored pose): the tilt's sine alone is small.
+  cv::Affine3d T = part(p, {0.0, 0.0, 1.0}, 0.2, 175 * kDeg);
+  cv::Matx66d C = far_covariance(T);
+  const sg::locate::TablePriorCheck r = sg::locate::apply_table_prior(model(), p, o, T, C);
+  EXPECT_FALSE(r.applied);
+  EXPECT_NEAR(r.tilt_deg, 175, 0.01);
+  EXPECT_NE(r.why.find("tilted"), std::string::npos) << r.why;
 }
 
 TEST(TablePrior, AFaceOffTheTablesHeightKeepsItsPose) {
