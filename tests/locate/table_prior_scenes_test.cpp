@@ -2,8 +2,8 @@
 // scenes of the accuracy benchmark's varied pool: the model from a photo of the part, the true
 // rig; far parts from tuning seeds outside the sets the stage was chosen on (7200-7247,
 // 7400-7495). Checked: lying flat, every one takes the table's tilt and its rotation comes
-// closer to the truth than with the stage off (its position no worse); propped 10 deg on one
-// edge, none takes it.
+// closer to the truth than with the stage off (its position no worse), also with the update
+// after the joint refinement (table_before_joint 0); propped 10 deg on one edge, none takes it.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -49,33 +49,41 @@ TEST(TablePriorScenes, FarPartsLyingFlatTakeTheTablesTilt) {
   sg::locate::LocateOptions off;
   off.table_prior.enabled = false;
   const sg::locate::LocateOptions on;
-  ASSERT_TRUE(on.table_prior.enabled);  // on by default
+  ASSERT_TRUE(on.table_prior.enabled);   // on by default
+  sg::locate::LocateOptions after = on;  // the update after the joint refinement instead
+  after.table_prior.before_joint = false;
   int tried = 0;
-  double sq_on = 0, sq_off = 0, pos_on = 0, pos_off = 0;
+  double sq_on = 0, sq_off = 0, sq_after = 0, pos_on = 0, pos_off = 0;
   for (const uint64_t seed : kFarSeeds) {
     Case c;
     if (!sg::test::make_pool_case(seed, c)) continue;
-    const Found a = locate_part(c, off), b = locate_part(c, on);
+    const Found a = locate_part(c, off), b = locate_part(c, on), l = locate_part(c, after);
     std::printf("seed %llu (%s): off %.2f mm %.3f deg; on %.2f mm %.3f deg%s\n",
                 static_cast<unsigned long long>(seed), c.drawn.group.c_str(), a.position_mm,
                 a.rotation_deg, b.position_mm, b.rotation_deg,
                 b.tilt_from_table ? " (table's tilt)" : "");
-    ASSERT_TRUE(a.found && b.found) << seed;
-    EXPECT_EQ(a.false_poses + b.false_poses, 0) << seed;
+    ASSERT_TRUE(a.found && b.found && l.found) << seed;
+    EXPECT_EQ(a.false_poses + b.false_poses + l.false_poses, 0) << seed;
     EXPECT_TRUE(b.tilt_from_table) << seed;
+    EXPECT_TRUE(l.tilt_from_table) << seed;
     EXPECT_FALSE(a.tilt_from_table) << seed;
     ++tried;
     sq_on += b.rotation_deg * b.rotation_deg;
     sq_off += a.rotation_deg * a.rotation_deg;
+    sq_after += l.rotation_deg * l.rotation_deg;
     pos_on += b.position_mm * b.position_mm;
     pos_off += a.position_mm * a.position_mm;
   }
   ASSERT_GE(tried, 3);
   const double rot_on = std::sqrt(sq_on / tried), rot_off = std::sqrt(sq_off / tried);
   const double p_on = std::sqrt(pos_on / tried), p_off = std::sqrt(pos_off / tried);
-  std::printf("rotation RMS %.3f -> %.3f deg, position RMS %.2f -> %.2f mm\n", rot_off, rot_on,
-              p_off, p_on);
+  const double rot_after = std::sqrt(sq_after / tried);
+  std::printf(
+      "rotation RMS %.3f -> %.3f deg (%.3f after the joint refinement), position RMS "
+      "%.2f -> %.2f mm\n",
+      rot_off, rot_on, rot_after, p_off, p_on);
   EXPECT_LT(rot_on, 0.6 * rot_off);
+  EXPECT_LT(rot_after, 0.6 * rot_off);
   EXPECT_LT(rot_on, 0.6);
   EXPECT_LT(p_on, 1.1 * p_off + 0.1);
 }
